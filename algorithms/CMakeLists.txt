@@ -1,0 +1,12 @@
+# algorithms: pure numerics over arrays. Nothing of ours; Eigen, OpenCV, Ceres, OpenMesh.
+file(GLOB SM_ALGORITHM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+if(SM_ALGORITHM_SOURCES)
+  add_library(sm_algorithms STATIC ${SM_ALGORITHM_SOURCES})
+  target_include_directories(sm_algorithms PUBLIC ${PROJECT_SOURCE_DIR})
+  target_link_libraries(sm_algorithms PUBLIC Eigen3::Eigen ${OpenCV_LIBS} Ceres::ceres OpenMeshCore TBB::tbb)
+  sm_target_warnings(sm_algorithms)
+else()
+  add_library(sm_algorithms INTERFACE)
+  target_include_directories(sm_algorithms INTERFACE ${PROJECT_SOURCE_DIR})
+  target_link_libraries(sm_algorithms INTERFACE Eigen3::Eigen)
+endif()

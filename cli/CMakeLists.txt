@@ -1,0 +1,1 @@
+# cli: the scenemark command — parse, call ops and format, show.

@@ -1,0 +1,166 @@
+#include "ops/history.hpp"
+
+#include <string>
+
+namespace sm::ops {
+
+History::History(model::Document base, UuidGenerator ids, std::size_t checkpoint_interval)
+    : base_(base), current_(std::move(base)), checkpoint_interval_(checkpoint_interval ? checkpoint_interval : 1),
+      ids_(ids) {}
+
+Result<History> History::replayed(model::Document base, std::vector<Change> changes, UuidGenerator ids,
+                                  std::size_t checkpoint_interval) {
+  History history(std::move(base), ids, checkpoint_interval);
+  for (std::size_t i = 0; i < changes.size(); ++i) {
+    auto committed = history.commit(std::move(changes[i]));
+    if (!committed) return committed.error().within("change " + std::to_string(i));
+  }
+  return history;
+}
+
+Result<const Change*> History::commit(Change change) {
+  if (change.id.is_nil()) return Error(ErrorCode::invalid_argument, "change has a nil id");
+  if (change.parent != head())
+    return Error(ErrorCode::conflict, "change " + change.id.to_string() + " follows " + change.parent.to_string() +
+                                          ", but the head is " + head().to_string());
+  SM_TRY(apply_change(current_, change));
+  record(std::move(change));
+  return &changes_.back();
+}
+
+Result<const Change*> History::edit(const ChangeMeta& meta, const std::function<Status(ChangeBuilder&)>& edit) {
+  const Uuid id = ids_.next();
+  ChangeBuilder builder(current_, id);
+  Status status = edit(builder);
+  if (!status) {
+    builder.rollback();
+    return status.error();
+  }
+  std::vector<Op> ops = builder.finish();
+  if (ops.empty()) return static_cast<const Change*>(nullptr);
+  record(make_change(meta, id, std::move(ops)));
+  return &changes_.back();
+}
+
+Change History::make_change(const ChangeMeta& meta, Uuid id, std::vector<Op> ops) const {
+  Change c;
+  c.id = id;
+  c.parent = head();
+  c.author = meta.author;
+  c.time_ms = meta.time_ms;
+  c.title = meta.title;
+  c.gesture = meta.gesture;
+  c.ops = std::move(ops);
+  return c;
+}
+
+void History::record(Change change) {
+  changes_.push_back(std::move(change));
+  track_undo_state(changes_.size() - 1);
+  if (changes_.size() % checkpoint_interval_ == 0) checkpoints_.insert_or_assign(changes_.size(), current_);
+}
+
+void History::track_undo_state(std::size_t index) {
+  const Change& c = changes_[index];
+  auto step_ids = [&](const Step& step) {
+    std::vector<Uuid> ids;
+    for (std::size_t i : step) ids.push_back(changes_[i].id);
+    return ids;
+  };
+  if (!c.undoes.empty()) {
+    if (!undo_stack_.empty() && step_ids(undo_stack_.back()) == c.undoes) {
+      undo_stack_.pop_back();
+      redo_stack_.push_back({index});
+      return;
+    }
+    if (!redo_stack_.empty() && step_ids(redo_stack_.back()) == c.undoes) {
+      redo_stack_.pop_back();
+      undo_stack_.push_back({index});
+      return;
+    }
+    // An undo whose target is not at hand (merged from elsewhere) is an ordinary change here.
+  }
+  const bool continues_gesture = !c.gesture.empty() && c.undoes.empty() && !undo_stack_.empty() &&
+                                 undo_stack_.back().back() + 1 == index && changes_[index - 1].gesture == c.gesture &&
+                                 changes_[index - 1].undoes.empty();
+  if (continues_gesture)
+    undo_stack_.back().push_back(index);
+  else
+    undo_stack_.push_back({index});
+  redo_stack_.clear();
+}
+
+std::string History::undo_title() const { return can_undo() ? changes_[undo_stack_.back().front()].title : ""; }
+
+std::string History::redo_title() const { return can_redo() ? changes_[redo_stack_.back().front()].title : ""; }
+
+Result<const Change*> History::revert_step(const ChangeMeta& meta, std::vector<Step>& from) {
+  const Step step = from.back();
+  std::vector<Op> ops;
+  std::vector<Uuid> undoes;
+  for (auto it = step.rbegin(); it != step.rend(); ++it) {
+    auto inverse = inverse_ops(changes_[*it].ops);
+    ops.insert(ops.end(), std::make_move_iterator(inverse.begin()), std::make_move_iterator(inverse.end()));
+  }
+  for (std::size_t i : step) undoes.push_back(changes_[i].id);
+  Change c = make_change(meta, ids_.next(), std::move(ops));
+  c.gesture.clear();
+  c.undoes = std::move(undoes);
+  SM_TRY(apply_change(current_, c));
+  record(std::move(c));
+  return &changes_.back();
+}
+
+Result<const Change*> History::undo(const ChangeMeta& meta) {
+  if (!can_undo()) return Error(ErrorCode::precondition, "nothing to undo");
+  ChangeMeta m = meta;
+  if (m.title.empty()) m.title = "Undo " + undo_title();
+  return revert_step(m, undo_stack_);
+}
+
+Result<const Change*> History::redo(const ChangeMeta& meta) {
+  if (!can_redo()) return Error(ErrorCode::precondition, "nothing to redo");
+  ChangeMeta m = meta;
+  if (m.title.empty()) {
+    const std::string& t = redo_title();
+    m.title = t.rfind("Undo ", 0) == 0 ? t.substr(5) : "Redo " + t;
+  }
+  return revert_step(m, redo_stack_);
+}
+
+Result<model::Document> History::state_at(std::size_t version) const {
+  if (version > changes_.size())
+    return Error(ErrorCode::out_of_range, "version " + std::to_string(version) + " is beyond the " +
+                                              std::to_string(changes_.size()) + " changes");
+  auto it = checkpoints_.upper_bound(version);
+  std::size_t from = 0;
+  model::Document doc = base_;
+  if (it != checkpoints_.begin()) {
+    --it;
+    from = it->first;
+    doc = it->second;
+  }
+  for (std::size_t i = from; i < version; ++i) {
+    Status status = apply_change(doc, changes_[i]);
+    if (!status) return status.error().within("change " + std::to_string(i));
+  }
+  return doc;
+}
+
+Result<model::Document> History::replay() const {
+  model::Document doc = base_;
+  for (std::size_t i = 0; i < changes_.size(); ++i) {
+    Status status = apply_change(doc, changes_[i]);
+    if (!status) return status.error().within("change " + std::to_string(i));
+  }
+  return doc;
+}
+
+std::size_t History::memory_bytes() const {
+  std::size_t bytes = changes_.capacity() * sizeof(Change);
+  for (const auto& c : changes_) bytes += ops::memory_bytes(c) - sizeof(Change);
+  for (const auto& [v, doc] : checkpoints_) bytes += doc.mutable_state_bytes();
+  return bytes;
+}
+
+}  // namespace sm::ops
