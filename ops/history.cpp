@@ -57,7 +57,14 @@ Change History::make_change(const ChangeMeta& meta, Uuid id, std::vector<Op> ops
 void History::record(Change change) {
   changes_.push_back(std::move(change));
   track_undo_state(changes_.size() - 1);
-  if (changes_.size() % checkpoint_interval_ == 0) checkpoints_.insert_or_assign(changes_.size(), current_);
+  // A checkpoint is a document copy: take one only once the changes since the last one hold
+  // at least as many bytes as the copy would, so checkpoints never outweigh the changes.
+  bytes_since_checkpoint_ += ops::memory_bytes(changes_.back());
+  const std::size_t last = checkpoints_.empty() ? 0 : checkpoints_.rbegin()->first;
+  if (changes_.size() - last >= checkpoint_interval_ && bytes_since_checkpoint_ >= current_.mutable_state_bytes()) {
+    checkpoints_.insert_or_assign(changes_.size(), current_);
+    bytes_since_checkpoint_ = 0;
+  }
 }
 
 void History::track_undo_state(std::size_t index) {

@@ -15,7 +15,7 @@ namespace sm::ops {
 
 class History {
  public:
-  static constexpr std::size_t kDefaultCheckpointInterval = 128;
+  static constexpr std::size_t kDefaultCheckpointInterval = 64;
 
   explicit History(model::Document base, UuidGenerator ids = UuidGenerator::random(),
                    std::size_t checkpoint_interval = kDefaultCheckpointInterval);
@@ -68,7 +68,8 @@ class History {
   std::vector<Step> undo_stack_;  // steps that undo would revert, newest last
   std::vector<Step> redo_stack_;  // undo steps that redo would revert, newest last
   std::map<std::size_t, model::Document> checkpoints_;  // version → state
-  std::size_t checkpoint_interval_;
+  std::size_t checkpoint_interval_;  // at least this many changes between checkpoints
+  std::size_t bytes_since_checkpoint_ = 0;
   UuidGenerator ids_;
 };
 

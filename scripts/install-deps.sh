@@ -1,0 +1,18 @@
+#!/usr/bin/env bash
+# Installs every Debian 12 package scenemark needs to build, test and run. Needs root (or sudo).
+set -euo pipefail
+packages=(
+  build-essential cmake ninja-build pkg-config ccache mold clang
+  libeigen3-dev libopenmesh-dev libopencv-dev libceres-dev libtbb-dev
+  capnproto libcapnp-dev libzstd-dev libxxhash-dev
+  nlohmann-json3-dev libcli11-dev doctest-dev
+)
+sudo_if_needed() { if [ "$(id -u)" -eq 0 ]; then "$@"; else sudo "$@"; fi; }
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  sudo_if_needed apt-get update
+  DEBIAN_FRONTEND=noninteractive sudo_if_needed apt-get install -y --no-install-recommends "${missing[@]}"
+fi
