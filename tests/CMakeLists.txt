@@ -29,6 +29,14 @@ sm_test_suite(sm_ops_tests
   ops/test_history_property.cpp
 )
 
+sm_test_suite(sm_format_tests
+  format/test_atomic_file.cpp
+  # -- native document file and journal --
+  # -- mesh interchange (PLY, OBJ) --
+  # -- text op log (JSON lines) --
+)
+target_link_libraries(sm_format_tests PRIVATE sm_format)
+
 # Architecture: each folder includes only what DESIGN.md's dependency graph allows.
 add_test(NAME architecture.folders_include_only_what_the_dependency_graph_allows
          COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_includes.cmake)
