@@ -186,14 +186,9 @@ Status Document::check_invariants() const {
   for (const auto& f : frames_) {
     if (f.id == FrameId::none || !frame_ids.insert(f.id).second)
       return Error(ErrorCode::corrupt_data, frame_name(f.id) + " is 0 or appears twice", "INV-9");
-    const auto& k = f.intrinsics;
-    if (!(k.fx > 0 && k.fy > 0 && std::isfinite(k.fx) && std::isfinite(k.fy) && std::isfinite(k.cx) &&
-          std::isfinite(k.cy) && k.width > 0 && k.height > 0))
+    if (!is_valid(f.intrinsics))
       return Error(ErrorCode::corrupt_data, frame_name(f.id) + " has invalid intrinsics", "INV-9");
-    if (!f.camera_to_world.allFinite() ||
-        !f.camera_to_world.row(3).isApprox(Eigen::RowVector4d(0, 0, 0, 1)) ||
-        !(f.camera_to_world.topLeftCorner<3, 3>().transpose() * f.camera_to_world.topLeftCorner<3, 3>())
-             .isIdentity(1e-4))
+    if (!is_rigid(f.camera_to_world))
       return Error(ErrorCode::corrupt_data, frame_name(f.id) + " has a pose that is not rigid", "INV-9");
   }
   for (const auto& [id, m] : masks_) {
@@ -212,6 +207,7 @@ std::uint64_t Document::content_hash() const {
   h.u64(mesh_->content_hash());
   h.u64(segmentation_ ? segmentation_->content_hash() : 0);
   h.array(region_of_sv_);
+  h.u64(regions_.size());
   for (RegionId id : region_ids_sorted()) {
     const auto& a = regions_.at(id).annotation;
     h.u64(raw(id));
@@ -223,8 +219,9 @@ std::uint64_t Document::content_hash() const {
     h.u64(raw(id));
     h.str(l.name);
     h.bytes(l.color.data(), 3);
-    h.i64(l.nyu40_id.value_or(-1));
-    h.i64(l.scannet_id.value_or(-1));
+    h.u64((l.nyu40_id ? 1u : 0u) | (l.scannet_id ? 2u : 0u));
+    h.i64(l.nyu40_id.value_or(0));
+    h.i64(l.scannet_id.value_or(0));
   }
   h.u64(frames_.size());
   for (const auto& f : frames_) {

@@ -3,6 +3,9 @@
 
 #include <Eigen/Core>
 
+#include <Eigen/LU>
+
+#include <cmath>
 #include <cstdint>
 #include <string>
 
@@ -17,6 +20,22 @@ struct Intrinsics {
 
   bool operator==(const Intrinsics&) const = default;
 };
+
+// Largest image side a frame may declare (INV-9): bounds every per-frame allocation.
+inline constexpr std::uint32_t kMaxImageSide = 16384;
+
+// A proper rigid transform: finite, last row 0 0 0 1, rotation orthonormal with det +1.
+inline bool is_rigid(const Eigen::Matrix4d& m) {
+  if (!m.allFinite() || !m.row(3).isApprox(Eigen::RowVector4d(0, 0, 0, 1))) return false;
+  const Eigen::Matrix3d r = m.topLeftCorner<3, 3>();
+  return (r.transpose() * r).isIdentity(1e-4) && r.determinant() > 0;
+}
+
+// Finite positive focal lengths, finite principal point, 1 … kMaxImageSide pixels a side.
+inline bool is_valid(const Intrinsics& k) {
+  return k.fx > 0 && k.fy > 0 && std::isfinite(k.fx) && std::isfinite(k.fy) && std::isfinite(k.cx) &&
+         std::isfinite(k.cy) && k.width > 0 && k.height > 0 && k.width <= kMaxImageSide && k.height <= kMaxImageSide;
+}
 
 struct Frame {
   FrameId id = FrameId::none;

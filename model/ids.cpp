@@ -45,6 +45,7 @@ std::optional<Uuid> Uuid::parse(std::string_view text) {
   std::string digits;
   for (char c : text)
     if (c != '-') digits.push_back(c);
+  if (digits.size() != 32) return std::nullopt;
   auto hi = parse_hex(std::string_view(digits).substr(0, 16));
   auto lo = parse_hex(std::string_view(digits).substr(16, 16));
   if (!hi || !lo) return std::nullopt;

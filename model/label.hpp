@@ -13,7 +13,7 @@ struct Label {
   LabelId id = LabelId::none;
   std::string name;                     // unique within a document, non-empty (INV-7)
   Rgb8 color{128, 128, 128};
-  std::optional<int> nyu40_id;          // NYU Depth v2 40-class id, 1 … 40
+  std::optional<int> nyu40_id;          // NYU Depth v2 40-class id, 1 … 40 (0: unannotated)
   std::optional<int> scannet_id;        // id column of the ScanNet label TSV
 
   bool operator==(const Label&) const = default;

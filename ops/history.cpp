@@ -20,6 +20,8 @@ Result<History> History::replayed(model::Document base, std::vector<Change> chan
 
 Result<const Change*> History::commit(Change change) {
   if (change.id.is_nil()) return Error(ErrorCode::invalid_argument, "change has a nil id");
+  if (known_ids_.contains(change.id))
+    return Error(ErrorCode::already_exists, "change " + change.id.to_string() + " is already in the history");
   if (change.parent != head())
     return Error(ErrorCode::conflict, "change " + change.id.to_string() + " follows " + change.parent.to_string() +
                                           ", but the head is " + head().to_string());
@@ -55,6 +57,7 @@ Change History::make_change(const ChangeMeta& meta, Uuid id, std::vector<Op> ops
 }
 
 void History::record(Change change) {
+  known_ids_.insert(change.id);
   changes_.push_back(std::move(change));
   track_undo_state(changes_.size() - 1);
   // A checkpoint is a document copy: take one only once the changes since the last one hold
@@ -99,7 +102,11 @@ void History::track_undo_state(std::size_t index) {
 
 std::string History::undo_title() const { return can_undo() ? changes_[undo_stack_.back().front()].title : ""; }
 
-std::string History::redo_title() const { return can_redo() ? changes_[redo_stack_.back().front()].title : ""; }
+std::string History::redo_title() const {
+  if (!can_redo()) return "";
+  const std::string& t = changes_[redo_stack_.back().front()].title;
+  return t.rfind("Undo ", 0) == 0 ? t.substr(5) : t;
+}
 
 Result<const Change*> History::revert_step(const ChangeMeta& meta, std::vector<Step>& from) {
   const Step step = from.back();
@@ -128,10 +135,7 @@ Result<const Change*> History::undo(const ChangeMeta& meta) {
 Result<const Change*> History::redo(const ChangeMeta& meta) {
   if (!can_redo()) return Error(ErrorCode::precondition, "nothing to redo");
   ChangeMeta m = meta;
-  if (m.title.empty()) {
-    const std::string& t = redo_title();
-    m.title = t.rfind("Undo ", 0) == 0 ? t.substr(5) : "Redo " + t;
-  }
+  if (m.title.empty()) m.title = redo_title();
   return revert_step(m, redo_stack_);
 }
 

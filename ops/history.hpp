@@ -5,6 +5,7 @@
 
 #include <functional>
 #include <map>
+#include <unordered_set>
 #include <vector>
 
 #include "ops/change.hpp"
@@ -67,6 +68,7 @@ class History {
   std::vector<Change> changes_;
   std::vector<Step> undo_stack_;  // steps that undo would revert, newest last
   std::vector<Step> redo_stack_;  // undo steps that redo would revert, newest last
+  std::unordered_set<Uuid> known_ids_;
   std::map<std::size_t, model::Document> checkpoints_;  // version → state
   std::size_t checkpoint_interval_;  // at least this many changes between checkpoints
   std::size_t bytes_since_checkpoint_ = 0;

@@ -3,8 +3,9 @@
 namespace sm::ops {
 
 UuidGenerator UuidGenerator::random() {
+  // Seed the whole engine state, not 64 bits of it: change ids must not collide across annotators.
   std::random_device device;
-  const std::uint64_t seed = (std::uint64_t{device()} << 32) ^ device();
+  std::seed_seq seed{device(), device(), device(), device(), device(), device(), device(), device()};
   return UuidGenerator(seed);
 }
 

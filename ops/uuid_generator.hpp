@@ -11,6 +11,7 @@ namespace sm::ops {
 class UuidGenerator {
  public:
   explicit UuidGenerator(std::uint64_t seed) : engine_(seed) {}
+  explicit UuidGenerator(std::seed_seq& seed) : engine_(seed) {}
   // Seeded from the operating system's entropy.
   static UuidGenerator random();
 

@@ -35,14 +35,11 @@ Status check_label_fields(const model::Label& l, const char* rule) {
 Status check_frame_fields(const model::Frame& f, const char* rule) {
   const auto& k = f.intrinsics;
   if (f.id == FrameId::none) return fail(ErrorCode::invalid_argument, "frame id is 0", rule);
-  if (!(k.fx > 0 && k.fy > 0 && std::isfinite(k.fx) && std::isfinite(k.fy) && std::isfinite(k.cx) && std::isfinite(k.cy)))
-    return fail(ErrorCode::invalid_argument, name_of(f.id) + " has non-positive or non-finite focal lengths", rule);
-  if (k.width == 0 || k.height == 0 || k.width > 16384 || k.height > 16384)
-    return fail(ErrorCode::invalid_argument, name_of(f.id) + " has image size " + std::to_string(k.width) + "×" +
-                                                 std::to_string(k.height), rule);
-  const auto& m = f.camera_to_world;
-  if (!m.allFinite() || !m.row(3).isApprox(Eigen::RowVector4d(0, 0, 0, 1)) ||
-      !(m.topLeftCorner<3, 3>().transpose() * m.topLeftCorner<3, 3>()).isIdentity(1e-4))
+  if (!model::is_valid(k))
+    return fail(ErrorCode::invalid_argument, name_of(f.id) + " has invalid intrinsics (focal lengths " +
+                                                 std::to_string(k.fx) + ", " + std::to_string(k.fy) + ", image " +
+                                                 std::to_string(k.width) + "×" + std::to_string(k.height) + ")", rule);
+  if (!model::is_rigid(f.camera_to_world))
     return fail(ErrorCode::invalid_argument, name_of(f.id) + " has a camera pose that is not a rigid transform", rule);
   return {};
 }
@@ -83,6 +80,9 @@ struct Validator {
       return fail(ErrorCode::invalid_argument, "supervertices assigned without a segmentation", "OP-1.2");
     }
     std::unordered_set<RegionId> ids;
+    for (std::size_t i = 1; i < a.regions.size(); ++i)
+      if (!(a.regions[i - 1].id < a.regions[i].id))
+        return fail(ErrorCode::invalid_argument, "regions are not in ascending id order at " + std::to_string(i), "OP-1.3");
     for (const auto& r : a.regions) {
       if (r.id == RegionId::none) return fail(ErrorCode::invalid_argument, "region id 0", "OP-1.3");
       if (!ids.insert(r.id).second) return fail(ErrorCode::already_exists, name_of(r.id) + " appears twice", "OP-1.3");
