@@ -18,6 +18,25 @@ Result<History> History::replayed(model::Document base, std::vector<Change> chan
   return history;
 }
 
+Result<History> History::restored(model::Document base, std::vector<Change> changes, model::Document current,
+                                  UuidGenerator ids, std::size_t checkpoint_interval) {
+  History history(std::move(base), ids, checkpoint_interval);
+  for (std::size_t i = 0; i < changes.size(); ++i) {
+    const Change& c = changes[i];
+    if (c.id.is_nil() || history.known_ids_.contains(c.id))
+      return Error(ErrorCode::corrupt_data, "change id " + c.id.to_string() + " is nil or repeated", "change " + std::to_string(i));
+    if (c.parent != history.head())
+      return Error(ErrorCode::corrupt_data, "change " + c.id.to_string() + " does not follow the change before it",
+                   "change " + std::to_string(i));
+    history.known_ids_.insert(c.id);
+    history.changes_.push_back(std::move(changes[i]));
+    history.track_undo_state(i);
+  }
+  history.current_ = std::move(current);
+  if (!history.changes_.empty()) history.checkpoints_.emplace(history.changes_.size(), history.current_);
+  return history;
+}
+
 Result<const Change*> History::commit(Change change) {
   if (change.id.is_nil()) return Error(ErrorCode::invalid_argument, "change has a nil id");
   if (known_ids_.contains(change.id))

@@ -25,6 +25,13 @@ class History {
                                   UuidGenerator ids = UuidGenerator::random(),
                                   std::size_t checkpoint_interval = kDefaultCheckpointInterval);
 
+  // A history whose current state is already known (a file holds it): the undo stacks are
+  // rebuilt from the changes without replaying them. The parent chain and ids are checked;
+  // `verify` (replay) is the caller's to run when it wants proof that current follows.
+  static Result<History> restored(model::Document base, std::vector<Change> changes, model::Document current,
+                                  UuidGenerator ids = UuidGenerator::random(),
+                                  std::size_t checkpoint_interval = kDefaultCheckpointInterval);
+
   const model::Document& base() const { return base_; }
   const model::Document& current() const { return current_; }
   const std::vector<Change>& changes() const { return changes_; }

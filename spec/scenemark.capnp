@@ -213,3 +213,10 @@ struct Current {
   state @0 :State;
   contentHash @1 :UInt64;
 }
+
+# One record of the journal beside a document: a committed change, with any segmentation it
+# introduces (its ops refer to this record's own table).
+struct JournalRecord {
+  change @0 :Change;
+  segmentations @1 :Segmentations;
+}

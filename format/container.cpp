@@ -1,0 +1,142 @@
+#include "format/container.hpp"
+
+#include <xxhash.h>
+#include <zstd.h>
+
+#include <cstring>
+
+namespace sm::format {
+
+namespace {
+
+constexpr std::byte kMagic[8] = {std::byte{0x89}, std::byte{'S'},  std::byte{'M'},  std::byte{'K'},
+                                 std::byte{'\r'}, std::byte{'\n'}, std::byte{0x1a}, std::byte{'\n'}};
+constexpr std::size_t kHeaderSize = 40;
+constexpr std::size_t kEntrySize = 48;
+constexpr std::uint32_t kMaxSections = 64;
+constexpr std::uint32_t kCompressionZstd = 1;
+// zstd's best case on real data is far below this; a larger claimed ratio is a hostile file.
+constexpr std::uint64_t kMaxExpansion = 1 << 14;
+
+struct Entry {
+  std::uint32_t kind, compression;
+  std::uint64_t offset, stored_size, raw_size, checksum, reserved;
+};
+
+template <typename T>
+void put(std::vector<std::byte>& out, std::size_t at, T value) {
+  std::memcpy(out.data() + at, &value, sizeof value);
+}
+template <typename T>
+T get(std::span<const std::byte> in, std::size_t at) {
+  T value;
+  std::memcpy(&value, in.data() + at, sizeof value);
+  return value;
+}
+
+Error damaged(const std::string& what, std::uint64_t offset, const std::string& section = "header") {
+  return Error(ErrorCode::corrupt_data, what, "section " + section + " at offset " + std::to_string(offset));
+}
+
+}  // namespace
+
+const char* section_name(std::uint32_t kind) {
+  switch (static_cast<SectionKind>(kind)) {
+    case SectionKind::mesh: return "mesh";
+    case SectionKind::segmentations: return "segmentations";
+    case SectionKind::current: return "current";
+    case SectionKind::history: return "history";
+  }
+  return "unknown";
+}
+
+Result<std::vector<std::byte>> write_container(std::span<const SectionInput> sections, const ContainerOptions& options) {
+  const std::size_t table_size = sections.size() * kEntrySize;
+  std::vector<std::byte> out(kHeaderSize + table_size);
+  ZSTD_CCtx* cctx = ZSTD_createCCtx();
+  ZSTD_CCtx_setParameter(cctx, ZSTD_c_compressionLevel, options.compression_level);
+  ZSTD_CCtx_setParameter(cctx, ZSTD_c_checksumFlag, 0);  // our xxHash guards the stored bytes
+  for (std::size_t i = 0; i < sections.size(); ++i) {
+    const auto& s = sections[i];
+    // Worker threads pay off only on large inputs; small sections compress inline.
+    ZSTD_CCtx_setParameter(cctx, ZSTD_c_nbWorkers, s.bytes.size() > (std::size_t{4} << 20) ? options.threads : 0);
+    const std::size_t offset = out.size();
+    out.resize(offset + ZSTD_compressBound(s.bytes.size()));
+    const std::size_t stored = ZSTD_compress2(cctx, out.data() + offset, out.size() - offset, s.bytes.data(), s.bytes.size());
+    if (ZSTD_isError(stored)) {
+      ZSTD_freeCCtx(cctx);
+      return Error(ErrorCode::io, std::string("zstd failed on section ") + section_name(std::uint32_t(s.kind)) + ": " +
+                                      ZSTD_getErrorName(stored));
+    }
+    out.resize(offset + stored);
+    const std::size_t e = kHeaderSize + i * kEntrySize;
+    put<std::uint32_t>(out, e, static_cast<std::uint32_t>(s.kind));
+    put<std::uint32_t>(out, e + 4, kCompressionZstd);
+    put<std::uint64_t>(out, e + 8, offset);
+    put<std::uint64_t>(out, e + 16, stored);
+    put<std::uint64_t>(out, e + 24, s.bytes.size());
+    put<std::uint64_t>(out, e + 32, XXH3_64bits(out.data() + offset, stored));
+    put<std::uint64_t>(out, e + 40, 0);
+  }
+  ZSTD_freeCCtx(cctx);
+  std::memcpy(out.data(), kMagic, 8);
+  put<std::uint32_t>(out, 8, kFormatVersion);
+  put<std::uint32_t>(out, 12, 0);
+  put<std::uint32_t>(out, 16, static_cast<std::uint32_t>(sections.size()));
+  put<std::uint32_t>(out, 20, 0);
+  put<std::uint64_t>(out, 24, XXH3_64bits(out.data() + kHeaderSize, table_size));
+  put<std::uint64_t>(out, 32, XXH3_64bits(out.data(), 32));
+  return out;
+}
+
+Result<std::vector<Section>> read_container(std::span<const std::byte> file) {
+  if (file.size() < kHeaderSize) return damaged("file is " + std::to_string(file.size()) + " bytes, shorter than the header", 0);
+  if (std::memcmp(file.data(), kMagic, 8) != 0) return damaged("not a scenemark document (bad magic)", 0);
+  if (get<std::uint64_t>(file, 32) != XXH3_64bits(file.data(), 32)) return damaged("header checksum mismatch", 0);
+  const auto version = get<std::uint32_t>(file, 8);
+  if (version == 0 || version > kFormatVersion)
+    return Error(ErrorCode::unsupported, "format version " + std::to_string(version) + " is newer than this reader (" +
+                                             std::to_string(kFormatVersion) + ")", "header at offset 8");
+  const auto count = get<std::uint32_t>(file, 16);
+  if (count > kMaxSections) return damaged(std::to_string(count) + " sections is more than " + std::to_string(kMaxSections), 16);
+  const std::size_t table_end = kHeaderSize + std::size_t{count} * kEntrySize;
+  if (file.size() < table_end) return damaged("section table runs past the end of the file", kHeaderSize);
+  if (get<std::uint64_t>(file, 24) != XXH3_64bits(file.data() + kHeaderSize, table_end - kHeaderSize))
+    return damaged("section table checksum mismatch", kHeaderSize);
+
+  std::vector<Section> sections;
+  ZSTD_DCtx* dctx = ZSTD_createDCtx();
+  for (std::uint32_t i = 0; i < count; ++i) {
+    const std::size_t e = kHeaderSize + std::size_t{i} * kEntrySize;
+    Entry entry{get<std::uint32_t>(file, e),      get<std::uint32_t>(file, e + 4),  get<std::uint64_t>(file, e + 8),
+                get<std::uint64_t>(file, e + 16), get<std::uint64_t>(file, e + 24), get<std::uint64_t>(file, e + 32),
+                get<std::uint64_t>(file, e + 40)};
+    const std::string name = section_name(entry.kind);
+    auto fail = [&](const std::string& what) {
+      ZSTD_freeDCtx(dctx);
+      return damaged(what, entry.offset, name);
+    };
+    if (entry.offset < table_end || entry.offset > file.size() || entry.stored_size > file.size() - entry.offset)
+      return fail("section lies outside the file (" + std::to_string(entry.stored_size) + " bytes)");
+    const auto stored = file.subspan(entry.offset, entry.stored_size);
+    if (XXH3_64bits(stored.data(), stored.size()) != entry.checksum) return fail("checksum mismatch");
+    if (name == "unknown") continue;  // a later version's section: skipped (FMT-31)
+    if (entry.compression != kCompressionZstd) return fail("unknown compression " + std::to_string(entry.compression));
+    if (entry.raw_size > entry.stored_size * kMaxExpansion + 4096)
+      return fail("claims " + std::to_string(entry.raw_size) + " bytes from " + std::to_string(entry.stored_size));
+    const unsigned long long framed = ZSTD_getFrameContentSize(stored.data(), stored.size());
+    if (framed != entry.raw_size) return fail("compressed size does not match the table");
+    Section s;
+    s.kind = entry.kind;
+    s.file_offset = entry.offset;
+    s.size = entry.raw_size;
+    s.words.resize((entry.raw_size + 7) / 8);
+    const std::size_t got = ZSTD_decompressDCtx(dctx, s.words.data(), s.words.size() * 8, stored.data(), stored.size());
+    if (ZSTD_isError(got) || got != entry.raw_size) return fail("cannot decompress");
+    sections.push_back(std::move(s));
+  }
+  ZSTD_freeDCtx(dctx);
+  return sections;
+}
+
+}  // namespace sm::format

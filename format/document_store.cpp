@@ -1,0 +1,184 @@
+#include "format/document_store.hpp"
+
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <unordered_set>
+
+namespace sm::format {
+
+namespace {
+
+std::filesystem::path lock_path(const std::filesystem::path& document) { return document.string() + ".lock"; }
+
+// Takes the writer's lock of `document` (FMT-43): flock on a file beside it, released by the
+// kernel when the process ends, so a crash never leaves a stale lock.
+Result<int> lock_document(const std::filesystem::path& document) {
+  const auto path = lock_path(document);
+  const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd < 0) return Error(ErrorCode::io, "cannot open lock " + path.string() + ": " + std::strerror(errno));
+  if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+    ::close(fd);
+    return Error(ErrorCode::conflict, document.string() + " is being edited by another process");
+  }
+  return fd;
+}
+
+}  // namespace
+
+DocumentStore::DocumentStore(std::filesystem::path path, ops::History history, OpenMode mode, int lock_fd)
+    : path_(std::move(path)), history_(std::move(history)), mode_(mode), lock_fd_(lock_fd) {}
+
+DocumentStore::DocumentStore(DocumentStore&& o) noexcept
+    : path_(std::move(o.path_)), history_(std::move(o.history_)), mode_(o.mode_), lock_fd_(o.lock_fd_),
+      journal_(std::move(o.journal_)), report_(std::move(o.report_)), journaled_(o.journaled_) {
+  o.lock_fd_ = -1;
+}
+
+DocumentStore& DocumentStore::operator=(DocumentStore&& o) noexcept {
+  if (this != &o) {
+    if (lock_fd_ >= 0) ::close(lock_fd_);
+    path_ = std::move(o.path_);
+    history_ = std::move(o.history_);
+    mode_ = o.mode_;
+    lock_fd_ = o.lock_fd_;
+    journal_ = std::move(o.journal_);
+    report_ = std::move(o.report_);
+    journaled_ = o.journaled_;
+    o.lock_fd_ = -1;
+  }
+  return *this;
+}
+
+DocumentStore::~DocumentStore() {
+  journal_.reset();
+  if (lock_fd_ >= 0) ::close(lock_fd_);
+}
+
+Result<DocumentStore> DocumentStore::open(const std::filesystem::path& path, OpenMode mode) {
+  int lock_fd = -1;
+  if (mode == OpenMode::write) {
+    auto lock = lock_document(path);
+    if (!lock) return lock.error();
+    lock_fd = *lock;
+  }
+  auto fail = [&](Error e) {
+    if (lock_fd >= 0) ::close(lock_fd);
+    return e;
+  };
+  auto history = load_document(path);
+  if (!history) return fail(history.error());
+  auto journal = read_journal(path);
+  if (!journal) return fail(journal.error());
+
+  DocumentStore store(path, std::move(*history), mode, lock_fd);
+  std::unordered_set<model::Uuid> saved;
+  for (const auto& c : store.history_.changes()) saved.insert(c.id);
+  for (auto& change : journal->changes) {
+    // A crash between the file's rename and the journal's removal leaves changes in both.
+    if (saved.contains(change.id)) {
+      ++store.report_.already_saved;
+      continue;
+    }
+    const std::string id = change.id.to_string();
+    auto committed = store.history_.commit(std::move(change));
+    if (!committed) {
+      store.report_.problem = "journaled change " + id + " does not apply: " + committed.error().what();
+      break;
+    }
+    ++store.report_.replayed;
+  }
+  store.journaled_ = store.report_.replayed;
+  store.report_.torn_at = journal->torn_at;
+  if (journal->torn_at && store.report_.problem.empty())
+    store.report_.problem = "journal has a torn tail at offset " + std::to_string(*journal->torn_at) + " (" +
+                            journal->torn_reason + ")";
+  if (mode == OpenMode::write && !store.report_.problem.empty()) {
+    // Keep the damaged journal for inspection, and fold what was good into the file, so new
+    // changes never follow a bad record.
+    std::error_code ec;
+    std::filesystem::rename(journal_path(path), journal_path(path).string() + ".damaged", ec);
+    if (ec) return Error(ErrorCode::io, "cannot set aside the damaged journal of " + path.string() + ": " + ec.message());
+    SM_TRY(store.save());
+  }
+  return store;
+}
+
+Result<DocumentStore> DocumentStore::create(const std::filesystem::path& path, ops::History history, bool overwrite) {
+  auto lock = lock_document(path);
+  if (!lock) return lock.error();
+  std::error_code ec;
+  if (!overwrite && std::filesystem::exists(path, ec)) {
+    ::close(*lock);
+    return Error(ErrorCode::already_exists, path.string() + " exists (pass --force to replace it)");
+  }
+  DocumentStore store(path, std::move(history), OpenMode::write, *lock);
+  SM_TRY(store.save());
+  return store;
+}
+
+std::uint64_t DocumentStore::journal_bytes() const {
+  std::error_code ec;
+  const auto size = std::filesystem::file_size(journal_path(path_), ec);
+  return ec ? 0 : size;
+}
+
+Result<const ops::Change*> DocumentStore::journal(Result<const ops::Change*> committed) {
+  if (!committed || *committed == nullptr) return committed;
+  if (!journal_) {
+    // The journal's base is the head the file holds: the change before this one.
+    auto writer = JournalWriter::open(path_, (*committed)->parent);
+    if (!writer) return writer.error();
+    journal_.emplace(std::move(*writer));
+  }
+  SM_TRY(journal_->append(**committed));
+  ++journaled_;
+  return committed;
+}
+
+Result<const ops::Change*> DocumentStore::edit(const ops::ChangeMeta& meta,
+                                               const std::function<Status(ops::ChangeBuilder&)>& edit) {
+  SM_ASSERT(mode_ == OpenMode::write, "editing a document opened for reading");
+  return journal(history_.edit(meta, edit));
+}
+
+Result<const ops::Change*> DocumentStore::commit(ops::Change change) {
+  SM_ASSERT(mode_ == OpenMode::write, "editing a document opened for reading");
+  return journal(history_.commit(std::move(change)));
+}
+
+Result<const ops::Change*> DocumentStore::undo(const ops::ChangeMeta& meta) {
+  SM_ASSERT(mode_ == OpenMode::write, "editing a document opened for reading");
+  return journal(history_.undo(meta));
+}
+
+Result<const ops::Change*> DocumentStore::redo(const ops::ChangeMeta& meta) {
+  SM_ASSERT(mode_ == OpenMode::write, "editing a document opened for reading");
+  return journal(history_.redo(meta));
+}
+
+Status DocumentStore::save(const SaveOptions& options) {
+  SM_ASSERT(mode_ == OpenMode::write, "saving a document opened for reading");
+  SM_TRY(save_document(path_, history_, options));
+  // The file now holds every journaled change; a crash before this unlink is harmless
+  // because opening skips journaled changes the file already has.
+  journal_.reset();
+  std::error_code ec;
+  std::filesystem::remove(journal_path(path_), ec);
+  if (ec) return Error(ErrorCode::io, "cannot remove " + journal_path(path_).string() + ": " + ec.message());
+  journaled_ = 0;
+  return {};
+}
+
+Status DocumentStore::save_if_journal_large() {
+  std::error_code ec;
+  const auto file = std::filesystem::file_size(path_, ec);
+  const std::uint64_t journal = journal_bytes();
+  if (journaled_ >= 256 || (!ec && journal > file / 4 && journal > (std::uint64_t{1} << 20))) return save();
+  return {};
+}
+
+}  // namespace sm::format

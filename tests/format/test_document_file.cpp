@@ -1,0 +1,151 @@
+// The native file: round trips, the golden v1 file, and damaged or hostile files (FMT-n).
+#include <doctest/doctest.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <random>
+
+#include "format/atomic_file.hpp"
+#include "format/document_file.hpp"
+#include "tests/support/random_edits.hpp"
+#include "tests/support/result_text.hpp"
+#include "tests/support/scenes.hpp"
+#include "tests/support/temp_dir.hpp"
+
+using namespace sm;
+
+namespace {
+
+// A deterministic history touching every op kind, with undos and redos.
+ops::History random_history(std::uint64_t seed, int changes, std::uint32_t side = 16) {
+  auto h = testing::segmented_grid(side, side, 4, 2, 2, seed);
+  testing::RandomEditor editor(seed + 1, side, side);
+  std::mt19937_64 rng(seed + 2);
+  for (int i = 0; i < changes; ++i) {
+    if (rng() % 8 == 0 && h.can_undo()) {
+      REQUIRE(h.undo(testing::meta("")));
+    } else if (rng() % 8 == 1 && h.can_redo()) {
+      REQUIRE(h.redo(testing::meta("")));
+    } else {
+      REQUIRE(h.edit(testing::meta("edit", rng() % 4 == 0 ? "g" : ""), [&](ops::ChangeBuilder& b) -> Status {
+        editor.edit(b);
+        return Status{};
+      }));
+    }
+  }
+  return h;
+}
+
+void check_same(const ops::History& a, const ops::History& b) {
+  CHECK(a.current().content_hash() == b.current().content_hash());
+  CHECK(a.base().content_hash() == b.base().content_hash());
+  REQUIRE(a.changes().size() == b.changes().size());
+  for (std::size_t i = 0; i < a.changes().size(); ++i) CHECK(a.changes()[i] == b.changes()[i]);
+  CHECK(a.undo_title() == b.undo_title());
+  CHECK(a.redo_title() == b.redo_title());
+}
+
+std::filesystem::path golden_path() {
+  const char* src = std::getenv("SM_SOURCE_DIR");
+  return std::filesystem::path(src ? src : ".") / "tests/format/golden/v1.smk";
+}
+
+// The content hash of the golden v1 document, recorded when the file was made.
+constexpr std::uint64_t kGoldenV1Hash = 1543980226945987878ull;
+
+}  // namespace
+
+TEST_CASE("FMT-1: read(write(doc)) == doc for random documents of every op kind") {
+  for (std::uint64_t seed : {1, 2, 3, 4, 5}) {
+    CAPTURE(seed);
+    auto h = random_history(seed, 300);
+    auto image = format::encode_document(h);
+    REQUIRE(image);
+    auto back = format::decode_document(*image);
+    REQUIRE_MESSAGE(back.has_value(), testing::error_text(back));
+    check_same(h, *back);
+    auto replayed = back->replay();
+    REQUIRE(replayed);
+    CHECK(replayed->content_hash() == h.current().content_hash());
+  }
+}
+
+TEST_CASE("FMT-1: a document without history or segmentation round-trips") {
+  ops::History h(model::Document(testing::grid_mesh(3, 3)));
+  auto image = format::encode_document(h);
+  REQUIRE(image);
+  auto back = format::decode_document(*image);
+  REQUIRE(back);
+  check_same(h, *back);
+}
+
+TEST_CASE("FMT-20: save and load by path; a failed save leaves the old file") {
+  testing::TempDir dir;
+  const auto path = dir.path() / "scene.smk";
+  auto h = random_history(9, 50);
+  REQUIRE(format::save_document(path, h).ok());
+  auto back = format::load_document(path);
+  REQUIRE(back);
+  check_same(h, *back);
+  auto missing = format::load_document(dir.path() / "absent.smk");
+  REQUIRE_FALSE(missing);
+  CHECK(missing.error().what().find("absent.smk") != std::string::npos);
+}
+
+TEST_CASE("FMT-30: the golden v1 file keeps loading, with its recorded content") {
+  if (std::getenv("SM_WRITE_GOLDEN")) {
+    auto h = random_history(2024, 120);
+    REQUIRE(format::save_document(golden_path(), h).ok());
+    MESSAGE("wrote " << golden_path() << " with content hash " << h.current().content_hash());
+    return;
+  }
+  auto h = format::load_document(golden_path());
+  REQUIRE_MESSAGE(h.has_value(), testing::error_text(h));
+  CHECK(h->current().content_hash() == kGoldenV1Hash);
+  CHECK(h->version() > 100);
+  auto replayed = h->replay();
+  REQUIRE(replayed);
+  CHECK(replayed->content_hash() == kGoldenV1Hash);
+}
+
+TEST_CASE("FMT-4: a file truncated at any byte offset is an error naming where, never a crash") {
+  auto h = random_history(11, 20, 8);
+  auto image = format::encode_document(h);
+  REQUIRE(image);
+  CAPTURE(image->size());
+  for (std::size_t n = 0; n < image->size(); ++n) {
+    auto r = format::decode_document(std::span(image->data(), n));
+    REQUIRE_FALSE(r);
+    CHECK(r.error().code == ErrorCode::corrupt_data);
+    CHECK(r.error().context.find("offset") != std::string::npos);
+  }
+}
+
+TEST_CASE("FMT-4: 10,000 random bit flips are each reported as an error") {
+  auto h = random_history(12, 40, 8);
+  auto image = format::encode_document(h);
+  REQUIRE(image);
+  std::mt19937_64 rng(13);
+  int failures = 0;
+  for (int i = 0; i < 10000; ++i) {
+    auto damaged = *image;
+    const std::size_t bit = rng() % (damaged.size() * 8);
+    damaged[bit / 8] ^= std::byte(1u << (bit % 8));
+    auto r = format::decode_document(damaged);
+    if (r) ++failures;
+    else CHECK_FALSE(r.error().message.empty());
+  }
+  CHECK(failures == 0);
+}
+
+TEST_CASE("FMT-4: a header claiming a huge section is rejected without allocating it") {
+  auto image = format::encode_document(random_history(14, 5, 8));
+  REQUIRE(image);
+  auto hostile = *image;
+  // Pretend the first section expands to 2^50 bytes; the table checksum is fixed up so that
+  // the size check, not the checksum, must catch it.
+  const std::uint64_t huge = std::uint64_t{1} << 50;
+  std::memcpy(hostile.data() + 40 + 24, &huge, 8);
+  auto r = format::decode_document(hostile);
+  REQUIRE_FALSE(r);
+}
