@@ -1,1 +1,13 @@
 # cli: the scenemark command — parse, call ops and format, show.
+add_executable(scenemark
+  cli_support.cpp
+  main.cpp
+  verb_apply.cpp
+  verb_export.cpp
+  verb_history.cpp
+  verb_import.cpp
+  verb_info.cpp
+  verb_verify.cpp
+)
+target_link_libraries(scenemark PRIVATE sm_ops sm_format CLI11::CLI11)
+sm_target_warnings(scenemark)

@@ -7,8 +7,10 @@ add_library(sm_ops STATIC
   history.cpp
   inverse.cpp
   op.cpp
+  summary.cpp
   uuid_generator.cpp
   validate.cpp
+  vertex_colors.cpp
 )
 target_link_libraries(sm_ops PUBLIC sm_model sm_algorithms)
 sm_target_warnings(sm_ops)

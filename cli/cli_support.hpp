@@ -1,0 +1,71 @@
+#pragma once
+// What every verb of the scenemark command shares: exit codes (spec/cli.md), error
+// reporting, change metadata, progress on stderr.
+
+#include <CLI/CLI.hpp>
+
+#include <chrono>
+#include <string>
+
+#include "ops/change.hpp"
+
+namespace sm::cli {
+
+enum Exit : int {
+  ok = 0,
+  internal_error = 1,
+  usage = 2,
+  io_error = 3,
+  invalid_input = 4,
+  conflict = 5,
+  verification_failed = 6,
+};
+
+// The exit code an error of this kind leads to.
+int exit_code_for(const Error& error);
+// Prints "scenemark: error: …" on stderr and returns the exit code for it.
+int report(const Error& error);
+
+// A verb's result: an exit code (its message already printed).
+using VerbResult = int;
+
+struct GlobalOptions {
+  std::string author;  // --author, else $SCENEMARK_AUTHOR, else $USER
+  bool quiet = false;  // --quiet: no progress on stderr
+};
+
+// Who and when, for a change the command is about to make.
+ops::ChangeMeta change_meta(const GlobalOptions& options, std::string title, std::string gesture = "");
+
+// "reading mesh … 0.42 s" on stderr, for long work; silent with --quiet.
+class Progress {
+ public:
+  Progress(const GlobalOptions& options, std::string what);
+  ~Progress();
+  void done(const std::string& detail = "");
+
+ private:
+  bool quiet_;
+  bool finished_ = false;
+  std::string what_;
+  std::chrono::steady_clock::time_point start_;
+};
+
+// Each verb registers its subcommand; `run` is set to what the verb does once parsed.
+struct Verb {
+  CLI::App* command = nullptr;
+  std::function<VerbResult()> run;
+};
+
+Verb add_import(CLI::App& app, const GlobalOptions& options);
+Verb add_info(CLI::App& app, const GlobalOptions& options);
+Verb add_export(CLI::App& app, const GlobalOptions& options);
+Verb add_log(CLI::App& app, const GlobalOptions& options);
+Verb add_undo(CLI::App& app, const GlobalOptions& options);
+Verb add_redo(CLI::App& app, const GlobalOptions& options);
+Verb add_apply(CLI::App& app, const GlobalOptions& options);
+Verb add_replay(CLI::App& app, const GlobalOptions& options);
+Verb add_verify(CLI::App& app, const GlobalOptions& options);
+Verb add_save(CLI::App& app, const GlobalOptions& options);
+
+}  // namespace sm::cli

@@ -1,0 +1,36 @@
+// scenemark: segment and annotate reconstructed 3D indoor scenes (spec/cli.md).
+#include <cstdio>
+#include <vector>
+
+#include "cli/cli_support.hpp"
+
+int main(int argc, char** argv) {
+  using namespace sm::cli;
+  CLI::App app{"scenemark: segment and annotate reconstructed 3D indoor scenes", "scenemark"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "scenemark 0.1.0");
+  GlobalOptions options;
+  app.add_option("--author", options.author, "Name recorded with the changes this command makes");
+  app.add_flag("-q,--quiet", options.quiet, "No progress messages on stderr");
+
+  std::vector<Verb> verbs{add_import(app, options), add_info(app, options),   add_export(app, options),
+                          add_log(app, options),    add_undo(app, options),   add_redo(app, options),
+                          add_apply(app, options),  add_replay(app, options), add_verify(app, options),
+                          add_save(app, options)};
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? ok : usage;
+  }
+  for (auto& verb : verbs)
+    if (verb.command->parsed()) {
+      try {
+        return verb.run();
+      } catch (const std::exception& e) {
+        std::fprintf(stderr, "scenemark: internal error: %s\n", e.what());
+        return internal_error;
+      }
+    }
+  return usage;
+}

@@ -1,0 +1,46 @@
+// scenemark import MESH -o DOC: a new document over a PLY or OBJ mesh.
+#include <filesystem>
+
+#include "cli/cli_support.hpp"
+#include "format/document_store.hpp"
+#include "format/mesh_io.hpp"
+
+namespace sm::cli {
+
+namespace {
+struct ImportArgs {
+  std::string mesh, output;
+  bool force = false;
+};
+}  // namespace
+
+Verb add_import(CLI::App& app, const GlobalOptions& options) {
+  auto args = std::make_shared<ImportArgs>();
+  CLI::App* cmd = app.add_subcommand("import", "Create a document from a mesh (PLY ascii/binary with colours, or OBJ)");
+  cmd->add_option("mesh", args->mesh, "Mesh file (.ply or .obj)")->required();
+  cmd->add_option("-o,--output", args->output, "Document to create (.smk)")->required();
+  cmd->add_flag("-f,--force", args->force, "Replace the document if it exists");
+  return {cmd, [args, &options]() -> VerbResult {
+            Progress reading(options, "reading " + args->mesh);
+            auto data = format::read_mesh(args->mesh);
+            if (!data) return report(data.error());
+            auto mesh = model::Mesh::create(std::move(*data));
+            if (!mesh) return report(mesh.error().within(args->mesh));
+            reading.done(std::to_string((*mesh)->vertex_count()) + " vertices, " +
+                         std::to_string((*mesh)->face_count()) + " faces");
+
+            ops::History history{model::Document(*mesh)};
+            const std::string source = std::filesystem::path(args->mesh).filename().string();
+            auto recorded = history.edit(change_meta(options, "Import " + source), [&](ops::ChangeBuilder& b) {
+              return b.set_metadata("source", source);
+            });
+            if (!recorded) return report(recorded.error());
+            Progress writing(options, "writing " + args->output);
+            auto store = format::DocumentStore::create(args->output, std::move(history), args->force);
+            if (!store) return report(store.error());
+            writing.done();
+            return ok;
+          }};
+}
+
+}  // namespace sm::cli

@@ -1,0 +1,30 @@
+#pragma once
+// JSON renderings of the reports front ends print with --json (one object per call).
+
+#include <string>
+#include <vector>
+
+#include "ops/summary.hpp"
+
+namespace sm::format {
+
+// The file's own state beside the document's: sizes and what the journal holds.
+struct FileState {
+  std::string path;
+  std::uint64_t file_bytes = 0;
+  std::uint64_t journal_bytes = 0;
+  std::size_t journaled_changes = 0;
+  std::string journal_problem;  // torn tail or unreadable change; empty when clean
+};
+
+struct VerifyCheck {
+  std::string name;    // "file", "invariants", "journal", "replay"
+  bool ok = false;
+  std::string detail;
+};
+
+std::string to_json(const ops::DocumentSummary& summary, const FileState& file);
+std::string to_json(const std::vector<ops::ChangeSummary>& changes);
+std::string to_json(const std::vector<VerifyCheck>& checks);
+
+}  // namespace sm::format
