@@ -186,7 +186,7 @@ Status Document::check_invariants() const {
   for (const auto& f : frames_) {
     if (f.id == FrameId::none || !frame_ids.insert(f.id).second)
       return Error(ErrorCode::corrupt_data, frame_name(f.id) + " is 0 or appears twice", "INV-9");
-    if (!is_valid(f.intrinsics))
+    if (!is_valid(f.intrinsics) || !std::isfinite(f.timestamp))
       return Error(ErrorCode::corrupt_data, frame_name(f.id) + " has invalid intrinsics", "INV-9");
     if (!is_rigid(f.camera_to_world))
       return Error(ErrorCode::corrupt_data, frame_name(f.id) + " has a pose that is not rigid", "INV-9");

@@ -39,6 +39,8 @@ Status check_frame_fields(const model::Frame& f, const char* rule) {
     return fail(ErrorCode::invalid_argument, name_of(f.id) + " has invalid intrinsics (focal lengths " +
                                                  std::to_string(k.fx) + ", " + std::to_string(k.fy) + ", image " +
                                                  std::to_string(k.width) + "×" + std::to_string(k.height) + ")", rule);
+  if (!std::isfinite(f.timestamp))
+    return fail(ErrorCode::invalid_argument, name_of(f.id) + " has a timestamp that is not finite", rule);
   if (!model::is_rigid(f.camera_to_world))
     return fail(ErrorCode::invalid_argument, name_of(f.id) + " has a camera pose that is not a rigid transform", rule);
   return {};
