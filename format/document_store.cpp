@@ -97,12 +97,14 @@ Result<DocumentStore> DocumentStore::open(const std::filesystem::path& path, Ope
     store.report_.problem = "journal has a torn tail at offset " + std::to_string(*journal->torn_at) + " (" +
                             journal->torn_reason + ")";
   if (mode == OpenMode::write && !store.report_.problem.empty()) {
-    // Keep the damaged journal for inspection, and fold what was good into the file, so new
-    // changes never follow a bad record.
+    // Fold what was good into the file first, then keep the damaged journal for inspection,
+    // so new changes never follow a bad record. A crash between the two leaves the journal,
+    // whose changes the file now holds: the next open skips them.
+    SM_TRY(save_document(path, store.history_));
     std::error_code ec;
     std::filesystem::rename(journal_path(path), journal_path(path).string() + ".damaged", ec);
     if (ec) return Error(ErrorCode::io, "cannot set aside the damaged journal of " + path.string() + ": " + ec.message());
-    SM_TRY(store.save());
+    store.journaled_ = 0;
   }
   return store;
 }

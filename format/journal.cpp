@@ -9,6 +9,7 @@
 #include <zstd.h>
 
 #include <cerrno>
+#include <algorithm>
 #include <cstring>
 
 #include "format/atomic_file.hpp"
@@ -92,6 +93,13 @@ std::vector<std::byte> encode_journal_record(const ops::Change& change) {
 }
 
 Result<JournalContents> decode_journal(std::span<const std::byte> image) {
+  if (image.size() < kHeaderSize && std::memcmp(image.data(), kMagic, std::min<std::size_t>(image.size(), 8)) == 0) {
+    // A journal whose header was cut short by a crash while it was being started holds no change.
+    JournalContents empty;
+    empty.torn_at = 0;
+    empty.torn_reason = "journal header cut short";
+    return empty;
+  }
   if (image.size() < kHeaderSize || std::memcmp(image.data(), kMagic, 8) != 0)
     return Error(ErrorCode::corrupt_data, "not a scenemark journal", "journal header at offset 0");
   if (get<std::uint64_t>(image, 32) != XXH3_64bits(image.data(), 32))

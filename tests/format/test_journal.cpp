@@ -1,0 +1,131 @@
+// The journal (FMT-40 …): framing, torn tails, and the store that replays it.
+#include <doctest/doctest.h>
+
+#include <fstream>
+
+#include "format/atomic_file.hpp"
+#include "format/document_store.hpp"
+#include "tests/support/random_edits.hpp"
+#include "tests/support/result_text.hpp"
+#include "tests/support/scenes.hpp"
+#include "tests/support/temp_dir.hpp"
+
+using namespace sm;
+
+namespace {
+
+struct Journaled {
+  testing::TempDir dir;
+  std::string doc = (dir.path() / "j.smk").string();
+  std::vector<model::Uuid> ids;
+  explicit Journaled(int changes) {
+    REQUIRE(format::DocumentStore::create(doc, testing::segmented_grid(16, 16, 4, 2, 2, 7)).has_value());
+    auto store = format::DocumentStore::open(doc, format::OpenMode::write);
+    REQUIRE(store);
+    testing::RandomEditor editor(8, 16, 16);
+    while (static_cast<int>(ids.size()) < changes) {
+      auto done = store->edit(testing::meta("edit"), [&](ops::ChangeBuilder& b) -> Status {
+        editor.edit(b);
+        return {};
+      });
+      REQUIRE(done);
+      if (*done) ids.push_back((*done)->id);
+    }
+  }
+  std::string journal() const { return *format::read_file(format::journal_path(doc)); }
+  void write_journal(const std::string& bytes) const {
+    std::ofstream(format::journal_path(doc), std::ios::binary | std::ios::trunc) << bytes;
+  }
+};
+
+}  // namespace
+
+TEST_CASE("FMT-40: opening replays every journaled change onto the saved file") {
+  Journaled j(12);
+  auto store = format::DocumentStore::open(j.doc, format::OpenMode::read);
+  REQUIRE(store);
+  CHECK(store->journal_report().replayed == 12);
+  CHECK(store->history().head() == j.ids.back());
+  CHECK(store->journal_report().problem.empty());
+}
+
+TEST_CASE("FMT-41: a journal cut at any offset keeps its whole records and reports the torn tail") {
+  Journaled j(5);
+  const std::string full = j.journal();
+  auto whole = format::decode_journal(std::as_bytes(std::span(full.data(), full.size())));
+  REQUIRE(whole);
+  REQUIRE(whole->changes.size() == 5);
+  std::size_t previous = 0;
+  for (std::size_t n = 40; n < full.size(); ++n) {
+    auto cut = format::decode_journal(std::as_bytes(std::span(full.data(), n)));
+    REQUIRE(cut);
+    CHECK(cut->changes.size() >= previous);  // the prefix only grows
+    previous = cut->changes.size();
+    for (std::size_t i = 0; i < cut->changes.size(); ++i) CHECK(cut->changes[i].id == j.ids[i]);
+    if (cut->changes.size() < 5 && cut->valid_bytes != n) CHECK(cut->torn_at.has_value());
+  }
+  // A header cut short holds no change; anything else is not a journal.
+  for (std::size_t n = 0; n < 40; ++n) {
+    auto cut = format::decode_journal(std::as_bytes(std::span(full.data(), n)));
+    REQUIRE(cut);
+    CHECK(cut->changes.empty());
+  }
+  const std::string other = "not a journal at all, but longer than a journal header is";
+  CHECK_FALSE(format::decode_journal(std::as_bytes(std::span(other.data(), other.size()))));
+}
+
+TEST_CASE("FMT-41: a damaged record ends the valid prefix") {
+  Journaled j(4);
+  std::string data = j.journal();
+  data[data.size() - 10] = static_cast<char>(data[data.size() - 10] ^ 1);
+  auto contents = format::decode_journal(std::as_bytes(std::span(data.data(), data.size())));
+  REQUIRE(contents);
+  CHECK(contents->changes.size() == 3);
+  CHECK(contents->torn_reason == "record checksum mismatch");
+}
+
+TEST_CASE("FMT-41: a writer opening a torn journal sets it aside, keeps its good prefix, and appends after it") {
+  Journaled j(4);
+  const std::string full = j.journal();
+  j.write_journal(full.substr(0, full.size() - 3));
+  {
+    auto store = format::DocumentStore::open(j.doc, format::OpenMode::write);
+    REQUIRE(store);
+    CHECK(store->journal_report().replayed == 3);
+    CHECK(store->journal_report().torn_at.has_value());
+    CHECK(std::filesystem::exists(format::journal_path(j.doc).string() + ".damaged"));
+    REQUIRE(store->edit(testing::meta("after"), [](ops::ChangeBuilder& b) { return b.set_metadata("after", "yes"); }));
+  }
+  auto reopened = format::DocumentStore::open(j.doc, format::OpenMode::read);
+  REQUIRE(reopened);
+  CHECK(reopened->journal_report().problem.empty());
+  CHECK(reopened->history().current().metadata().at("after") == "yes");
+  CHECK(reopened->history().changes().size() >= 4);
+}
+
+TEST_CASE("FMT-40: journaled changes the file already holds are skipped (a crash between save and unlink)") {
+  Journaled j(3);
+  const std::string journal = j.journal();
+  {
+    auto store = format::DocumentStore::open(j.doc, format::OpenMode::write);
+    REQUIRE(store);
+    REQUIRE(store->save().ok());
+  }
+  j.write_journal(journal);  // as if the unlink after the save never happened
+  auto store = format::DocumentStore::open(j.doc, format::OpenMode::read);
+  REQUIRE_MESSAGE(store.has_value(), testing::error_text(store));
+  CHECK(store->journal_report().already_saved == 3);
+  CHECK(store->journal_report().replayed == 0);
+  CHECK(store->history().head() == j.ids.back());
+}
+
+TEST_CASE("FMT-43: a second writer is refused while the first holds the document") {
+  Journaled j(1);
+  auto first = format::DocumentStore::open(j.doc, format::OpenMode::write);
+  REQUIRE(first);
+  auto second = format::DocumentStore::open(j.doc, format::OpenMode::write);
+  REQUIRE_FALSE(second);
+  CHECK(second.error().code == ErrorCode::conflict);
+  CHECK(second.error().message.find("being edited by another process") != std::string::npos);
+  CHECK(format::DocumentStore::open(j.doc, format::OpenMode::read).has_value());
+}
