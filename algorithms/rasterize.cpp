@@ -1,0 +1,174 @@
+#include "algorithms/rasterize.hpp"
+
+#include <Eigen/Geometry>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <limits>
+
+namespace sm::algo {
+
+namespace {
+
+struct ScreenVertex {
+  float x, y, inv_z;  // pixel coordinates and 1 / camera depth; inv_z <= 0: not drawable
+};
+
+// Depth and face packed so that one integer minimum keeps the nearest surface: positive
+// floats order like their bit patterns.
+using Packed = std::uint64_t;
+constexpr Packed kEmpty = std::numeric_limits<Packed>::max();
+inline Packed pack(float z, std::uint32_t face) {
+  std::uint32_t bits;
+  std::memcpy(&bits, &z, 4);
+  return (Packed{bits} << 32) | face;
+}
+
+std::vector<ScreenVertex> project(const PositionsView& p, const RasterOptions& o) {
+  const Eigen::Matrix4f m = o.camera.world_to_camera.cast<float>();
+  const float fx = static_cast<float>(o.camera.fx), fy = static_cast<float>(o.camera.fy);
+  const float cx = static_cast<float>(o.camera.cx), cy = static_cast<float>(o.camera.cy);
+  const float near = static_cast<float>(o.near), far = static_cast<float>(o.far);
+  std::vector<ScreenVertex> out(static_cast<std::size_t>(p.rows()));
+  tbb::parallel_for(tbb::blocked_range<Eigen::Index>(0, p.rows(), 1 << 14), [&](const auto& range) {
+    for (Eigen::Index i = range.begin(); i != range.end(); ++i) {
+      const Eigen::Vector3f c = m.topLeftCorner<3, 3>() * p.row(i).transpose() + m.topRightCorner<3, 1>();
+      if (!(c.z() >= near && c.z() <= far)) {
+        out[static_cast<std::size_t>(i)] = {0, 0, -1};
+        continue;
+      }
+      const float iz = 1.0f / c.z();
+      out[static_cast<std::size_t>(i)] = {fx * c.x() * iz + cx, fy * c.y() * iz + cy, iz};
+    }
+  });
+  return out;
+}
+
+// Draws faces [begin, end) into `buffer` (width × height packed depths).
+void draw(const std::vector<ScreenVertex>& sv, const FacesView& faces, std::size_t begin, std::size_t end,
+          const RasterOptions& o, std::vector<Packed>& buffer) {
+  const int w = o.camera.width, h = o.camera.height;
+  for (std::size_t f = begin; f < end; ++f) {
+    const auto fi = static_cast<Eigen::Index>(f);
+    const ScreenVertex& a = sv[faces(fi, 0)];
+    const ScreenVertex& b = sv[faces(fi, 1)];
+    const ScreenVertex& c = sv[faces(fi, 2)];
+    if (a.inv_z <= 0 || b.inv_z <= 0 || c.inv_z <= 0) continue;
+    const float min_x = std::min({a.x, b.x, c.x}), max_x = std::max({a.x, b.x, c.x});
+    const float min_y = std::min({a.y, b.y, c.y}), max_y = std::max({a.y, b.y, c.y});
+    int x0 = static_cast<int>(std::ceil(min_x)), x1 = static_cast<int>(std::floor(max_x));
+    int y0 = static_cast<int>(std::ceil(min_y)), y1 = static_cast<int>(std::floor(max_y));
+    x0 = std::max(x0, 0), y0 = std::max(y0, 0), x1 = std::min(x1, w - 1), y1 = std::min(y1, h - 1);
+    if (x0 > x1 || y0 > y1) continue;  // covers no pixel centre: most triangles of a dense mesh
+    const float area = (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
+    if (area == 0 || (o.cull_back_faces && area < 0)) continue;
+    const float inv_area = 1.0f / area;
+    for (int y = y0; y <= y1; ++y) {
+      const float py = static_cast<float>(y);
+      for (int x = x0; x <= x1; ++x) {
+        const float px = static_cast<float>(x);
+        float w0 = (b.x - px) * (c.y - py) - (b.y - py) * (c.x - px);
+        float w1 = (c.x - px) * (a.y - py) - (c.y - py) * (a.x - px);
+        float w2 = (a.x - px) * (b.y - py) - (a.y - py) * (b.x - px);
+        w0 *= inv_area, w1 *= inv_area, w2 *= inv_area;
+        // Top-left fill rule approximated by a tiny tolerance: shared edges are drawn by one of
+        // their triangles or both, never by neither.
+        if (w0 < -1e-6f || w1 < -1e-6f || w2 < -1e-6f) continue;
+        const float inv_z = w0 * a.inv_z + w1 * b.inv_z + w2 * c.inv_z;
+        const Packed candidate = pack(1.0f / inv_z, static_cast<std::uint32_t>(f));
+        Packed& slot = buffer[static_cast<std::size_t>(y) * w + x];
+        if (candidate < slot) slot = candidate;
+      }
+    }
+  }
+}
+
+}  // namespace
+
+std::string RasterOptions::validate() const {
+  if (!(camera.fx > 0 && camera.fy > 0 && std::isfinite(camera.cx) && std::isfinite(camera.cy)))
+    return "camera focal lengths must be positive and the principal point finite";
+  if (camera.width <= 0 || camera.height <= 0 || camera.width > 16384 || camera.height > 16384)
+    return "image size must be 1 … 16384 pixels a side";
+  if (!(near > 0 && far > near)) return "need 0 < near < far";
+  if (!camera.world_to_camera.allFinite()) return "camera pose is not finite";
+  if (threads < 0) return "threads must be 0 (all) or positive";
+  return {};
+}
+
+RasterResult rasterize(const PositionsView& positions, const FacesView& faces, const RasterOptions& options) {
+  const int w = options.camera.width, h = options.camera.height;
+  const std::size_t pixels = static_cast<std::size_t>(w) * h;
+  const int threads = options.threads > 0 ? options.threads : tbb::this_task_arena::max_concurrency();
+  tbb::task_arena arena(threads);
+  std::vector<std::vector<Packed>> buffers(static_cast<std::size_t>(threads));
+  arena.execute([&] {
+    const auto screen = project(positions, options);
+    const std::size_t nf = static_cast<std::size_t>(faces.rows());
+    // One z-buffer per slice of faces, merged by minimum: no locks in the inner loop, and the
+    // result does not depend on scheduling (the minimum is unique).
+    tbb::parallel_for(0, threads, [&](int t) {
+      auto& buffer = buffers[static_cast<std::size_t>(t)];
+      buffer.assign(pixels, kEmpty);
+      draw(screen, faces, nf * t / threads, nf * (t + 1) / threads, options, buffer);
+    });
+  });
+  RasterResult r;
+  r.width = w;
+  r.height = h;
+  r.depth.assign(pixels, 0.0f);
+  r.face.assign(pixels, -1);
+  for (std::size_t i = 0; i < pixels; ++i) {
+    Packed best = kEmpty;
+    for (const auto& b : buffers) best = std::min(best, b[i]);
+    if (best == kEmpty) continue;
+    const std::uint32_t bits = static_cast<std::uint32_t>(best >> 32);
+    std::memcpy(&r.depth[i], &bits, 4);
+    r.face[i] = static_cast<std::int32_t>(best & 0xFFFFFFFFu);
+  }
+  return r;
+}
+
+Eigen::Vector3f barycentric_at(const RasterResult& result, const PositionsView& positions, const FacesView& faces,
+                               const Camera& camera, int x, int y) {
+  const std::int32_t f = result.face[static_cast<std::size_t>(y) * result.width + x];
+  if (f < 0) return Eigen::Vector3f::Zero();
+  // Intersect the pixel's ray with the face's plane, in camera space.
+  const Eigen::Matrix4f m = camera.world_to_camera.cast<float>();
+  Eigen::Vector3f v[3];
+  for (int k = 0; k < 3; ++k)
+    v[k] = m.topLeftCorner<3, 3>() * positions.row(faces(f, k)).transpose() + m.topRightCorner<3, 1>();
+  const Eigen::Vector3f ray((static_cast<float>(x) - static_cast<float>(camera.cx)) / static_cast<float>(camera.fx),
+                            (static_cast<float>(y) - static_cast<float>(camera.cy)) / static_cast<float>(camera.fy), 1.0f);
+  const Eigen::Vector3f e1 = v[1] - v[0], e2 = v[2] - v[0];
+  const Eigen::Vector3f pv = ray.cross(e2);
+  const float det = e1.dot(pv);
+  if (std::fabs(det) < 1e-20f) return Eigen::Vector3f(1, 0, 0);
+  const Eigen::Vector3f tv = -v[0];
+  const float u = tv.dot(pv) / det;
+  const float w = ray.dot(tv.cross(e1)) / det;
+  return Eigen::Vector3f(1 - u - w, u, w);
+}
+
+std::vector<std::int32_t> vertex_at_pixels(const RasterResult& result, const PositionsView& positions,
+                                           const FacesView& faces, const Camera& camera) {
+  std::vector<std::int32_t> out(result.face.size(), -1);
+  tbb::parallel_for(0, result.height, [&](int y) {
+    for (int x = 0; x < result.width; ++x) {
+      const std::size_t i = static_cast<std::size_t>(y) * result.width + x;
+      const std::int32_t f = result.face[i];
+      if (f < 0) continue;
+      const Eigen::Vector3f b = barycentric_at(result, positions, faces, camera, x, y);
+      int k = 0;
+      if (b[1] > b[k]) k = 1;
+      if (b[2] > b[k]) k = 2;
+      out[i] = static_cast<std::int32_t>(faces(f, k));
+    }
+  });
+  return out;
+}
+
+}  // namespace sm::algo
