@@ -67,5 +67,6 @@ Verb add_apply(CLI::App& app, const GlobalOptions& options);
 Verb add_replay(CLI::App& app, const GlobalOptions& options);
 Verb add_verify(CLI::App& app, const GlobalOptions& options);
 Verb add_save(CLI::App& app, const GlobalOptions& options);
+Verb add_render(CLI::App& app, const GlobalOptions& options);
 
 }  // namespace sm::cli

@@ -7,6 +7,7 @@ add_library(sm_ops STATIC
   history.cpp
   inverse.cpp
   op.cpp
+  render.cpp
   summary.cpp
   uuid_generator.cpp
   validate.cpp

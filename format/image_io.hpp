@@ -1,0 +1,25 @@
+#pragma once
+// Image files: PNG/JPEG writing (atomically) and reading, through OpenCV's codecs.
+
+#include <cstdint>
+#include <filesystem>
+#include <span>
+
+#include "algorithms/image.hpp"
+#include "model/error.hpp"
+
+namespace sm::format {
+
+// 8-bit RGB as PNG (or JPEG when the path ends in .jpg/.jpeg).
+Status write_image(const std::filesystem::path& path, const algo::RgbImage& image);
+// 16-bit single-channel PNG (depth in millimetres, label ids).
+Status write_png16(const std::filesystem::path& path, int width, int height, std::span<const std::uint16_t> pixels);
+
+Result<algo::RgbImage> read_image(const std::filesystem::path& path);
+struct Gray16 {
+  int width = 0, height = 0;
+  std::vector<std::uint16_t> pixels;
+};
+Result<Gray16> read_png16(const std::filesystem::path& path);
+
+}  // namespace sm::format

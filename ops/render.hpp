@@ -1,0 +1,30 @@
+#pragma once
+// Pictures of a document that people would rather look at than read: the mesh coloured by one
+// level of the hierarchy, from above, from a raised corner, or from one of its frames.
+
+#include <string>
+
+#include "algorithms/image.hpp"
+#include "model/document.hpp"
+#include "ops/vertex_colors.hpp"
+
+namespace sm::ops {
+
+struct RenderView {
+  enum class Kind { top, iso, frame } kind = Kind::iso;
+  std::size_t frame = 0;  // position of the frame, for Kind::frame
+
+  // "top", "iso" or "frame:N".
+  static Result<RenderView> parse(std::string_view text);
+};
+
+struct RenderRequest {
+  ColorBy color_by = ColorBy::rgb;
+  RenderView view;
+  int width = 1280, height = 960;  // for frame views: the frame's own size unless set (> 0)
+  bool legend = true;              // a label legend when colouring by label
+};
+
+Result<algo::RgbImage> render(const model::Document& doc, const RenderRequest& request);
+
+}  // namespace sm::ops
