@@ -14,6 +14,20 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(SM_WARNINGS_AS_ERRORS "Treat compiler warnings as errors (CI turns this on)" OFF)
 option(SM_BUILD_TESTS "Build the doctest suite" ON)
 option(SM_BUILD_BENCH "Build the benchmark programs under tests/bench" ON)
+option(SM_BUILD_FUZZERS "Build the libFuzzer targets under tests/fuzz (Clang only; instruments our libraries)" OFF)
+
+# Fuzzing (scripts/fuzz.sh): libFuzzer coverage, ASan and UBSan on our libraries, so that the
+# fuzz targets see into model, ops and format. UBSan findings abort, as ASan's do.
+if(SM_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "SM_BUILD_FUZZERS needs Clang (libFuzzer), not ${CMAKE_CXX_COMPILER_ID}: configure with CC=clang CXX=clang++")
+  endif()
+  if(NOT SM_BUILD_TESTS)
+    message(FATAL_ERROR "SM_BUILD_FUZZERS needs SM_BUILD_TESTS (the fuzz targets live in tests/fuzz)")
+  endif()
+  set(SM_SANITIZE_COMPILE_OPTIONS -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+                                  -fno-omit-frame-pointer)
+endif()
 
 include(cmake/toolchain_speedups.cmake)
 include(cmake/dependencies.cmake)
@@ -29,4 +43,16 @@ add_subdirectory(cli)
 if(SM_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+
+if(SM_BUILD_FUZZERS)
+  # Every executable that links an instrumented library gets the sanitizer runtimes through it;
+  # the fuzz executables add libFuzzer's main (tests/fuzz/CMakeLists.txt).
+  foreach(lib sm_model sm_ops sm_format sm_algorithms sm_test_support)
+    get_target_property(type ${lib} TYPE)
+    if(NOT type STREQUAL "INTERFACE_LIBRARY")
+      target_compile_options(${lib} PRIVATE ${SM_SANITIZE_COMPILE_OPTIONS})
+      target_link_options(${lib} INTERFACE -fsanitize=address,undefined)
+    endif()
+  endforeach()
 endif()

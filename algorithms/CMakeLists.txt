@@ -1,12 +1,25 @@
 # algorithms: pure numerics over arrays. Nothing of ours; Eigen, OpenCV, Ceres, OpenMesh.
-file(GLOB SM_ALGORITHM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-if(SM_ALGORITHM_SOURCES)
-  add_library(sm_algorithms STATIC ${SM_ALGORITHM_SOURCES})
-  target_include_directories(sm_algorithms PUBLIC ${PROJECT_SOURCE_DIR})
-  target_link_libraries(sm_algorithms PUBLIC Eigen3::Eigen ${OpenCV_LIBS} Ceres::ceres OpenMeshCore TBB::tbb)
-  sm_target_warnings(sm_algorithms)
-else()
-  add_library(sm_algorithms INTERFACE)
-  target_include_directories(sm_algorithms INTERFACE ${PROJECT_SOURCE_DIR})
-  target_link_libraries(sm_algorithms INTERFACE Eigen3::Eigen)
-endif()
+add_library(sm_algorithms STATIC
+  # -- rendering --
+  camera_path.cpp
+  legend.cpp
+  rasterize.cpp
+  shade.cpp
+  view_camera.cpp
+  # -- meshing and the synthetic scene generator --
+  marching_cubes.cpp
+  scene_generator.cpp
+  scene_layout.cpp
+  scene_models.cpp
+  scene_sdf.cpp
+  # -- automatic 3D segmentation and its evaluation --
+  vertex_normals.cpp
+  graph_segmentation.cpp
+  mrf_grouping.cpp
+  oce.cpp
+)
+target_include_directories(sm_algorithms PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(sm_algorithms PUBLIC Eigen3::Eigen ${OpenCV_LIBS} TBB::tbb)
+sm_target_warnings(sm_algorithms)
+# scannet mode reproduces the Segmentator's float arithmetic bit for bit: no fused multiply-adds.
+set_source_files_properties(vertex_normals.cpp graph_segmentation.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)

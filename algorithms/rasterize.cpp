@@ -64,7 +64,8 @@ void draw(const std::vector<ScreenVertex>& sv, const FacesView& faces, std::size
     x0 = std::max(x0, 0), y0 = std::max(y0, 0), x1 = std::min(x1, w - 1), y1 = std::min(y1, h - 1);
     if (x0 > x1 || y0 > y1) continue;  // covers no pixel centre: most triangles of a dense mesh
     const float area = (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
-    if (area == 0 || (o.cull_back_faces && area < 0)) continue;
+    // With y pointing down, a face counter-clockwise seen from the camera has negative area.
+    if (area == 0 || (o.cull_back_faces && area > 0)) continue;
     const float inv_area = 1.0f / area;
     for (int y = y0; y <= y1; ++y) {
       const float py = static_cast<float>(y);

@@ -4,6 +4,7 @@ add_executable(scenemark
   main.cpp
   verb_apply.cpp
   verb_export.cpp
+  verb_generate.cpp
   verb_history.cpp
   verb_import.cpp
   verb_info.cpp

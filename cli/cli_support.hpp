@@ -68,5 +68,6 @@ Verb add_replay(CLI::App& app, const GlobalOptions& options);
 Verb add_verify(CLI::App& app, const GlobalOptions& options);
 Verb add_save(CLI::App& app, const GlobalOptions& options);
 Verb add_render(CLI::App& app, const GlobalOptions& options);
+Verb add_generate(CLI::App& app, const GlobalOptions& options);
 
 }  // namespace sm::cli

@@ -9,11 +9,26 @@ add_library(sm_format STATIC
   atomic_file.cpp
   ${SM_CAPNP_SOURCES}
   # -- native document file and journal --
+  array_codec.cpp
+  capnp_codec.cpp
+  container.cpp
+  document_file.cpp
+  document_store.cpp
+  image_io.cpp
+  journal.cpp
+  report_json.cpp
+  scene_folder.cpp
+  trajectory.cpp
+  verify.cpp
   # -- mesh interchange (PLY, OBJ) --
+  mesh_io.cpp
+  ply_binary.cpp
   # -- text op log (JSON lines) --
+  oplog.cpp
 )
 target_link_libraries(sm_format
   PUBLIC sm_model sm_ops
-  PRIVATE CapnProto::capnp PkgConfig::ZSTD PkgConfig::XXHASH OpenMeshCore nlohmann_json::nlohmann_json Threads::Threads)
+  PRIVATE CapnProto::capnp PkgConfig::ZSTD PkgConfig::XXHASH OpenMeshCore nlohmann_json::nlohmann_json Threads::Threads
+          opencv_core opencv_imgproc opencv_imgcodecs)
 target_include_directories(sm_format PRIVATE ${CAPNPC_OUTPUT_DIR})
 sm_target_warnings(sm_format)

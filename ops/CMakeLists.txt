@@ -4,10 +4,12 @@ add_library(sm_ops STATIC
   apply.cpp
   change.cpp
   change_builder.cpp
+  generate.cpp
   history.cpp
   inverse.cpp
   op.cpp
   render.cpp
+  scannet_categories.cpp
   summary.cpp
   uuid_generator.cpp
   validate.cpp

@@ -48,6 +48,9 @@ Result<algo::RgbImage> render(const model::Document& doc, const RenderRequest& r
   algo::RasterOptions options;
   options.camera = camera;
   options.far = 1e4;
+  // Seen from outside, a scanned room shows the backs of its near walls: culling them lets the
+  // overview look in, as scan viewers do. A frame's camera is inside and sees fronts.
+  options.cull_back_faces = request.view.kind != RenderView::Kind::frame;
   if (auto problem = options.validate(); !problem.empty()) return Error(ErrorCode::invalid_argument, problem);
   const auto raster = algo::rasterize(mesh.position_matrix(), mesh.face_matrix(), options);
   const auto colors = vertex_colors(doc, request.color_by);

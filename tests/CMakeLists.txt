@@ -1,6 +1,6 @@
 include(/usr/lib/cmake/doctest/doctest.cmake OPTIONAL RESULT_VARIABLE SM_DOCTEST_CMAKE)
 
-add_library(sm_test_support STATIC support/scenes.cpp support/random_edits.cpp)
+add_library(sm_test_support STATIC support/scenes.cpp support/random_edits.cpp support/run_command.cpp)
 target_include_directories(sm_test_support PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sm_test_support PUBLIC sm_ops)
 sm_target_warnings(sm_test_support)
@@ -32,10 +32,34 @@ sm_test_suite(sm_ops_tests
 sm_test_suite(sm_format_tests
   format/test_atomic_file.cpp
   # -- native document file and journal --
+  format/test_document_file.cpp
+  format/test_crash.cpp
+  format/test_journal.cpp
+  format/test_trajectory.cpp
   # -- mesh interchange (PLY, OBJ) --
+  format/test_mesh_io.cpp
   # -- text op log (JSON lines) --
+  format/test_oplog.cpp
 )
 target_link_libraries(sm_format_tests PRIVATE sm_format)
+add_executable(sm_crash_worker format/crash_worker.cpp)
+target_link_libraries(sm_crash_worker PRIVATE sm_test_support sm_format)
+sm_target_warnings(sm_crash_worker)
+target_compile_definitions(sm_format_tests PRIVATE SM_CRASH_WORKER="$<TARGET_FILE:sm_crash_worker>")
+add_dependencies(sm_format_tests sm_crash_worker)
+
+sm_test_suite(sm_cli_tests cli/test_cli.cpp)
+target_link_libraries(sm_cli_tests PRIVATE sm_format)
+target_compile_definitions(sm_cli_tests PRIVATE SM_CLI_PATH="$<TARGET_FILE:scenemark>")
+add_dependencies(sm_cli_tests scenemark)
+
+sm_test_suite(sm_algorithms_tests
+  algorithms/test_rasterize.cpp
+  algorithms/test_marching_cubes.cpp
+  # -- automatic 3D segmentation and OCE --
+  algorithms/test_graph_segmentation.cpp
+)
+target_link_libraries(sm_algorithms_tests PRIVATE sm_algorithms sm_format nlohmann_json::nlohmann_json)
 
 # Architecture: each folder includes only what DESIGN.md's dependency graph allows.
 add_test(NAME architecture.folders_include_only_what_the_dependency_graph_allows
@@ -43,4 +67,8 @@ add_test(NAME architecture.folders_include_only_what_the_dependency_graph_allows
 
 if(SM_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+
+if(SM_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
 endif()

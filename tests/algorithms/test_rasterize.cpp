@@ -149,3 +149,16 @@ TEST_CASE("RAST-7: bad options are reported, not rendered") {
   o.camera.width = 0;
   CHECK_FALSE(o.validate().empty());
 }
+
+TEST_CASE("RAST-8: with culling, a face whose normal points at the camera is kept and its reverse dropped") {
+  Positions p(3, 3);
+  p << -1, -1, 1, 1, -1, 1, -1, 1, 1;  // camera space: x right, y down, z forward
+  Faces toward(1, 3), away(1, 3);
+  toward << 0, 2, 1;  // normal (b − a) × (c − a) = (0, 0, −1): towards the camera
+  away << 0, 1, 2;
+  RasterOptions o = small_camera();
+  o.cull_back_faces = true;
+  auto kept = rasterize(p, toward, o), dropped = rasterize(p, away, o);
+  CHECK(std::count(kept.face.begin(), kept.face.end(), 0) > 100);
+  CHECK(std::count(dropped.face.begin(), dropped.face.end(), 0) == 0);
+}

@@ -1,0 +1,94 @@
+#pragma once
+// MRF grouping of supervertices into regions (paper §5.2) and the §6 split (MRF re-run on a
+// subset with two supervertices forced apart); spec/segmentation.md SEG-16 … SEG-29.
+//
+// Nodes are supervertices with their mean colour c̄ (RGB / 255) and mean normal n̄ (normalised);
+// edges join supervertices that share a mesh edge. Energy of a labelling L (classes = labels):
+//   E(L) = Σ_classes Σ_{i∈class} [−log G(c̄ᵢ; μᶜ, Σᶜ) − log G(n̄ᵢ; μⁿ, Σⁿ)] + γ Σ_{(i,j)} wᵢⱼ ψ(lᵢ, lⱼ),
+//   ψ = −1 for equal labels, +1 otherwise; wᵢⱼ = 1 (the paper) or the shared boundary relative to
+//   the mean boundary. Each class's Gaussian has the sample mean of its members and the covariance
+//   Σ = (M + κσ²I) / (n + κ) (M the members' scatter, n their number): shrunk towards σ²I by κ
+//   pseudo-observations, so that a class of one supervertex has a finite, non-degenerate
+//   likelihood (SEG-18).
+// Optimiser (deterministic, SEG-20): greedy merging of adjacent classes in order of energy decrease
+// (a heap, re-scored locally after each merge) until no merge lowers E, then ICM sweeps in which
+// single supervertices move to a neighbouring or a new class; repeated while either changes L.
+// Regions are the connected parts of the final classes, numbered by their smallest node.
+
+#include <Eigen/Core>
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "algorithms/rasterize.hpp"  // PositionsView, FacesView
+
+namespace sm::algo {
+
+using ColorsView = Eigen::Ref<const Eigen::Matrix<std::uint8_t, Eigen::Dynamic, 3, Eigen::RowMajor>>;
+using NormalsView = PositionsView;  // #V by 3 float
+
+// Supervertex adjacency as CSR: the neighbours of s are neighbour[offsets[s] … offsets[s+1]),
+// ascending; boundary[k] counts the face sides between s and neighbour[k] (an interior mesh edge
+// on the boundary counts twice, once per face).
+struct SupervertexGraph {
+  std::vector<std::uint32_t> offsets;  // S + 1
+  std::vector<std::uint32_t> neighbour;
+  std::vector<std::uint32_t> boundary;
+};
+
+// Mean colour, mean normal and size of each supervertex.
+struct SupervertexFeatures {
+  Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor> color;   // S by 3, RGB in [0, 1]
+  Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor> normal;  // S by 3, unit (0 if they cancel)
+  std::vector<std::uint32_t> size;                                    // vertices per supervertex
+};
+
+struct MrfGroupingOptions {
+  double gamma = 0.5;           // Potts weight γ (paper: 0.5; the §6 split uses a small one)
+  double color_sigma = 0.03;    // σ of the prior covariance for colour (RGB in [0, 1])
+  double normal_sigma = 0.1;    // σ of the prior covariance for normals (unit vectors)
+  double prior_strength = 1.0;  // κ: pseudo-observations of the prior covariance
+  bool boundary_weighted = false;  // wᵢⱼ ∝ shared boundary instead of 1
+  int max_rounds = 4;              // greedy + ICM rounds
+  int icm_sweeps = 5;              // per round, at most
+  // Group only these supervertices (empty: all); edges leaving the subset are ignored.
+  std::vector<std::uint32_t> subset;
+  // §6 split: these two supervertices (in the subset) end in different regions (ψ = 10⁹ for
+  // equal labels, −1 otherwise, SEG-24).
+  std::optional<std::array<std::uint32_t, 2>> must_separate;
+
+  std::string validate() const;  // empty when valid
+};
+
+struct MrfGroupingResult {
+  // Region of each node: of subset[k] at k when a subset is given, else of supervertex k.
+  std::vector<std::uint32_t> region;
+  std::uint32_t region_count = 0;
+  double energy = 0.0;  // E of the returned regions (each region its own class)
+  std::size_t merges = 0, icm_moves = 0, rounds = 0;
+  std::string error;  // not empty: inconsistent input (ids out of range, sizes differ)
+};
+
+// faces: #F by 3; supervertex: #V, each < count.
+SupervertexGraph supervertex_adjacency(const FacesView& faces, std::span<const std::uint32_t> supervertex,
+                                       std::uint32_t count);
+
+// normals: #V by 3; colors: #V by 3; supervertex: #V, each < count.
+SupervertexFeatures supervertex_features(const NormalsView& normals, const ColorsView& colors,
+                                         std::span<const std::uint32_t> supervertex, std::uint32_t count);
+
+// From precomputed features and graph (what the interactive split reuses).
+MrfGroupingResult mrf_grouping(const SupervertexFeatures& features, const SupervertexGraph& graph,
+                               const MrfGroupingOptions& options);
+
+// Everything from the mesh arrays.
+MrfGroupingResult mrf_grouping(const FacesView& faces, const NormalsView& normals, const ColorsView& colors,
+                               std::span<const std::uint32_t> supervertex, std::uint32_t count,
+                               const MrfGroupingOptions& options);
+
+}  // namespace sm::algo

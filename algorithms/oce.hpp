@@ -1,0 +1,41 @@
+#pragma once
+// Object-level Consistency Error (Polak, Zhang & Pi 2009), the paper's §9 measure, on any labelled
+// elements (vertices, pixels); spec/segmentation.md SEG-30 … SEG-33.
+//
+// Ground truth G = {A_j}, segmentation S = {B_i}, |·| the total weight of a set:
+//   E(G,S) = Σ_j [1 − Σ_i |A_j∩B_i| / |A_j∪B_i| · W_ji] · W_j,
+//   W_ji   = δ̄(|A_j∩B_i|)·|B_i| / Σ_k δ̄(|A_j∩B_k|)·|B_k|,   W_j = |A_j| / Σ_l |A_l|,
+//   OCE    = min(E(G,S), E(S,G)) ∈ [0, 1], 0 for identical partitions.
+// Computed from the sparse contingency table (one pass over the elements), O(#elements + cells).
+//
+// Unlabelled elements (SEG-31): an element whose ground-truth label or segment label is negative
+// is ignored entirely — it belongs to no A_j and no B_i and weighs nothing in either direction.
+// Every non-negative label, 0 included, is an object. Elements of weight 0 count nowhere.
+
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <string>
+
+namespace sm::algo {
+
+struct OceResult {
+  double oce = 0.0;           // min(E(G,S), E(S,G))
+  double error_gs = 0.0;      // E(G,S): over-segmentation of the ground truth weighs here
+  double error_sg = 0.0;      // E(S,G)
+  std::size_t objects = 0;    // M: ground-truth labels among the counted elements
+  std::size_t segments = 0;   // N: segment labels among the counted elements
+  double counted_weight = 0;  // total weight of the counted elements
+  std::string error;          // not empty: bad input (sizes differ, negative or non-finite weight)
+};
+
+// ground_truth, segmentation: one label per element. weight: empty (each element weighs 1) or
+// one finite non-negative weight per element (e.g. a third of the incident face areas of a vertex).
+// No counted element: OCE 0.
+OceResult oce(std::span<const std::int32_t> ground_truth, std::span<const std::int32_t> segmentation,
+              std::span<const double> weight = {});
+// The same for unsigned segment ids (supervertex or region ids), which are never unlabelled.
+OceResult oce(std::span<const std::int32_t> ground_truth, std::span<const std::uint32_t> segmentation,
+              std::span<const double> weight = {});
+
+}  // namespace sm::algo

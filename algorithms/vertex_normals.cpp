@@ -1,0 +1,319 @@
+#include "algorithms/vertex_normals.hpp"
+
+#include <Eigen/Geometry>
+
+#include <sys/mman.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <limits>
+#include <memory>
+#include <new>
+
+namespace sm::algo {
+
+namespace {
+
+// First touch of fresh pages dominates large passes here; transparent huge pages (madvise mode)
+// make it ~20× cheaper (DESIGN.md). Advises the 2 MiB-aligned interior of [p, p + bytes).
+void advise_huge_pages(void* p, std::size_t bytes) {
+  constexpr std::uintptr_t kHuge = std::uintptr_t{2} << 20;
+  if (bytes < 2 * kHuge) return;
+  const auto begin = (reinterpret_cast<std::uintptr_t>(p) + kHuge - 1) & ~(kHuge - 1);
+  const auto end = (reinterpret_cast<std::uintptr_t>(p) + bytes) & ~(kHuge - 1);
+  if (end > begin) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
+}
+
+// An uninitialised scratch array on huge pages.
+template <typename T>
+class Scratch {
+ public:
+  explicit Scratch(std::size_t n) : n_(n) {
+    constexpr std::size_t kHuge = std::size_t{2} << 20;
+    const std::size_t bytes = std::max<std::size_t>(n * sizeof(T), 1);
+    if (bytes >= 2 * kHuge) {
+      p_ = static_cast<T*>(std::aligned_alloc(kHuge, (bytes + kHuge - 1) / kHuge * kHuge));
+      if (p_) madvise(p_, (bytes + kHuge - 1) / kHuge * kHuge, MADV_HUGEPAGE);
+    } else {
+      p_ = static_cast<T*>(std::malloc(bytes));
+    }
+    if (!p_) throw std::bad_alloc();
+  }
+  ~Scratch() { std::free(p_); }
+  Scratch(const Scratch&) = delete;
+  Scratch& operator=(const Scratch&) = delete;
+  T* data() { return p_; }
+  T& operator[](std::size_t i) { return p_[i]; }
+  const T& operator[](std::size_t i) const { return p_[i]; }
+  std::size_t size() const { return n_; }
+
+ private:
+  T* p_ = nullptr;
+  std::size_t n_ = 0;
+};
+
+int thread_count(int requested) { return requested > 0 ? requested : tbb::this_task_arena::max_concurrency(); }
+
+NormalsMatrix uninitialised_normals(std::size_t n) {
+  NormalsMatrix m(static_cast<Eigen::Index>(n), 3);  // Eigen leaves it uninitialised
+  advise_huge_pages(m.data(), n * 3 * sizeof(float));
+  return m;
+}
+
+// SEG-3: the `missing` vertices take the normalised mean of the normals of their neighbours that
+// are not missing (over every face side, so a neighbour seen twice counts twice), else (0, 0, 1).
+std::size_t apply_fallback(NormalsMatrix& n, const FacesView& faces, const std::vector<std::uint8_t>& missing) {
+  const auto nv = static_cast<std::size_t>(n.rows());
+  std::size_t count = 0;
+  for (std::size_t v = 0; v < nv; ++v)
+    if (missing[v]) {
+      n.row(v).setZero();
+      ++count;
+    }
+  if (count == 0) return 0;
+  for (Eigen::Index f = 0; f < faces.rows(); ++f)
+    for (int c = 0; c < 3; ++c) {
+      const std::uint32_t a = faces(f, c), b = faces(f, (c + 1) % 3);
+      if (missing[a] && !missing[b]) n.row(a) += n.row(b);
+      if (missing[b] && !missing[a]) n.row(b) += n.row(a);
+    }
+  for (std::size_t v = 0; v < nv; ++v) {
+    if (!missing[v]) continue;
+    const float len = n.row(v).norm();
+    if (len > 0.0f && std::isfinite(len))
+      n.row(v) /= len;
+    else
+      n.row(v) << 0.0f, 0.0f, 1.0f;
+  }
+  return count;
+}
+
+// Segmentator (ScanNet/ScanNet Segmentator/segmentator.cpp) face loop, operation for operation
+// so that the floats come out bit-identical; only zero-area faces are skipped (they give NaN
+// there). This file is compiled with -ffp-contract=off so no multiply-add gets fused.
+void scannet_normals(const PositionsView& p, const FacesView& faces, VertexNormalsResult& out) {
+  const auto nv = static_cast<std::size_t>(p.rows());
+  out.normals = uninitialised_normals(nv);
+  out.normals.setZero();
+  std::vector<int> counts(nv, 0);
+  float* N = out.normals.data();
+  for (Eigen::Index f = 0; f < faces.rows(); ++f) {
+    const std::uint32_t i1 = faces(f, 0), i2 = faces(f, 1), i3 = faces(f, 2);
+    const float ux = p(i2, 0) - p(i1, 0), uy = p(i2, 1) - p(i1, 1), uz = p(i2, 2) - p(i1, 2);
+    const float vx = p(i3, 0) - p(i1, 0), vy = p(i3, 1) - p(i1, 1), vz = p(i3, 2) - p(i1, 2);
+    float cx = uy * vz - uz * vy, cy = uz * vx - ux * vz, cz = ux * vy - uy * vx;
+    const float n = std::sqrt(cx * cx + cy * cy + cz * cz);
+    if (!(n > 0.0f) || !std::isfinite(n)) {
+      ++out.degenerate_faces;
+      continue;
+    }
+    cx /= n;
+    cy /= n;
+    cz /= n;
+    for (const std::uint32_t i : {i1, i2, i3}) {
+      const float t = 1.0f / (static_cast<float>(counts[i]) + 1.0f);
+      const float u = 1.0f - t;
+      float* a = N + 3 * std::size_t{i};
+      a[0] = t * cx + u * a[0];
+      a[1] = t * cy + u * a[1];
+      a[2] = t * cz + u * a[2];
+      ++counts[i];
+    }
+  }
+  // Only faceless vertices are missing: a vertex whose face normals cancel keeps its (near-)zero
+  // mean as in the Segmentator (w = 1 to its neighbours, finite).
+  std::vector<std::uint8_t> missing(nv);
+  for (std::size_t v = 0; v < nv; ++v) missing[v] = counts[v] == 0;
+  out.fallback_vertices = apply_fallback(out.normals, faces, missing);
+}
+
+void paper_normals(const PositionsView& p, const FacesView& faces, std::span<const std::uint32_t> edges,
+                   const VertexNormalsOptions& options, VertexNormalsResult& out) {
+  const auto nv = static_cast<std::size_t>(p.rows());
+  out.normals = uninitialised_normals(nv);
+  NormalsMatrix& n = out.normals;
+  n.setZero();
+  // Area-weighted: the unnormalised cross product is twice the area times the unit normal.
+  // Sequential, so the sums (and hence the bits) never depend on the thread count.
+  for (Eigen::Index f = 0; f < faces.rows(); ++f) {
+    const std::uint32_t i0 = faces(f, 0), i1 = faces(f, 1), i2 = faces(f, 2);
+    const Eigen::Vector3f p0 = p.row(i0).transpose();
+    const Eigen::Vector3f c = (p.row(i1).transpose() - p0).cross(p.row(i2).transpose() - p0);
+    const float sq = c.squaredNorm();
+    if (!(sq > 0.0f) || !std::isfinite(sq)) {
+      ++out.degenerate_faces;
+      continue;
+    }
+    n.row(i0) += c.transpose();
+    n.row(i1) += c.transpose();
+    n.row(i2) += c.transpose();
+  }
+  auto normalise_rows = [&](NormalsMatrix& m, const NormalsMatrix* keep) {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nv, 1 << 14), [&](const auto& r) {
+      for (std::size_t v = r.begin(); v < r.end(); ++v) {
+        const float sq = m.row(v).squaredNorm();
+        if (sq > std::numeric_limits<float>::min() && std::isfinite(sq))
+          m.row(v) /= std::sqrt(sq);
+        else if (keep)
+          m.row(v) = keep->row(v);
+        else
+          m.row(v).setZero();
+      }
+    });
+  };
+  normalise_rows(n, nullptr);
+  std::vector<std::uint8_t> missing(nv);
+  for (std::size_t v = 0; v < nv; ++v) missing[v] = n(v, 0) == 0.0f && n(v, 1) == 0.0f && n(v, 2) == 0.0f;
+  out.fallback_vertices = apply_fallback(n, faces, missing);
+
+  const std::size_t ne = edges.size();
+  if (ne == 0) return;
+  // Mean edge length, summed per fixed chunk so that it never depends on the thread count.
+  constexpr std::size_t kChunk = 1 << 16;
+  const std::size_t chunks = (ne + kChunk - 1) / kChunk;
+  std::vector<double> partial(chunks, 0.0);
+  tbb::parallel_for(std::size_t{0}, chunks, [&](std::size_t c) {
+    double s = 0;
+    for (std::size_t k = c * kChunk, end = std::min(ne, k + kChunk); k < end; ++k) {
+      const auto [a, b] = half_edge_ends(faces, edges[k]);
+      s += (p.row(a) - p.row(b)).norm();
+    }
+    partial[c] = s;
+  });
+  double total = 0;
+  for (const double s : partial) total += s;
+  out.mean_edge_length = total / static_cast<double>(ne);
+  if (options.smoothing <= 0.0 || options.iterations <= 0) return;
+
+  const double sigma_s = options.smoothing * out.mean_edge_length;
+  const float inv_s = sigma_s > 0.0 ? static_cast<float>(1.0 / (2.0 * sigma_s * sigma_s)) : 0.0f;
+  const float inv_r = static_cast<float>(1.0 / (2.0 * options.normal_sigma * options.normal_sigma));
+  Scratch<float> weight(ne);
+  NormalsMatrix acc = uninitialised_normals(nv);
+  for (int it = 0; it < options.iterations; ++it) {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, ne, 1 << 14), [&](const auto& r) {
+      for (std::size_t k = r.begin(); k < r.end(); ++k) {
+        const auto [a, b] = half_edge_ends(faces, edges[k]);
+        const float d2 = (p.row(a) - p.row(b)).squaredNorm();
+        const float r2 = (n.row(a) - n.row(b)).squaredNorm();
+        weight[k] = std::exp(-(d2 * inv_s + r2 * inv_r));
+      }
+    });
+    acc = n;  // self weight 1
+    for (std::size_t k = 0; k < ne; ++k) {
+      const auto [a, b] = half_edge_ends(faces, edges[k]);
+      const float w = weight[k];
+      acc.row(a) += w * n.row(b);
+      acc.row(b) += w * n.row(a);
+    }
+    normalise_rows(acc, &n);  // opposite normals cancelling: keep the previous one
+    n.swap(acc);
+  }
+}
+
+}  // namespace
+
+std::string VertexNormalsOptions::validate() const {
+  if (!(smoothing >= 0.0) || !std::isfinite(smoothing)) return "smoothing must be finite and >= 0";
+  if (!(normal_sigma > 0.0) || !std::isfinite(normal_sigma)) return "normal_sigma must be finite and > 0";
+  if (iterations < 0 || iterations > 100) return "iterations must lie in 0..100";
+  if (threads < 0) return "threads must be >= 0 (0 = all)";
+  return {};
+}
+
+std::vector<std::uint32_t> vertex_graph_edges(const FacesView& faces, std::size_t vertex_count, int threads) {
+  const auto nf = static_cast<std::size_t>(faces.rows());
+  std::vector<std::uint32_t> out;
+  if (nf == 0 || vertex_count == 0) return out;
+  tbb::task_arena arena(thread_count(threads));
+  arena.execute([&] {
+    // Bucket every half-edge by its smaller endpoint (counting sort, ascending id within a bucket).
+    Scratch<std::uint32_t> start(vertex_count + 1);
+    std::fill(start.data(), start.data() + vertex_count + 1, 0u);
+    for (std::size_t f = 0; f < nf; ++f) {
+      const std::uint32_t v0 = faces(f, 0), v1 = faces(f, 1), v2 = faces(f, 2);
+      if (v0 != v1) ++start[std::min(v0, v1) + 1];
+      if (v0 != v2) ++start[std::min(v0, v2) + 1];
+      if (v2 != v1) ++start[std::min(v2, v1) + 1];
+    }
+    for (std::size_t v = 0; v < vertex_count; ++v) start[v + 1] += start[v];
+    const std::size_t total = start[vertex_count];
+    Scratch<std::uint32_t> cursor(vertex_count);
+    std::copy(start.data(), start.data() + vertex_count, cursor.data());
+    Scratch<std::uint32_t> entry(total);
+    for (std::size_t f = 0; f < nf; ++f) {
+      const std::uint32_t v0 = faces(f, 0), v1 = faces(f, 1), v2 = faces(f, 2);
+      const auto e = static_cast<std::uint32_t>(3 * f);
+      if (v0 != v1) entry[cursor[std::min(v0, v1)]++] = e;
+      if (v0 != v2) entry[cursor[std::min(v0, v2)]++] = e + 1;
+      if (v2 != v1) entry[cursor[std::min(v2, v1)]++] = e + 2;
+    }
+    // Per bucket: order by the other endpoint (then id); the first id of each run is kept.
+    Scratch<std::uint8_t> keep(3 * nf);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, 3 * nf, 1 << 18), [&](const auto& r) {
+      std::fill(keep.data() + r.begin(), keep.data() + r.end(), std::uint8_t{0});
+    });
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, vertex_count, 1 << 12), [&](const auto& r) {
+      std::vector<std::uint64_t> keys;
+      for (std::size_t v = r.begin(); v < r.end(); ++v) {
+        const std::uint32_t b = start[v], e = start[v + 1];
+        keys.clear();
+        for (std::uint32_t i = b; i < e; ++i) {
+          const auto [x, y] = half_edge_ends(faces, entry[i]);
+          const std::uint64_t key = std::uint64_t{x == v ? y : x} << 32 | entry[i];
+          std::size_t j = keys.size();  // insertion sort: buckets hold a handful of entries
+          keys.push_back(key);
+          for (; j > 0 && keys[j - 1] > key; --j) keys[j] = keys[j - 1];
+          keys[j] = key;
+        }
+        for (std::size_t i = 0; i < keys.size(); ++i)
+          if (i == 0 || (keys[i] >> 32) != (keys[i - 1] >> 32)) keep[static_cast<std::uint32_t>(keys[i])] = 1;
+      }
+    });
+    // Ascending ids: count per block, then write.
+    constexpr std::size_t kBlock = 1 << 18;
+    const std::size_t blocks = (3 * nf + kBlock - 1) / kBlock;
+    std::vector<std::size_t> block_start(blocks + 1, 0);
+    tbb::parallel_for(std::size_t{0}, blocks, [&](std::size_t k) {
+      std::size_t n = 0;
+      for (std::size_t e = k * kBlock, end = std::min(3 * nf, e + kBlock); e < end; ++e) n += keep[e];
+      block_start[k + 1] = n;
+    });
+    for (std::size_t k = 0; k < blocks; ++k) block_start[k + 1] += block_start[k];
+    out.reserve(block_start[blocks]);
+    advise_huge_pages(out.data(), block_start[blocks] * sizeof(std::uint32_t));
+    out.resize(block_start[blocks]);
+    tbb::parallel_for(std::size_t{0}, blocks, [&](std::size_t k) {
+      std::size_t w = block_start[k];
+      for (std::size_t e = k * kBlock, end = std::min(3 * nf, e + kBlock); e < end; ++e)
+        if (keep[e]) out[w++] = static_cast<std::uint32_t>(e);
+    });
+  });
+  return out;
+}
+
+VertexNormalsResult vertex_normals(const PositionsView& positions, const FacesView& faces,
+                                   std::span<const std::uint32_t> edges, const VertexNormalsOptions& options) {
+  VertexNormalsResult out;
+  tbb::task_arena arena(thread_count(options.threads));
+  arena.execute([&] {
+    if (options.flavour == NormalsFlavour::scannet)
+      scannet_normals(positions, faces, out);
+    else
+      paper_normals(positions, faces, edges, options, out);
+  });
+  return out;
+}
+
+VertexNormalsResult vertex_normals(const PositionsView& positions, const FacesView& faces,
+                                   const VertexNormalsOptions& options) {
+  if (options.flavour == NormalsFlavour::scannet) return vertex_normals(positions, faces, {}, options);
+  const auto edges = vertex_graph_edges(faces, static_cast<std::size_t>(positions.rows()), options.threads);
+  return vertex_normals(positions, faces, edges, options);
+}
+
+}  // namespace sm::algo

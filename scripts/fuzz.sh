@@ -1,0 +1,61 @@
+#!/usr/bin/env bash
+# Builds the libFuzzer targets (tests/fuzz) with Clang, ASan and UBSan in ./build-fuzz, writes
+# their seed corpora, and runs each target for SECONDS (default 30). Fails on any crash, sanitizer
+# report, leak, timeout or allocation over 1 GiB, printing the reproducer.
+#
+#   scripts/fuzz.sh [SECONDS]
+#   rerun a finding:  build-fuzz/tests/fuzz/<target> <reproducer>
+set -euo pipefail
+cd "$(dirname "$0")/.."
+seconds="${1:-30}"
+build=build-fuzz
+targets=(fuzz_document fuzz_journal fuzz_oplog fuzz_ply)
+
+start=$SECONDS
+CC=clang CXX=clang++ cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release \
+  -DCMAKE_C_FLAGS=-g -DCMAKE_CXX_FLAGS=-g \
+  -DSM_BUILD_FUZZERS=ON -DSM_BUILD_TESTS=ON -DSM_BUILD_BENCH=OFF >/dev/null
+cmake --build "$build" -j "$(nproc)" --target sm_fuzzers
+echo "fuzz: build took $((SECONDS - start)) s"
+
+corpus="$build/corpus"
+"$build/tests/fuzz/sm_fuzz_make_corpus" "$corpus"
+
+# A UBSan report aborts like an ASan one; libFuzzer itself checks leaks after each input.
+export UBSAN_OPTIONS="${UBSAN_OPTIONS:-}${UBSAN_OPTIONS:+:}print_stacktrace=1:halt_on_error=1"
+export ASAN_OPTIONS="${ASAN_OPTIONS:-}${ASAN_OPTIONS:+:}detect_leaks=1"
+
+failed=()
+run_start=$SECONDS
+for target in "${targets[@]}"; do
+  artifacts="$build/artifacts/$target"
+  log="$build/logs/$target.log"
+  mkdir -p "$artifacts" "$(dirname "$log")" "$corpus/$target"
+  args=(-max_total_time="$seconds" -rss_limit_mb=2048 -malloc_limit_mb=1024 -timeout=10
+        -print_final_stats=1 -artifact_prefix="$artifacts/")
+  case "$target" in
+    fuzz_oplog) args+=(-dict=tests/fuzz/oplog.dict) ;;
+    fuzz_ply) args+=(-dict=tests/fuzz/ply.dict) ;;
+  esac
+  echo "fuzz: $target for ${seconds} s (log: $log)"
+  if "$build/tests/fuzz/$target" "${args[@]}" "$corpus/$target" >"$log" 2>&1; then
+    grep -E '^stat::number_of_executed_units|^Done [0-9]+ runs' "$log" | tail -n 1 | sed "s/^/fuzz:   /" || true
+  else
+    failed+=("$target")
+    echo "fuzz: $target FAILED; the end of its log:" >&2
+    tail -n 60 "$log" >&2
+    reproducer=$(grep -oE 'Test unit written to .*' "$log" | tail -n 1 | sed 's/^Test unit written to //' || true)
+    if [ -n "$reproducer" ]; then
+      echo "fuzz: reproducer: $reproducer  (rerun: $build/tests/fuzz/$target $reproducer)" >&2
+    else
+      echo "fuzz: no reproducer was written; see $log" >&2
+    fi
+  fi
+done
+echo "fuzz: running took $((SECONDS - run_start)) s; everything took $((SECONDS - start)) s"
+
+if [ ${#failed[@]} -gt 0 ]; then
+  echo "fuzz: failed: ${failed[*]}" >&2
+  exit 1
+fi
+echo "fuzz: no findings"
