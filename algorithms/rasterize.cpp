@@ -5,9 +5,16 @@
 #include <tbb/task_arena.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <cmath>
 #include <cstring>
 #include <limits>
+
+// Using chunks of another mesh is a caller's bug.
+#define SM_RASTER_CHECK(cond) \
+  do {                        \
+    if (!(cond)) std::abort(); \
+  } while (false)
 
 namespace sm::algo {
 
@@ -15,7 +22,18 @@ namespace {
 
 struct ScreenVertex {
   float x, y, inv_z;  // pixel coordinates and 1 / camera depth; inv_z <= 0: not drawable
+  std::uint32_t outside;  // bit per image side the vertex lies beyond (and bit 4: not drawable)
 };
+
+// Integer ceil / floor without libm calls (the baseline x86-64 target has no SSE4.1 rounding).
+inline int ceil_int(float v) {
+  const int i = static_cast<int>(v);
+  return i + (v > static_cast<float>(i));
+}
+inline int floor_int(float v) {
+  const int i = static_cast<int>(v);
+  return i - (v < static_cast<float>(i));
+}
 
 // Depth and face packed so that one integer minimum keeps the nearest surface: positive
 // floats order like their bit patterns.
@@ -32,16 +50,19 @@ std::vector<ScreenVertex> project(const PositionsView& p, const RasterOptions& o
   const float fx = static_cast<float>(o.camera.fx), fy = static_cast<float>(o.camera.fy);
   const float cx = static_cast<float>(o.camera.cx), cy = static_cast<float>(o.camera.cy);
   const float near = static_cast<float>(o.near), far = static_cast<float>(o.far);
+  const float max_x = static_cast<float>(o.camera.width - 1), max_y = static_cast<float>(o.camera.height - 1);
   std::vector<ScreenVertex> out(static_cast<std::size_t>(p.rows()));
   tbb::parallel_for(tbb::blocked_range<Eigen::Index>(0, p.rows(), 1 << 14), [&](const auto& range) {
     for (Eigen::Index i = range.begin(); i != range.end(); ++i) {
       const Eigen::Vector3f c = m.topLeftCorner<3, 3>() * p.row(i).transpose() + m.topRightCorner<3, 1>();
       if (!(c.z() >= near && c.z() <= far)) {
-        out[static_cast<std::size_t>(i)] = {0, 0, -1};
+        out[static_cast<std::size_t>(i)] = {0, 0, -1, 16u};
         continue;
       }
       const float iz = 1.0f / c.z();
-      out[static_cast<std::size_t>(i)] = {fx * c.x() * iz + cx, fy * c.y() * iz + cy, iz};
+      const float sx = fx * c.x() * iz + cx, sy = fy * c.y() * iz + cy;
+      const std::uint32_t outside = (sx < 0 ? 1u : 0u) | (sx > max_x ? 2u : 0u) | (sy < 0 ? 4u : 0u) | (sy > max_y ? 8u : 0u);
+      out[static_cast<std::size_t>(i)] = {sx, sy, iz, outside};
     }
   });
   return out;
@@ -56,11 +77,12 @@ void draw(const std::vector<ScreenVertex>& sv, const FacesView& faces, std::size
     const ScreenVertex& a = sv[faces(fi, 0)];
     const ScreenVertex& b = sv[faces(fi, 1)];
     const ScreenVertex& c = sv[faces(fi, 2)];
-    if (a.inv_z <= 0 || b.inv_z <= 0 || c.inv_z <= 0) continue;
+    // Off to one side of the image, or reaching behind the near plane: nothing to draw.
+    if ((a.outside & b.outside & c.outside) != 0 || ((a.outside | b.outside | c.outside) & 16u)) continue;
     const float min_x = std::min({a.x, b.x, c.x}), max_x = std::max({a.x, b.x, c.x});
     const float min_y = std::min({a.y, b.y, c.y}), max_y = std::max({a.y, b.y, c.y});
-    int x0 = static_cast<int>(std::ceil(min_x)), x1 = static_cast<int>(std::floor(max_x));
-    int y0 = static_cast<int>(std::ceil(min_y)), y1 = static_cast<int>(std::floor(max_y));
+    int x0 = ceil_int(min_x), x1 = floor_int(max_x);
+    int y0 = ceil_int(min_y), y1 = floor_int(max_y);
     x0 = std::max(x0, 0), y0 = std::max(y0, 0), x1 = std::min(x1, w - 1), y1 = std::min(y1, h - 1);
     if (x0 > x1 || y0 > y1) continue;  // covers no pixel centre: most triangles of a dense mesh
     const float area = (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
@@ -87,7 +109,43 @@ void draw(const std::vector<ScreenVertex>& sv, const FacesView& faces, std::size
   }
 }
 
+// Whether any part of `box` can project into the image in front of the near plane.
+bool box_visible(const Eigen::AlignedBox3f& box, const RasterOptions& o) {
+  const Eigen::Matrix4f m = o.camera.world_to_camera.cast<float>();
+  const float w = static_cast<float>(o.camera.width), h = static_cast<float>(o.camera.height);
+  std::uint32_t all = 31u;
+  for (int k = 0; k < 8; ++k) {
+    const Eigen::Vector3f corner = box.corner(static_cast<Eigen::AlignedBox3f::CornerType>(k));
+    const Eigen::Vector3f c = m.topLeftCorner<3, 3>() * corner + m.topRightCorner<3, 1>();
+    std::uint32_t outside = 0;
+    if (c.z() < static_cast<float>(o.near)) {
+      outside = 16u;
+    } else {
+      const float sx = static_cast<float>(o.camera.fx) * c.x() / c.z() + static_cast<float>(o.camera.cx);
+      const float sy = static_cast<float>(o.camera.fy) * c.y() / c.z() + static_cast<float>(o.camera.cy);
+      outside = (sx < -1 ? 1u : 0u) | (sx > w ? 2u : 0u) | (sy < -1 ? 4u : 0u) | (sy > h ? 8u : 0u);
+    }
+    all &= outside;
+    if (all == 0) return true;
+  }
+  return false;
+}
+
 }  // namespace
+
+FaceChunks chunk_faces(const PositionsView& positions, const FacesView& faces, std::size_t chunk_size) {
+  FaceChunks chunks;
+  chunks.chunk_size = std::max<std::size_t>(chunk_size, 1);
+  const std::size_t nf = static_cast<std::size_t>(faces.rows());
+  chunks.bounds.resize((nf + chunks.chunk_size - 1) / chunks.chunk_size);
+  tbb::parallel_for(std::size_t{0}, chunks.bounds.size(), [&](std::size_t i) {
+    Eigen::AlignedBox3f box;
+    for (std::size_t f = i * chunks.chunk_size; f < std::min(nf, (i + 1) * chunks.chunk_size); ++f)
+      for (int k = 0; k < 3; ++k) box.extend(positions.row(faces(static_cast<Eigen::Index>(f), k)).transpose());
+    chunks.bounds[i] = box;
+  });
+  return chunks;
+}
 
 std::string RasterOptions::validate() const {
   if (!(camera.fx > 0 && camera.fy > 0 && std::isfinite(camera.cx) && std::isfinite(camera.cy)))
@@ -100,7 +158,8 @@ std::string RasterOptions::validate() const {
   return {};
 }
 
-RasterResult rasterize(const PositionsView& positions, const FacesView& faces, const RasterOptions& options) {
+RasterResult rasterize(const PositionsView& positions, const FacesView& faces, const RasterOptions& options,
+                       const FaceChunks* chunks) {
   const int w = options.camera.width, h = options.camera.height;
   const std::size_t pixels = static_cast<std::size_t>(w) * h;
   const int threads = options.threads > 0 ? options.threads : tbb::this_task_arena::max_concurrency();
@@ -114,7 +173,18 @@ RasterResult rasterize(const PositionsView& positions, const FacesView& faces, c
     tbb::parallel_for(0, threads, [&](int t) {
       auto& buffer = buffers[static_cast<std::size_t>(t)];
       buffer.assign(pixels, kEmpty);
-      draw(screen, faces, nf * t / threads, nf * (t + 1) / threads, options, buffer);
+      const std::size_t begin = nf * t / threads, end = nf * (t + 1) / threads;
+      if (!chunks) {
+        draw(screen, faces, begin, end, options, buffer);
+        return;
+      }
+      SM_RASTER_CHECK(chunks->bounds.size() * chunks->chunk_size >= nf);
+      for (std::size_t f = begin; f < end;) {
+        const std::size_t chunk = f / chunks->chunk_size;
+        const std::size_t stop = std::min(end, (chunk + 1) * chunks->chunk_size);
+        if (box_visible(chunks->bounds[chunk], options)) draw(screen, faces, f, stop, options, buffer);
+        f = stop;
+      }
     });
   });
   RasterResult r;

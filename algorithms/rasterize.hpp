@@ -5,6 +5,7 @@
 // picking and the projection of 3D labels into frames.
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include <cstdint>
 #include <string>
@@ -40,8 +41,18 @@ struct RasterResult {
 using PositionsView = Eigen::Ref<const Eigen::Matrix<float, Eigen::Dynamic, 3, Eigen::RowMajor>>;
 using FacesView = Eigen::Ref<const Eigen::Matrix<std::uint32_t, Eigen::Dynamic, 3, Eigen::RowMajor>>;
 
-// positions: #V by 3 (world, metres); faces: #F by 3 vertex indices.
-RasterResult rasterize(const PositionsView& positions, const FacesView& faces, const RasterOptions& options);
+// Bounding boxes of runs of consecutive faces, computed once per mesh, so that each view skips
+// whole runs outside its frustum (meshers and scanners emit faces with spatial locality).
+struct FaceChunks {
+  std::size_t chunk_size = 512;
+  std::vector<Eigen::AlignedBox3f> bounds;  // chunk i: faces [i·chunk_size, (i+1)·chunk_size)
+};
+FaceChunks chunk_faces(const PositionsView& positions, const FacesView& faces, std::size_t chunk_size = 512);
+
+// positions: #V by 3 (world, metres); faces: #F by 3 vertex indices. With `chunks` (from
+// chunk_faces on the same mesh), runs of faces outside the view are skipped unread.
+RasterResult rasterize(const PositionsView& positions, const FacesView& faces, const RasterOptions& options,
+                       const FaceChunks* chunks = nullptr);
 
 // Perspective-correct barycentric coordinates of pixel (x, y) in the face it shows.
 Eigen::Vector3f barycentric_at(const RasterResult& result, const PositionsView& positions, const FacesView& faces,

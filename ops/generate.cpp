@@ -82,7 +82,8 @@ Result<GeneratedScene> generate(const GenerateRequest& request) {
 }
 
 History scene_document(const GeneratedScene& scene, const GenerateRequest& request) {
-  History h{model::Document(scene.mesh)};
+  // Change ids from the seed too: the same seed must give byte-identical documents.
+  History h{model::Document(scene.mesh), UuidGenerator(request.scene.seed * 0x9E3779B97F4A7C15ull + 1)};
   auto done = h.edit(generator_meta(request, "Generate scene"), [&](ChangeBuilder& b) -> Status {
     SM_TRY(b.set_metadata("source", "scenemark generate"));
     SM_TRY(b.set_metadata("seed", std::to_string(request.scene.seed)));
@@ -140,6 +141,7 @@ Status render_frames(const GeneratedScene& scene, const FrameOptions& options,
   std::vector<std::array<std::uint8_t, 3>> colors(scene.mesh->colors().begin(), scene.mesh->colors().end());
   const auto& k = scene.intrinsics;
   const std::size_t pixels = std::size_t{k.width} * k.height;
+  const auto chunks = algo::chunk_faces(positions, faces);  // once for all the frames
   for (std::size_t i = 0; i < scene.true_poses.size(); ++i) {
     GeneratedFrame frame;
     frame.index = i;
@@ -148,7 +150,7 @@ Status render_frames(const GeneratedScene& scene, const FrameOptions& options,
     algo::RasterOptions raster_options;
     raster_options.camera = camera_of(k, frame.true_pose);
     raster_options.far = 20;
-    const auto raster = algo::rasterize(positions, faces, raster_options);
+    const auto raster = algo::rasterize(positions, faces, raster_options, &chunks);
 
     // Depth with axial noise, in millimetres.
     std::mt19937_64 rng(scene.scene.instances.size() * 7919 + i);
@@ -175,7 +177,7 @@ Status render_frames(const GeneratedScene& scene, const FrameOptions& options,
       algo::RasterOptions shifted = raster_options;
       shifted.camera.cx += options.misregistration;
       shifted.camera.cy += options.misregistration;
-      const auto color_raster = algo::rasterize(positions, faces, shifted);
+      const auto color_raster = algo::rasterize(positions, faces, shifted, &chunks);
       frame.color = algo::shade(color_raster, positions, faces, colors, shifted.camera, shading);
     } else {
       frame.color = algo::shade(raster, positions, faces, colors, raster_options.camera, shading);

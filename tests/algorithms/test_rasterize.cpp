@@ -162,3 +162,17 @@ TEST_CASE("RAST-8: with culling, a face whose normal points at the camera is kep
   CHECK(std::count(kept.face.begin(), kept.face.end(), 0) > 100);
   CHECK(std::count(dropped.face.begin(), dropped.face.end(), 0) == 0);
 }
+
+TEST_CASE("RAST-9: skipping face chunks outside the view changes nothing in the picture") {
+  Positions p(0, 3);
+  Faces f(0, 3);
+  plane(p, f, 50, 2.0f, 2.0f);
+  plane(p, f, 50, 2.0f, -3.0f);  // behind the camera: whole chunks to skip
+  for (Eigen::Index i = 0; i < p.rows(); ++i) p(i, 0) += 1.5f;  // partly out of view
+  const auto chunks = chunk_faces(p, f, 64);
+  CHECK(chunks.bounds.size() == static_cast<std::size_t>((f.rows() + 63) / 64));
+  const auto plain = rasterize(p, f, small_camera());
+  const auto culled = rasterize(p, f, small_camera(), &chunks);
+  CHECK(plain.face == culled.face);
+  CHECK(plain.depth == culled.depth);
+}

@@ -3,9 +3,11 @@
 #include <doctest/doctest.h>
 
 #include <fstream>
+#include <map>
 
 #include "format/atomic_file.hpp"
 #include "format/document_store.hpp"
+#include "format/image_io.hpp"
 #include "format/mesh_io.hpp"
 #include "format/oplog.hpp"
 #include "tests/support/run_command.hpp"
@@ -174,4 +176,70 @@ TEST_CASE("CLI-8: export ply writes the mesh with the chosen colouring") {
     CHECK(mesh->positions.size() == 400);
     CHECK(mesh->colors.size() == 400);
   }
+}
+
+namespace {
+// name → content of every file below `dir`.
+std::map<std::string, std::string> folder_contents(const std::filesystem::path& dir) {
+  std::map<std::string, std::string> out;
+  for (const auto& e : std::filesystem::recursive_directory_iterator(dir))
+    if (e.is_regular_file()) out[std::filesystem::relative(e.path(), dir).string()] = *format::read_file(e.path());
+  return out;
+}
+}  // namespace
+
+TEST_CASE("CLI-9: generate writes the scene folder; the same seed gives identical files, another seed others") {
+  testing::TempDir dir;
+  const auto a = dir.path() / "a", b = dir.path() / "b", c = dir.path() / "c";
+  const std::vector<std::string> common{"--vertices", "20000", "--frames", "3", "--width", "128", "--height", "96"};
+  auto run = [&](const std::filesystem::path& out, const char* seed) {
+    std::vector<std::string> args{"--quiet", "generate", "--seed", seed, "-o", out.string()};
+    args.insert(args.end(), common.begin(), common.end());
+    return scenemark(args);
+  };
+  REQUIRE(run(a, "4").exit_code == 0);
+  REQUIRE(run(b, "4").exit_code == 0);
+  REQUIRE(run(c, "5").exit_code == 0);
+  const auto fa = folder_contents(a), fb = folder_contents(b), fc = folder_contents(c);
+  for (const char* name : {"scene.ply", "scene.smk", "ground_truth.smk", "instances.tsv", "intrinsics.txt",
+                           "trajectory.log", "color/000002.png", "depth/000002.png", "instance/000002.png"}) {
+    CAPTURE(name);
+    CHECK(fa.contains(name));
+  }
+  CHECK(fa == fb);
+  CHECK(fa.at("scene.ply") != fc.at("scene.ply"));
+  CHECK(scenemark({"verify", (a / "ground_truth.smk").string()}).exit_code == 0);
+
+  auto again = run(a, "4");
+  CHECK(again.exit_code == 4);
+  CHECK(again.err.find("--force") != std::string::npos);
+  CHECK(folder_contents(a) == fa);
+  auto bad = scenemark({"generate", "--vertices", "12", "-o", (dir.path() / "d").string()});
+  CHECK(bad.exit_code == 4);
+  CHECK_FALSE(std::filesystem::exists(dir.path() / "d"));
+}
+
+TEST_CASE("CLI-10: render writes a PNG of any view and colouring; a frame that does not exist is an error") {
+  testing::TempDir dir;
+  const auto scene = dir.path() / "s";
+  REQUIRE(scenemark({"--quiet", "generate", "--seed", "2", "--vertices", "20000", "--frames", "2", "--width", "96",
+                     "--height", "72", "-o", scene.string()}).exit_code == 0);
+  const std::string gt = (scene / "ground_truth.smk").string();
+  for (std::string view : {"top", "iso", "frame:1"})
+    for (std::string by : {"rgb", "region", "label"}) {
+      CAPTURE(view);
+      CAPTURE(by);
+      const auto out = dir.path() / (view.substr(0, 3) + by + ".png");
+      auto r = scenemark({"--quiet", "render", gt, "--view", view, "--color-by", by, "--width", "200", "--height", "150",
+                          "-o", out.string()});
+      REQUIRE_MESSAGE(r.exit_code == 0, r.err);
+      auto image = format::read_image(out);
+      REQUIRE(image);
+      CHECK(image->width == 200);
+    }
+  auto missing = scenemark({"render", gt, "--view", "frame:7", "-o", (dir.path() / "x.png").string()});
+  CHECK(missing.exit_code == 4);
+  CHECK(missing.err.find("frame 7") != std::string::npos);
+  CHECK_FALSE(std::filesystem::exists(dir.path() / "x.png"));
+  CHECK(scenemark({"render", gt, "--view", "sideways", "-o", (dir.path() / "y.png").string()}).exit_code == 4);
 }
