@@ -38,6 +38,7 @@ Verb add_apply(CLI::App& app, const GlobalOptions& options) {
               if (c.id.is_nil()) c.id = ids.next();
               if (c.parent.is_nil()) c.parent = head;
               if (c.author.empty()) c.author = change_meta(options, "").author;
+              if (c.time_ms == 0) c.time_ms = change_meta(options, "").time_ms;
               const std::string where = args->changes + ": change " + std::to_string(i + 1);
               if (c.parent != head)
                 return report(Error(ErrorCode::conflict, "follows " + c.parent.to_string() + ", but the head is " +
