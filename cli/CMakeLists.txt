@@ -9,6 +9,7 @@ add_executable(scenemark
   verb_import.cpp
   verb_info.cpp
   verb_render.cpp
+  verb_segment.cpp
   verb_verify.cpp
 )
 target_link_libraries(scenemark PRIVATE sm_ops sm_format CLI11::CLI11)

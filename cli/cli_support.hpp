@@ -69,5 +69,7 @@ Verb add_verify(CLI::App& app, const GlobalOptions& options);
 Verb add_save(CLI::App& app, const GlobalOptions& options);
 Verb add_render(CLI::App& app, const GlobalOptions& options);
 Verb add_generate(CLI::App& app, const GlobalOptions& options);
+Verb add_segment(CLI::App& app, const GlobalOptions& options);
+Verb add_eval(CLI::App& app, const GlobalOptions& options);
 
 }  // namespace sm::cli

@@ -16,7 +16,8 @@ int main(int argc, char** argv) {
   std::vector<Verb> verbs{add_import(app, options), add_info(app, options),   add_export(app, options),
                           add_log(app, options),    add_undo(app, options),   add_redo(app, options),
                           add_apply(app, options),  add_replay(app, options), add_verify(app, options),
-                          add_save(app, options),   add_render(app, options), add_generate(app, options)};
+                          add_save(app, options),   add_render(app, options), add_generate(app, options),
+                          add_segment(app, options), add_eval(app, options)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

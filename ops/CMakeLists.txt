@@ -5,11 +5,13 @@ add_library(sm_ops STATIC
   change.cpp
   change_builder.cpp
   generate.cpp
+  evaluate.cpp
   history.cpp
   inverse.cpp
   op.cpp
   render.cpp
   scannet_categories.cpp
+  segment.cpp
   summary.cpp
   uuid_generator.cpp
   validate.cpp

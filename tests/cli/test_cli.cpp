@@ -243,3 +243,35 @@ TEST_CASE("CLI-10: render writes a PNG of any view and colouring; a frame that d
   CHECK_FALSE(std::filesystem::exists(dir.path() / "x.png"));
   CHECK(scenemark({"render", gt, "--view", "sideways", "-o", (dir.path() / "y.png").string()}).exit_code == 4);
 }
+
+TEST_CASE("CLI-11: segment records one undoable change; eval oce compares it with the ground truth") {
+  testing::TempDir dir;
+  const auto room = dir.path() / "room";
+  REQUIRE(scenemark({"--quiet", "generate", "--seed", "3", "--vertices", "60000", "--frames", "0", "-o", room.string()})
+              .exit_code == 0);
+  const std::string doc = (room / "scene.smk").string(), truth = (room / "ground_truth.smk").string();
+  const auto before = *format::read_file(doc);
+  auto bad = scenemark({"segment", doc, "--k", "-1"});
+  CHECK(bad.exit_code == 4);
+  CHECK(bad.err.find("k") != std::string::npos);
+  CHECK(scenemark({"segment", doc, "--min-size", "0"}).exit_code == 4);
+  CHECK(scenemark({"segment", doc, "--gamma", "-0.5"}).exit_code == 4);
+  CHECK(scenemark({"segment", doc, "--mode", "magic"}).exit_code == 2);
+  CHECK(*format::read_file(doc) == before);
+  CHECK_FALSE(std::filesystem::exists(format::journal_path(doc)));
+
+  auto segmented = scenemark({"--quiet", "segment", doc});
+  REQUIRE_MESSAGE(segmented.exit_code == 0, segmented.err);
+  auto info = scenemark({"info", doc, "--json"});
+  CHECK(info.out.find("\"supervertices\":0") == std::string::npos);
+  auto oce = scenemark({"eval", "oce", doc, "--truth", truth, "--json"});
+  REQUIRE(oce.exit_code == 0);
+  CHECK(oce.out.find("\"oce\": ") != std::string::npos);
+  CHECK(scenemark({"eval", "oce", doc, "--truth", (dir.path() / "none.smk").string()}).exit_code == 3);
+
+  REQUIRE(scenemark({"undo", doc}).exit_code == 0);
+  CHECK(scenemark({"info", doc, "--json"}).out.find("\"supervertices\":0") != std::string::npos);
+  CHECK(scenemark({"eval", "oce", doc, "--truth", truth}).exit_code == 4);  // not segmented any more
+  REQUIRE(scenemark({"redo", doc}).exit_code == 0);
+  CHECK(scenemark({"verify", doc}).exit_code == 0);
+}

@@ -1,0 +1,99 @@
+// scenemark segment DOC [--mode …] [--k …] [--min-size …] [--smoothing …] [--gamma …]
+// scenemark eval oce DOC --truth TRUTH [--level …] [--json]
+#include <cstdio>
+
+#include "cli/cli_support.hpp"
+#include "format/document_store.hpp"
+#include "ops/evaluate.hpp"
+#include "ops/segment.hpp"
+
+namespace sm::cli {
+
+namespace {
+struct SegmentArgs {
+  std::string document, mode = "paper";
+  std::optional<double> k, smoothing;
+  std::optional<std::uint32_t> min_size;
+  double gamma = 0.5;
+  bool no_regions = false;
+};
+struct OceArgs {
+  std::string document, truth, level = "region";
+  bool area = false, json = false;
+};
+}  // namespace
+
+Verb add_segment(CLI::App& app, const GlobalOptions& options) {
+  auto args = std::make_shared<SegmentArgs>();
+  CLI::App* cmd = app.add_subcommand("segment", "Segment the mesh: graph-based supervertices, then MRF regions (one change)");
+  cmd->add_option("document", args->document, "Document (.smk)")->required();
+  cmd->add_option("--mode", args->mode, "paper (the paper's parameters) | scannet (ScanNet's Segmentator)")
+      ->check(CLI::IsMember({"paper", "scannet"}));
+  cmd->add_option("--k", args->k, "Contrast threshold k (paper 500, scannet 0.01)");
+  cmd->add_option("--min-size", args->min_size, "Minimum supervertex size in vertices (default 20)");
+  cmd->add_option("--smoothing", args->smoothing, "Normal smoothing, paper mode (default 0.5)");
+  cmd->add_option("--gamma", args->gamma, "Potts weight of the MRF grouping (default 0.5)");
+  cmd->add_flag("--no-regions", args->no_regions, "Stop at supervertices: one region each");
+  return {cmd, [args, &options]() -> VerbResult {
+            ops::SegmentRequest request;
+            request.graph = args->mode == "scannet" ? algo::GraphSegmentationOptions::scannet()
+                                                    : algo::GraphSegmentationOptions::paper();
+            if (args->k) request.graph.k = *args->k;
+            if (args->min_size) request.graph.min_size = *args->min_size;
+            if (args->smoothing) request.graph.smoothing = *args->smoothing;
+            request.mrf.gamma = args->gamma;
+            request.group_regions = !args->no_regions;
+            if (auto problem = request.validate(); !problem.empty())
+              return report(Error(ErrorCode::invalid_argument, problem, "segment"));
+            auto store = format::DocumentStore::open(args->document, format::OpenMode::write);
+            if (!store) return report(store.error());
+            Progress segmenting(options, "segmenting " + args->document + " (" + request.describe() + ")");
+            ops::SegmentReport result;
+            auto done = store->edit(change_meta(options, "Segment (" + args->mode + ")"), [&](ops::ChangeBuilder& b) -> Status {
+              auto r = ops::segment(b, request);
+              if (!r) return r.error();
+              result = *r;
+              return {};
+            });
+            if (!done) return report(done.error());
+            char detail[160];
+            std::snprintf(detail, sizeof detail, "%zu supervertices (%.2f s), %zu regions (%.2f s)", result.supervertices,
+                          result.graph_seconds, result.regions, result.mrf_seconds);
+            segmenting.done(detail);
+            std::printf("%zu supervertices, %zu regions\n", result.supervertices, result.regions);
+            Status folded = store->save_if_journal_large();
+            return folded ? ok : report(folded.error());
+          }};
+}
+
+Verb add_eval(CLI::App& app, const GlobalOptions&) {
+  auto args = std::make_shared<OceArgs>();
+  CLI::App* cmd = app.add_subcommand("eval", "The paper's evaluations");
+  cmd->require_subcommand(1);
+  CLI::App* oce = cmd->add_subcommand("oce", "Object-level Consistency Error against a ground truth (0 = identical)");
+  oce->add_option("document", args->document, "Segmented document (.smk)")->required();
+  oce->add_option("--truth", args->truth, "Ground-truth document over the same mesh")->required();
+  oce->add_option("--level", args->level, "supervertex | region")->check(CLI::IsMember({"supervertex", "region"}));
+  oce->add_flag("--area", args->area, "Weigh vertices by surface area instead of counting them");
+  oce->add_flag("--json", args->json, "Print one JSON object");
+  return {cmd, [args]() -> VerbResult {
+            auto doc = format::DocumentStore::open(args->document, format::OpenMode::read);
+            if (!doc) return report(doc.error());
+            auto truth = format::DocumentStore::open(args->truth, format::OpenMode::read);
+            if (!truth) return report(truth.error());
+            ops::OceRequest request;
+            request.level = args->level == "supervertex" ? ops::Level::supervertex : ops::Level::region;
+            request.area_weighted = args->area;
+            auto r = ops::evaluate_oce(doc->history().current(), truth->history().current(), request);
+            if (!r) return report(r.error());
+            if (args->json)
+              std::printf("{\"oce\": %.6f, \"e_gs\": %.6f, \"e_sg\": %.6f, \"objects\": %zu, \"segments\": %zu, \"level\": \"%s\"}\n",
+                          r->oce, r->error_gs, r->error_sg, r->objects, r->segments, args->level.c_str());
+            else
+              std::printf("OCE %.4f (%s level: %zu segments against %zu objects; E(G,S) %.4f, E(S,G) %.4f)\n", r->oce,
+                          args->level.c_str(), r->segments, r->objects, r->error_gs, r->error_sg);
+            return ok;
+          }};
+}
+
+}  // namespace sm::cli

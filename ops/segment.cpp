@@ -1,0 +1,71 @@
+#include "ops/segment.hpp"
+
+#include <chrono>
+#include <cstdio>
+
+namespace sm::ops {
+
+namespace {
+double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+}  // namespace
+
+std::string SegmentRequest::validate() const {
+  if (auto problem = graph.validate(); !problem.empty()) return problem;
+  if (group_regions)
+    if (auto problem = mrf.validate(); !problem.empty()) return problem;
+  return {};
+}
+
+std::string SegmentRequest::describe() const {
+  char buf[256];
+  std::snprintf(buf, sizeof buf, "mode=%s k=%g min_size=%u smoothing=%g gamma=%s",
+                graph.mode == algo::GraphSegmentationMode::paper ? "paper" : "scannet", graph.k, graph.min_size,
+                graph.smoothing, group_regions ? std::to_string(mrf.gamma).c_str() : "none");
+  return buf;
+}
+
+Result<SegmentReport> segment(ChangeBuilder& b, const SegmentRequest& request) {
+  if (auto problem = request.validate(); !problem.empty()) return Error(ErrorCode::invalid_argument, problem);
+  const model::Mesh& mesh = b.document().mesh();
+  if (mesh.vertex_count() == 0) return Error(ErrorCode::invalid_argument, "the mesh has no vertices to segment");
+  SegmentReport report;
+  auto start = std::chrono::steady_clock::now();
+  const auto graph = algo::graph_segmentation(mesh.position_matrix(), mesh.face_matrix(), request.graph);
+  report.graph_seconds = seconds_since(start);
+  report.supervertices = graph.supervertex_count;
+
+  std::vector<std::uint32_t> region_of(graph.supervertex_count);
+  std::uint32_t regions = graph.supervertex_count;
+  if (request.group_regions) {
+    start = std::chrono::steady_clock::now();
+    // Meshes without colours group by normals alone (a uniform grey carries no information).
+    Eigen::Matrix<std::uint8_t, Eigen::Dynamic, 3, Eigen::RowMajor> grey;
+    Eigen::Map<const Eigen::Matrix<std::uint8_t, Eigen::Dynamic, 3, Eigen::RowMajor>> colors(
+        mesh.has_colors() ? mesh.colors()[0].data() : nullptr, mesh.has_colors() ? Eigen::Index(mesh.vertex_count()) : 0, 3);
+    if (!mesh.has_colors()) grey.setConstant(Eigen::Index(mesh.vertex_count()), 3, 128);
+    const auto grouping = mesh.has_colors()
+                              ? algo::mrf_grouping(mesh.face_matrix(), graph.normals, colors, graph.supervertex,
+                                                   graph.supervertex_count, request.mrf)
+                              : algo::mrf_grouping(mesh.face_matrix(), graph.normals, grey, graph.supervertex,
+                                                   graph.supervertex_count, request.mrf);
+    if (!grouping.error.empty()) return Error(ErrorCode::invalid_argument, grouping.error);
+    report.mrf_seconds = seconds_since(start);
+    region_of = grouping.region;
+    regions = grouping.region_count;
+  } else {
+    for (std::uint32_t s = 0; s < graph.supervertex_count; ++s) region_of[s] = s;
+  }
+  report.regions = regions;
+
+  model::HugeVector<model::SupervertexIndex> sv(graph.supervertex.begin(), graph.supervertex.end());
+  auto segmentation = model::Segmentation::create(std::move(sv));
+  if (!segmentation) return segmentation.error().within("graph segmentation");
+  std::vector<model::RegionAnnotation> annotations(regions);
+  SM_TRY(b.replace_segmentation(*segmentation, region_of, annotations));
+  SM_TRY(b.set_metadata("segmentation", request.describe()));
+  return report;
+}
+
+}  // namespace sm::ops
