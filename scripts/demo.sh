@@ -19,6 +19,8 @@ $sm import "$out/scene.ply" -o "$out/imported.smk" --force
 if $sm --help | grep -q "^  segment"; then
   echo "== automatic segmentation =="
   $sm segment "$out/imported.smk"
+  $sm eval oce "$out/imported.smk" --truth "$out/ground_truth.smk" --level supervertex
+  $sm eval oce "$out/imported.smk" --truth "$out/ground_truth.smk" --level region
 fi
 $sm info "$out/imported.smk"
 $sm verify "$out/imported.smk"

@@ -10,3 +10,7 @@ $sm -q render "$work/room/scene.smk" --view iso --width 800 --height 600 -o docs
 $sm -q render "$work/room/scene.smk" --view frame:4 -o docs/images/frame4.png
 $sm -q render "$work/room/ground_truth.smk" --view iso --color-by label --width 800 --height 600 -o docs/images/ground_truth_labels.png
 $sm -q render "$work/room/ground_truth.smk" --view top --color-by region --width 800 --height 600 -o docs/images/ground_truth_regions_top.png
+$sm -q import "$work/room/scene.ply" -o "$work/scene.smk"
+$sm -q segment "$work/scene.smk"
+$sm -q render "$work/scene.smk" --view iso --color-by supervertex --width 800 --height 600 -o docs/images/supervertices.png
+$sm -q render "$work/scene.smk" --view iso --color-by region --width 800 --height 600 -o docs/images/regions.png

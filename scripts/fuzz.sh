@@ -25,31 +25,48 @@ corpus="$build/corpus"
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-}${UBSAN_OPTIONS:+:}print_stacktrace=1:halt_on_error=1"
 export ASAN_OPTIONS="${ASAN_OPTIONS:-}${ASAN_OPTIONS:+:}detect_leaks=1"
 
-failed=()
-run_start=$SECONDS
-for target in "${targets[@]}"; do
-  artifacts="$build/artifacts/$target"
-  log="$build/logs/$target.log"
-  mkdir -p "$artifacts" "$(dirname "$log")" "$corpus/$target"
-  args=(-max_total_time="$seconds" -rss_limit_mb=2048 -malloc_limit_mb=1024 -timeout=10
-        -print_final_stats=1 -artifact_prefix="$artifacts/")
+# One target per core at a time; each gets its own SECONDS.
+parallel=$(nproc)
+run_target() {
+  local target=$1 artifacts="$build/artifacts/$1" log="$build/logs/$1.log"
+  local args=(-max_total_time="$seconds" -rss_limit_mb=2048 -malloc_limit_mb=1024 -timeout=10
+              -print_final_stats=1 -artifact_prefix="$artifacts/")
   case "$target" in
     fuzz_oplog) args+=(-dict=tests/fuzz/oplog.dict) ;;
     fuzz_ply) args+=(-dict=tests/fuzz/ply.dict) ;;
   esac
-  echo "fuzz: $target for ${seconds} s (log: $log)"
-  if "$build/tests/fuzz/$target" "${args[@]}" "$corpus/$target" >"$log" 2>&1; then
-    grep -E '^stat::number_of_executed_units|^Done [0-9]+ runs' "$log" | tail -n 1 | sed "s/^/fuzz:   /" || true
+  local rc=0
+  "$build/tests/fuzz/$target" "${args[@]}" "$corpus/$target" >"$log" 2>&1 || rc=$?
+  echo "$rc" >"$build/logs/$target.rc"
+}
+
+run_start=$SECONDS
+mkdir -p "$build/logs"
+for target in "${targets[@]}"; do
+  mkdir -p "$build/artifacts/$target" "$corpus/$target"
+  rm -f "$build/logs/$target.rc"
+  echo "fuzz: $target for ${seconds} s (log: $build/logs/$target.log)"
+  run_target "$target" &
+  while [ "$(jobs -rp | wc -l)" -ge "$parallel" ]; do wait -n || true; done
+done
+wait
+
+failed=()
+for target in "${targets[@]}"; do
+  log="$build/logs/$target.log"
+  rc=$(cat "$build/logs/$target.rc" 2>/dev/null || echo missing)
+  if [ "$rc" = 0 ]; then
+    echo "fuzz: $target: $(grep -E '^stat::number_of_executed_units' "$log" | sed 's/.*: *//') runs, no findings"
+    continue
+  fi
+  failed+=("$target")
+  echo "fuzz: $target FAILED (exit $rc); the end of its log:" >&2
+  tail -n 60 "$log" >&2
+  reproducer=$(grep -oE 'Test unit written to .*' "$log" | tail -n 1 | sed 's/^Test unit written to //' || true)
+  if [ -n "$reproducer" ]; then
+    echo "fuzz: reproducer: $reproducer  (rerun: $build/tests/fuzz/$target $reproducer)" >&2
   else
-    failed+=("$target")
-    echo "fuzz: $target FAILED; the end of its log:" >&2
-    tail -n 60 "$log" >&2
-    reproducer=$(grep -oE 'Test unit written to .*' "$log" | tail -n 1 | sed 's/^Test unit written to //' || true)
-    if [ -n "$reproducer" ]; then
-      echo "fuzz: reproducer: $reproducer  (rerun: $build/tests/fuzz/$target $reproducer)" >&2
-    else
-      echo "fuzz: no reproducer was written; see $log" >&2
-    fi
+    echo "fuzz: no reproducer was written; see $log" >&2
   fi
 done
 echo "fuzz: running took $((SECONDS - run_start)) s; everything took $((SECONDS - start)) s"
