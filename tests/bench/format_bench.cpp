@@ -1,6 +1,6 @@
 // Save and open times and file size of a generated 1.5M-vertex annotated document, against
-// the same mesh as binary PLY (issue: native document file). Baselines in the same run:
-// a plain read of the PLY's bytes, and the PLY's size.
+// the same mesh as binary PLY (issue: native document file). Baseline in the same run: the
+// PLY's size. The import-versus-plain-read figures (OpenMesh, fread) are mesh_import_bench's.
 #include <cstdio>
 #include <filesystem>
 #include <random>
@@ -76,11 +76,8 @@ int main(int argc, char** argv) {
   report.figure("open", open, "s", 0.25);
 
   SM_ASSERT(format::write_ply(ply, h.current().mesh()).ok(), "ply");
-  const double plain = bench::median_seconds(runs, [&] { SM_ASSERT(format::read_file(ply).has_value(), "read"); });
-  report.figure("baseline_plain_read_ply_bytes", plain, "s");
   const double import = bench::median_seconds(runs, [&] { SM_ASSERT(format::read_mesh(ply).has_value(), "import"); });
   report.figure("import_binary_ply", import, "s");
-  report.figure("import_over_plain_read", import / plain, "x", 1.5);
 
   const double smk_size = static_cast<double>(std::filesystem::file_size(smk));
   const double ply_size = static_cast<double>(std::filesystem::file_size(ply));
