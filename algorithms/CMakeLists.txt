@@ -8,10 +8,12 @@ add_library(sm_algorithms STATIC
   view_camera.cpp
   # -- meshing and the synthetic scene generator --
   marching_cubes.cpp
+  scene_furnish.cpp
   scene_generator.cpp
   scene_layout.cpp
   scene_models.cpp
   scene_sdf.cpp
+  scene_texture.cpp
   # -- automatic 3D segmentation and its evaluation --
   vertex_normals.cpp
   graph_segmentation.cpp

@@ -3,7 +3,6 @@
 #include <sys/mman.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
-#include <tbb/parallel_sort.h>
 #include <tbb/task_arena.h>
 
 #include <algorithm>
@@ -11,10 +10,7 @@
 #include <bit>
 #include <chrono>
 #include <cmath>
-#include <cstdlib>
-#include <new>
-#include <cstdio>
-#include <ctime>
+#include <stdexcept>
 
 namespace sm::algo {
 
@@ -31,34 +27,8 @@ void advise_huge_pages(void* p, std::size_t bytes) {
   if (end > begin) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
 }
 
-// An uninitialised scratch array on huge pages (first touch dominates big passes, DESIGN.md).
 template <typename T>
-class Scratch {
- public:
-  explicit Scratch(std::size_t n) : n_(n) {
-    constexpr std::size_t kHuge = std::size_t{2} << 20;
-    const std::size_t bytes = std::max<std::size_t>(n * sizeof(T), 1);
-    if (bytes >= 2 * kHuge) {
-      const std::size_t rounded = (bytes + kHuge - 1) / kHuge * kHuge;
-      p_ = static_cast<T*>(std::aligned_alloc(kHuge, rounded));
-      if (p_) madvise(p_, rounded, MADV_HUGEPAGE);
-    } else {
-      p_ = static_cast<T*>(std::malloc(bytes));
-    }
-    if (!p_) throw std::bad_alloc();
-  }
-  ~Scratch() { std::free(p_); }
-  Scratch(const Scratch&) = delete;
-  Scratch& operator=(const Scratch&) = delete;
-  T* data() { return p_; }
-  T& operator[](std::size_t i) { return p_[i]; }
-  const T& operator[](std::size_t i) const { return p_[i]; }
-  std::size_t size() const { return n_; }
-
- private:
-  T* p_ = nullptr;
-  std::size_t n_ = 0;
-};
+using Scratch = PageVector<T>;  // uninitialised, returned to the system when freed
 
 // Floats to unsigned integers of the same order (negatives included; -0 taken as +0).
 std::uint32_t order_key(float w) {
@@ -94,36 +64,38 @@ float paper_weight(const float* n, std::uint32_t a, std::uint32_t b) {
   return w > 0.0f ? w : 0.0f;  // unit normals: only rounding takes it below 0
 }
 
-// Union-find by size with path halving, one 16-byte node per vertex so that a find touches one
-// cache line. Which root survives never changes the partition: τ and size belong to the
-// component, not to the root.
+// Union-find by size with path halving, 8 bytes a vertex so that the random accesses of the
+// edge loop stay in as few cache lines as possible: `link` is the parent, or −size for a root;
+// `aux` holds the root's threshold τ (float bits) during the passes and its label afterwards.
+// Which root survives never changes the partition: τ and size belong to the component.
 struct Node {
-  std::uint32_t parent, size;
-  float tau;
-  std::uint32_t label;  // relabelling only
+  std::int32_t link;
+  std::uint32_t aux;
+  float tau() const { return std::bit_cast<float>(aux); }
+  void set_tau(float t) { aux = std::bit_cast<std::uint32_t>(t); }
 };
 struct Forest {
   explicit Forest(std::size_t n) : node(n) {}
   std::uint32_t find(std::uint32_t x) {
-    while (node[x].parent != x) {
-      const std::uint32_t p = node[x].parent;
-      node[x].parent = node[p].parent;
-      x = node[p].parent;
+    for (;;) {
+      const std::int32_t p = node[x].link;
+      if (p < 0) return x;
+      const std::int32_t g = node[static_cast<std::uint32_t>(p)].link;
+      if (g < 0) return static_cast<std::uint32_t>(p);
+      node[x].link = g;  // path halving
+      x = static_cast<std::uint32_t>(g);
     }
-    return x;
   }
+  std::uint32_t size(std::uint32_t root) const { return static_cast<std::uint32_t>(-node[root].link); }
   std::uint32_t join(std::uint32_t a, std::uint32_t b) {  // roots, a != b; returns the new root
-    if (node[a].size < node[b].size) std::swap(a, b);
-    node[b].parent = a;
-    node[a].size += node[b].size;
+    if (node[a].link > node[b].link) std::swap(a, b);      // a is the larger
+    node[a].link += node[b].link;
+    node[b].link = static_cast<std::int32_t>(a);
     return a;
   }
   void prefetch(std::uint32_t x) { __builtin_prefetch(&node[x]); }
   Scratch<Node> node;
 };
-
-inline double cpu_now() { timespec ts; clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts); return ts.tv_sec + 1e-9 * ts.tv_nsec; }
-#define SM_TRACE(name) do { if (std::getenv("SM_SEG_TRACE")) { std::fprintf(stderr, "  %-14s wall %.4f cpu %.4f\n", name, seconds_since(trace_t), cpu_now() - trace_c); trace_t = Clock::now(); trace_c = cpu_now(); } } while (0)
 
 // Stable least-significant-digit passes over the low 16 key bits (two 8-bit digits) of one bucket.
 void sort_bucket(std::uint64_t* first, std::uint64_t* last, std::vector<std::uint64_t>& tmp) {
@@ -159,8 +131,6 @@ void sort_bucket(std::uint64_t* first, std::uint64_t* last, std::vector<std::uin
 // (edge id, weight) of the k-th edge.
 template <typename WeightOf>
 void sort_edges(std::size_t ne, Scratch<std::uint64_t>& items, const WeightOf& weight_of) {
-  auto trace_t = Clock::now();
-  double trace_c = cpu_now();
   constexpr std::size_t kBuckets = 1 << 16;
   const std::size_t threads = static_cast<std::size_t>(tbb::this_task_arena::max_concurrency());
   const std::size_t chunks = std::clamp<std::size_t>(ne / (1 << 16), 1, 2 * threads);
@@ -171,7 +141,6 @@ void sort_edges(std::size_t ne, Scratch<std::uint64_t>& items, const WeightOf& w
     const auto [b, e] = chunk_range(c);
     for (std::size_t k = b; k < e; ++k) ++h[order_key(weight_of(k).second) >> 16];
   });
-  SM_TRACE("histogram");
   std::vector<std::size_t> bucket_start(kBuckets + 1, 0);
   {
     std::size_t run = 0;
@@ -194,21 +163,19 @@ void sort_edges(std::size_t ne, Scratch<std::uint64_t>& items, const WeightOf& w
       items[cursor[key >> 16]++] = std::uint64_t{key} << 32 | id;
     }
   });
-  SM_TRACE("scatter");
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, kBuckets, 256), [&](const auto& r) {
     std::vector<std::uint64_t> tmp;
     for (std::size_t b = r.begin(); b < r.end(); ++b)
       sort_bucket(items.data() + bucket_start[b], items.data() + bucket_start[b + 1], tmp);
   });
-  SM_TRACE("buckets");
 }
 
-// Runs `visit(w, a, b)` over the sorted edges, with the face rows and the union-find nodes of
+// Runs `visit(i, w, a, b)` over the sorted edges, with the face rows and the union-find nodes of
 // the edges ahead prefetched (the loop is latency-bound: its accesses are random over the mesh).
 template <typename Visit>
 void for_sorted_edges(const Scratch<std::uint64_t>& items, std::size_t ne, const FacesView& faces, Forest& forest,
                       const Visit& visit) {
-  constexpr std::size_t kFaceAhead = 32, kNodeAhead = 12, kRing = 16;
+  constexpr std::size_t kFaceAhead = 64, kNodeAhead = 24, kRing = 32;
   std::array<std::array<std::uint32_t, 2>, kRing> ring{};
   const std::uint32_t* fdata = faces.data();
   const auto stride = static_cast<std::size_t>(faces.outerStride());
@@ -246,21 +213,21 @@ std::string GraphSegmentationOptions::validate() const {
 
 GraphSegmentationResult graph_segmentation(const PositionsView& positions, const FacesView& faces,
                                            const GraphSegmentationOptions& options) {
+  if (auto e = options.validate(); !e.empty()) throw std::invalid_argument("graph_segmentation: " + e);
   GraphSegmentationResult out;
   const auto nv = static_cast<std::size_t>(positions.rows());
   const auto nf = static_cast<std::size_t>(faces.rows());
+  if (nv >= (std::size_t{1} << 31) || 3 * nf >= (std::size_t{1} << 32))
+    throw std::length_error("graph_segmentation: needs #V < 2^31 and 3·#F < 2^32");
   if (nv == 0) return out;
   const bool scannet = options.mode == GraphSegmentationMode::scannet;
   const int threads = options.threads > 0 ? options.threads : tbb::this_task_arena::max_concurrency();
   tbb::task_arena arena(threads);
   arena.execute([&] {
-    auto trace_t = Clock::now();
-    double trace_c = cpu_now();
     auto t = Clock::now();
-    std::vector<std::uint32_t> edges;  // paper mode: undirected, each once
+    PageVector<std::uint32_t> edges;  // paper mode: undirected, each once
     if (!scannet) edges = vertex_graph_edges(faces, nv, threads);
     out.stats.edges_s = seconds_since(t);
-    SM_TRACE("edges");
 
     t = Clock::now();
     VertexNormalsOptions nopt;
@@ -273,7 +240,6 @@ GraphSegmentationResult graph_segmentation(const PositionsView& positions, const
     out.stats.degenerate_faces = normals.degenerate_faces;
     out.stats.fallback_vertices = normals.fallback_vertices;
     out.stats.normals_s = seconds_since(t);
-    SM_TRACE("normals");
 
     t = Clock::now();
     const float* n = out.normals.data();
@@ -292,56 +258,27 @@ GraphSegmentationResult graph_segmentation(const PositionsView& positions, const
         const auto [a, b] = half_edge_ends(faces, e);
         return std::pair{e, paper_weight(n, a, b)};
       });
-    std::vector<std::uint32_t>().swap(edges);
+    PageVector<std::uint32_t>().swap(edges);
     out.stats.sort_s = seconds_since(t);
-    trace_t = Clock::now(); trace_c = cpu_now();
 
     // Felzenszwalb–Huttenlocher (SEG-7). Float arithmetic as in the Segmentator: τ = w + c/|C|.
     t = Clock::now();
     const float c = static_cast<float>(scannet ? options.k : options.k / options.weight_scale);
     Forest forest(nv);
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nv, 1 << 16), [&](const auto& r) {
-      for (std::size_t v = r.begin(); v < r.end(); ++v) forest.node[v] = {static_cast<std::uint32_t>(v), 1, c, 0};
+      for (std::size_t v = r.begin(); v < r.end(); ++v) forest.node[v] = {-1, std::bit_cast<std::uint32_t>(c)};
     });
     std::size_t components = nv;
     // Edges rejected here are the only ones the small-component pass can join over (an edge
     // inside a component stays inside), so they are kept, in order, as endpoint pairs in the
     // already-read front of `items`.
     std::size_t rejected = 0;
-    if (std::getenv("SM_SEG_PAIRS")) {
-      Scratch<float> wsorted(ne);
-      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, ne, 1 << 14), [&](const auto& r) {
-        for (std::size_t i = r.begin(); i < r.end(); ++i) {
-          wsorted[i] = key_weight(static_cast<std::uint32_t>(items[i] >> 32));
-          const auto [a, b] = half_edge_ends(faces, static_cast<std::uint32_t>(items[i]));
-          items[i] = std::uint64_t{a} << 32 | b;
-        }
-      });
-      SM_TRACE("convert");
-      for (std::size_t i = 0; i < ne; ++i) {
-        if (i + 12 < ne) {
-          forest.prefetch(static_cast<std::uint32_t>(items[i + 12] >> 32));
-          forest.prefetch(static_cast<std::uint32_t>(items[i + 12]));
-        }
-        const float w = wsorted[i];
-        const std::uint32_t va = static_cast<std::uint32_t>(items[i] >> 32), vb = static_cast<std::uint32_t>(items[i]);
-        std::uint32_t a = forest.find(va), b = forest.find(vb);
-        if (a == b) continue;
-        if (w <= forest.node[a].tau && w <= forest.node[b].tau) {
-          a = forest.join(a, b);
-          forest.node[a].tau = w + c / static_cast<float>(forest.node[a].size);
-          --components;
-        } else {
-          items[rejected++] = std::uint64_t{va} << 32 | vb;
-        }
-      }
-    } else
     for_sorted_edges(items, ne, faces, forest, [&](std::size_t, float w, std::uint32_t va, std::uint32_t vb) {
       std::uint32_t a = forest.find(va), b = forest.find(vb);
       if (a == b) return;
-      if (w <= forest.node[a].tau && w <= forest.node[b].tau) {
+      if (w <= forest.node[a].tau() && w <= forest.node[b].tau()) {
         a = forest.join(a, b);
-        forest.node[a].tau = w + c / static_cast<float>(forest.node[a].size);
+        forest.node[a].set_tau(w + c / static_cast<float>(forest.size(a)));
         --components;
       } else {
         items[rejected++] = std::uint64_t{va} << 32 | vb;
@@ -349,7 +286,6 @@ GraphSegmentationResult graph_segmentation(const PositionsView& positions, const
     });
     out.stats.fh_components = components;
     out.stats.union_find_s = seconds_since(t);
-    SM_TRACE("union-find");
 
     // Small components (SEG-8): one pass over the same order, no weight test.
     t = Clock::now();
@@ -362,10 +298,9 @@ GraphSegmentationResult graph_segmentation(const PositionsView& positions, const
         }
         const std::uint32_t a = forest.find(static_cast<std::uint32_t>(items[i] >> 32));
         const std::uint32_t b = forest.find(static_cast<std::uint32_t>(items[i]));
-        if (a != b && (forest.node[a].size < min_size || forest.node[b].size < min_size)) forest.join(a, b);
+        if (a != b && (forest.size(a) < min_size || forest.size(b) < min_size)) forest.join(a, b);
       }
     out.stats.small_merge_s = seconds_since(t);
-    SM_TRACE("small");
 
     // Dense ids in order of the smallest vertex (SEG-10).
     t = Clock::now();
@@ -374,11 +309,12 @@ GraphSegmentationResult graph_segmentation(const PositionsView& positions, const
     out.supervertex.resize(nv);
     constexpr std::uint32_t kNone = ~std::uint32_t{0};
     std::uint32_t next = 0;
-    for (std::size_t v = 0; v < nv; ++v) forest.node[v].label = kNone;
+    for (std::size_t v = 0; v < nv; ++v)
+      if (forest.node[v].link < 0) forest.node[v].aux = kNone;  // τ is done with: aux is the label now
     for (std::size_t v = 0; v < nv; ++v) {
-      const std::uint32_t r = forest.find(static_cast<std::uint32_t>(v));
-      if (forest.node[r].label == kNone) forest.node[r].label = next++;
-      out.supervertex[v] = forest.node[r].label;
+      Node& root = forest.node[forest.find(static_cast<std::uint32_t>(v))];
+      if (root.aux == kNone) root.aux = next++;
+      out.supervertex[v] = root.aux;
     }
     out.supervertex_count = next;
     out.stats.relabel_s = seconds_since(t);

@@ -33,7 +33,7 @@ namespace sm::algo {
 enum class GraphSegmentationMode { paper, scannet };
 
 // paper mode: w' = kPaperWeightScale · (1 − nᵢ·nⱼ) (SEG-9).
-inline constexpr double kPaperWeightScale = 1.0e5;
+inline constexpr double kPaperWeightScale = 1000.0;
 
 struct GraphSegmentationOptions {
   GraphSegmentationMode mode = GraphSegmentationMode::paper;

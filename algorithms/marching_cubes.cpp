@@ -2,6 +2,7 @@
 
 #include <sys/mman.h>
 #include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
 #include <Eigen/Geometry>
@@ -10,7 +11,10 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <limits>
+#include <memory>
+#include <new>
 #include <stdexcept>
 #include <string>
 #include <tuple>
@@ -140,11 +144,52 @@ struct Foreign {
   std::uint8_t neighbour = 0;    // bit 0: +x, bit 1: +y, bit 2: +z
 };
 
+constexpr std::size_t kHugePage = std::size_t{2} << 20;
+
+// Large outputs are first-touched right away; transparent huge pages make that ~20× cheaper.
+void advise_huge_pages(void* p, std::size_t bytes) {
+  constexpr std::uintptr_t kHuge = kHugePage;
+  if (bytes < 2 * kHuge) return;
+  const auto begin = (reinterpret_cast<std::uintptr_t>(p) + kHuge - 1) & ~(kHuge - 1);
+  const auto end = (reinterpret_cast<std::uintptr_t>(p) + bytes) & ~(kHuge - 1);
+  if (end > begin) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
+}
+
+// A bump allocator over huge-page-backed segments, one per thread: the per-block meshes live
+// until the blocks are stitched, and thousands of small fresh vectors would pay a page fault
+// per 4 KiB (and a malloc each).
+class Arena {
+ public:
+  template <typename T>
+  std::span<T> take(std::size_t n) {
+    const std::size_t bytes = (n * sizeof(T) + 15) & ~std::size_t{15};
+    if (segments_.empty() || used_ + bytes > size_) {
+      size_ = (std::max(kSegment, bytes) + kHugePage - 1) & ~(kHugePage - 1);
+      void* p = std::aligned_alloc(kHugePage, size_);
+      if (!p) throw std::bad_alloc();
+      advise_huge_pages(p, size_);
+      segments_.emplace_back(static_cast<std::byte*>(p));
+      used_ = 0;
+    }
+    T* out = reinterpret_cast<T*>(segments_.back().get() + used_);
+    used_ += bytes;
+    return {out, n};
+  }
+
+ private:
+  static constexpr std::size_t kSegment = std::size_t{16} << 20;
+  struct Free {
+    void operator()(std::byte* p) const { std::free(p); }
+  };
+  std::vector<std::unique_ptr<std::byte, Free>> segments_;
+  std::size_t used_ = 0, size_ = 0;
+};
+
 struct BlockMesh {
-  std::vector<std::uint16_t> owned;      // sorted local edge indices of the block's own vertices
-  std::vector<float> positions;          // 3 per owned vertex
-  std::vector<std::uint32_t> triangles;  // 3 per triangle: owned index, or kForeign | foreign index
-  std::vector<Foreign> foreign;
+  std::span<std::uint16_t> owned;      // sorted local edge indices of the block's own vertices
+  std::span<float> positions;          // 3 per owned vertex
+  std::span<std::uint32_t> triangles;  // 3 per triangle: owned index, or kForeign | foreign index
+  std::span<Foreign> foreign;
 };
 
 struct Scratch {
@@ -165,7 +210,7 @@ struct Context {
   std::array<int, 12> edge_offset{};   // edge → local edge index offset
 };
 
-void mesh_block(const Context& ctx, std::size_t bi, Scratch& s, BlockMesh& out) {
+void mesh_block(const Context& ctx, std::size_t bi, Scratch& s, Arena& arena, BlockMesh& out) {
   const int B = ctx.o.block_size, P = ctx.P;
   const Eigen::Vector3i& block = ctx.blocks[bi];
   ctx.sample(bi, block, std::span<float>(s.samples));
@@ -211,7 +256,6 @@ void mesh_block(const Context& ctx, std::size_t bi, Scratch& s, BlockMesh& out) 
         }
       }
     }
-  out.triangles.reserve(3 * triangles);
   std::sort(s.touched.begin(), s.touched.end());
   const int stride[3] = {1, P, P * P};
   const double h = ctx.o.voxel_size;
@@ -220,9 +264,11 @@ void mesh_block(const Context& ctx, std::size_t bi, Scratch& s, BlockMesh& out) 
     const int n = le / 3;
     owned += (n % P) < B && (n / P) % P < B && n / (P * P) < B;
   }
-  out.owned.reserve(owned);
-  out.positions.reserve(3 * owned);
-  out.foreign.reserve(s.touched.size() - owned);
+  out.owned = arena.take<std::uint16_t>(owned);
+  out.positions = arena.take<float>(3 * owned);
+  out.foreign = arena.take<Foreign>(s.touched.size() - owned);
+  out.triangles = arena.take<std::uint32_t>(3 * triangles);
+  std::size_t next_owned = 0, next_foreign = 0;
   for (const std::uint16_t le : s.touched) {
     const int n = le / 3, a = le % 3;
     const int x = n % P, y = (n / P) % P, z = n / (P * P);
@@ -232,39 +278,32 @@ void mesh_block(const Context& ctx, std::size_t bi, Scratch& s, BlockMesh& out) 
     Eigen::Vector3d g = (g0 + Eigen::Vector3i(x, y, z)).cast<double>();
     g[a] += t;
     const Eigen::Vector3d p = ctx.o.origin + h * g;
+    float* position;
     if (x < B && y < B && z < B) {
-      s.map[le] = static_cast<std::int32_t>(out.owned.size());
-      out.owned.push_back(le);
-      out.positions.insert(out.positions.end(), {static_cast<float>(p.x()), static_cast<float>(p.y()),
-                                                 static_cast<float>(p.z())});
+      s.map[le] = static_cast<std::int32_t>(next_owned);
+      out.owned[next_owned] = le;
+      position = &out.positions[3 * next_owned++];
     } else {
-      Foreign f;
+      Foreign& f = out.foreign[next_foreign];
+      f.vertex = kOrphan;
       f.neighbour = static_cast<std::uint8_t>((x == B) | ((y == B) << 1) | ((z == B) << 2));
       const int ox = x - (f.neighbour & 1) * B, oy = y - ((f.neighbour >> 1) & 1) * B,
                 oz = z - ((f.neighbour >> 2) & 1) * B;
       f.owner_edge = static_cast<std::uint16_t>(((oz * P + oy) * P + ox) * 3 + a);
-      f.position[0] = static_cast<float>(p.x());
-      f.position[1] = static_cast<float>(p.y());
-      f.position[2] = static_cast<float>(p.z());
-      s.map[le] = static_cast<std::int32_t>(kForeign | out.foreign.size());
-      out.foreign.push_back(f);
+      s.map[le] = static_cast<std::int32_t>(kForeign | next_foreign++);
+      position = f.position;
     }
+    position[0] = static_cast<float>(p.x());
+    position[1] = static_cast<float>(p.y());
+    position[2] = static_cast<float>(p.z());
   }
+  std::size_t next = 0;
   for (const auto& [n0, config] : s.cells) {
     const MarchingCubesCase& c = ctx.cases[config];
     for (int i = 0; i < 3 * c.triangle_count; ++i)
-      out.triangles.push_back(static_cast<std::uint32_t>(s.map[n0 * 3 + ctx.edge_offset[c.triangles[i]]]));
+      out.triangles[next++] = static_cast<std::uint32_t>(s.map[n0 * 3 + ctx.edge_offset[c.triangles[i]]]);
   }
   for (const std::uint16_t le : s.touched) s.map[le] = kUnset;
-}
-
-// Large outputs are first-touched right away; transparent huge pages make that ~20× cheaper.
-void advise_huge_pages(void* p, std::size_t bytes) {
-  constexpr std::uintptr_t kHuge = std::uintptr_t{2} << 20;
-  if (bytes < 2 * kHuge) return;
-  const auto begin = (reinterpret_cast<std::uintptr_t>(p) + kHuge - 1) & ~(kHuge - 1);
-  const auto end = (reinterpret_cast<std::uintptr_t>(p) + bytes) & ~(kHuge - 1);
-  if (end > begin) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
 }
 
 }  // namespace
@@ -315,6 +354,7 @@ MarchingCubesResult marching_cubes(const MarchingCubesOptions& options, std::spa
 
   const std::size_t nb = blocks.size();
   std::vector<BlockMesh> meshes(nb);
+  tbb::enumerable_thread_specific<Arena> arenas;
   const std::size_t samples = static_cast<std::size_t>(ctx.P) * ctx.P * ctx.P;
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nb, 8), [&](const tbb::blocked_range<std::size_t>& r) {
     Scratch s;
@@ -322,7 +362,8 @@ MarchingCubesResult marching_cubes(const MarchingCubesOptions& options, std::spa
     s.inside.resize(static_cast<std::size_t>(ctx.P) * ctx.P);
     s.unknown.resize(static_cast<std::size_t>(ctx.P) * ctx.P);
     s.map.assign(samples * 3, kUnset);
-    for (std::size_t bi = r.begin(); bi != r.end(); ++bi) mesh_block(ctx, bi, s, meshes[bi]);
+    Arena& arena = arenas.local();
+    for (std::size_t bi = r.begin(); bi != r.end(); ++bi) mesh_block(ctx, bi, s, arena, meshes[bi]);
   });
 
   // Owned vertices are numbered block by block; a foreign reference finds its owner's vertex, or

@@ -1,13 +1,13 @@
 #include "algorithms/mrf_grouping.hpp"
 
-#include <Eigen/Dense>
-#include <tbb/parallel_sort.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 #include <queue>
 #include <tuple>
+#include <unordered_map>
 
 namespace sm::algo {
 
@@ -16,62 +16,130 @@ namespace {
 constexpr std::uint32_t kNone = ~std::uint32_t{0};
 constexpr double kSeparate = 1e9;  // ψ for equal labels of the two stroke ends (paper §6)
 
-// Sufficient statistics of a class: count, sums and sums of outer products of both features.
+// Sufficient statistics of a class, flat: count, then per feature (colour, normal) the sum
+// (3) and the upper triangle of the sum of outer products (xx, xy, xz, yy, yz, zz).
 struct Stats {
-  double n = 0;
-  Eigen::Vector3d sc = Eigen::Vector3d::Zero(), sn = Eigen::Vector3d::Zero();
-  Eigen::Matrix3d qc = Eigen::Matrix3d::Zero(), qn = Eigen::Matrix3d::Zero();
+  std::array<double, 19> v{};  // n | colour: s0 s1 s2 q00 q01 q02 q11 q12 q22 | normal: the same
 
   static Stats of(const Eigen::Vector3d& c, const Eigen::Vector3d& nn) {
     Stats s;
-    s.n = 1;
-    s.sc = c;
-    s.sn = nn;
-    s.qc = c * c.transpose();
-    s.qn = nn * nn.transpose();
+    s.v[0] = 1;
+    for (int b = 0; b < 2; ++b) {
+      const Eigen::Vector3d& x = b == 0 ? c : nn;
+      double* f = s.v.data() + 1 + 9 * b;
+      f[0] = x(0), f[1] = x(1), f[2] = x(2);
+      f[3] = x(0) * x(0), f[4] = x(0) * x(1), f[5] = x(0) * x(2), f[6] = x(1) * x(1), f[7] = x(1) * x(2), f[8] = x(2) * x(2);
+    }
     return s;
   }
+  double n() const { return v[0]; }
   Stats& operator+=(const Stats& o) {
-    n += o.n;
-    sc += o.sc;
-    sn += o.sn;
-    qc += o.qc;
-    qn += o.qn;
+    for (std::size_t i = 0; i < v.size(); ++i) v[i] += o.v[i];
     return *this;
   }
   Stats& operator-=(const Stats& o) {
-    n -= o.n;
-    sc -= o.sc;
-    sn -= o.sn;
-    qc -= o.qc;
-    qn -= o.qn;
+    for (std::size_t i = 0; i < v.size(); ++i) v[i] -= o.v[i];
     return *this;
   }
 };
 
-// Σ_{i∈class} −log G(xᵢ; μ, Σ) for one 3-D feature with Σ = (M + κσ²I)/(n + κ) (SEG-18):
-// (n/2)(3 log 2π + log det Σ) + ½ tr(Σ⁻¹ M).
-double block_cost(double n, const Eigen::Vector3d& s, const Eigen::Matrix3d& q, double kappa_var, double kappa) {
-  if (n <= 0) return 0.0;
-  const Eigen::Matrix3d m = q - s * s.transpose() / n;
-  const Eigen::Matrix3d sigma = (m + kappa_var * Eigen::Matrix3d::Identity()) / (n + kappa);
-  const Eigen::LLT<Eigen::Matrix3d> llt(sigma);
-  const Eigen::Matrix3d l = llt.matrixL();
-  const double log_det = 2.0 * (std::log(l(0, 0)) + std::log(l(1, 1)) + std::log(l(2, 2)));
-  const double trace = (llt.solve(m)).trace();
-  return 0.5 * n * (3.0 * std::log(2.0 * std::numbers::pi) + log_det) + 0.5 * trace;
+// Σ_{i∈class} −log G(xᵢ; μ, Σ) for one 3-D feature with Σ = (M + κσ²I)/(n + κ) (SEG-18), M the
+// scatter about the mean: (n/2)(3 log 2π + log det Σ) + ½ tr(Σ⁻¹ M), and since
+// M = (n + κ)Σ − κσ²I, tr(Σ⁻¹ M) = 3(n + κ) − κσ² tr(Σ⁻¹). Closed form for the symmetric 3 × 3
+// Σ; returns the cost without the (n/2) log det Σ term, whose det goes to `det`.
+inline double block_cost_without_log(double n, const double* f, double kappa_var, double kappa, double& det) {
+  const double inv = 1.0 / (n + kappa), in = 1.0 / n;
+  const double a = (f[3] - f[0] * f[0] * in + kappa_var) * inv, b = (f[4] - f[0] * f[1] * in) * inv,
+               c = (f[5] - f[0] * f[2] * in) * inv, d = (f[6] - f[1] * f[1] * in + kappa_var) * inv,
+               e = (f[7] - f[1] * f[2] * in) * inv, g = (f[8] - f[2] * f[2] * in + kappa_var) * inv;
+  const double m0 = d * g - e * e, m1 = a * g - c * c, m2 = a * d - b * b;
+  det = std::max(a * m0 - b * (b * g - c * e) + c * (b * e - c * d), 1e-150);
+  constexpr double kLog2Pi = 1.8378770664093454836;
+  return 0.5 * n * 3.0 * kLog2Pi + 0.5 * (3.0 * (n + kappa) - kappa_var * (m0 + m1 + m2) / det);
 }
 
 struct Model {
   double kc, kn, kappa;  // κσc², κσn², κ
   double cost(const Stats& s) const {
-    return block_cost(s.n, s.sc, s.qc, kc, kappa) + block_cost(s.n, s.sn, s.qn, kn, kappa);
+    const double n = s.n();
+    if (n <= 0) return 0.0;
+    double dc, dn;
+    const double c = block_cost_without_log(n, s.v.data() + 1, kc, kappa, dc) +
+                     block_cost_without_log(n, s.v.data() + 10, kn, kappa, dn);
+    return c + 0.5 * n * std::log(dc * dn);  // one log for both blocks
   }
 };
 
 struct Edge {
   std::uint32_t to;
   double w;
+};
+
+// A binary min-heap of classes keyed by (ΔE, class, partner) with one entry per class, so that
+// updates cost O(log #classes) and no stale entries pile up when a large class changes often.
+class ClassHeap {
+ public:
+  struct Key {
+    double delta;
+    std::uint32_t cls, partner;
+    bool operator<(const Key& o) const { return std::tie(delta, cls, partner) < std::tie(o.delta, o.cls, o.partner); }
+  };
+  explicit ClassHeap(std::size_t n) : pos_(n, kNone) {}
+  bool empty() const { return heap_.empty(); }
+  const Key& top() const { return heap_.front(); }
+  void set(const Key& k) {  // insert or update the entry of k.cls
+    std::size_t i = pos_[k.cls];
+    if (i == kNone) {
+      i = heap_.size();
+      heap_.push_back(k);
+      pos_[k.cls] = static_cast<std::uint32_t>(i);
+    } else {
+      heap_[i] = k;
+    }
+    down(up(i));
+  }
+  void erase(std::uint32_t cls) {
+    const std::size_t i = pos_[cls];
+    if (i == kNone) return;
+    pos_[cls] = kNone;
+    if (i + 1 == heap_.size()) {
+      heap_.pop_back();
+      return;
+    }
+    heap_[i] = heap_.back();
+    heap_.pop_back();
+    pos_[heap_[i].cls] = static_cast<std::uint32_t>(i);
+    down(up(i));
+  }
+
+ private:
+  std::size_t up(std::size_t i) {
+    while (i > 0) {
+      const std::size_t p = (i - 1) / 2;
+      if (!(heap_[i] < heap_[p])) break;
+      swap(i, p);
+      i = p;
+    }
+    return i;
+  }
+  void down(std::size_t i) {
+    for (;;) {
+      const std::size_t l = 2 * i + 1, r = l + 1;
+      std::size_t m = i;
+      if (l < heap_.size() && heap_[l] < heap_[m]) m = l;
+      if (r < heap_.size() && heap_[r] < heap_[m]) m = r;
+      if (m == i) return;
+      swap(i, m);
+      i = m;
+    }
+  }
+  void swap(std::size_t i, std::size_t j) {
+    std::swap(heap_[i], heap_[j]);
+    pos_[heap_[i].cls] = static_cast<std::uint32_t>(i);
+    pos_[heap_[j].cls] = static_cast<std::uint32_t>(j);
+  }
+  std::vector<Key> heap_;
+  std::vector<std::uint32_t> pos_;
 };
 
 // The optimiser over nodes 0 … n−1 (SEG-20).
@@ -98,76 +166,115 @@ class Solver {
       out.icm_moves += moved;
       if (moved == 0) break;
     }
+    out.evaluations = evaluations_;
   }
 
   const std::vector<std::uint32_t>& labels() const { return label_; }
 
  private:
-  bool forbidden(std::uint32_t a, std::uint32_t b) const {  // classes a, b hold the two stroke ends
+  // Classes a and b hold the two stroke ends (greedy keeps end_class_ current while it merges).
+  bool forbidden(std::uint32_t a, std::uint32_t b) const {
     if (!apart_) return false;
-    const std::uint32_t la = label_[(*apart_)[0]], lb = label_[(*apart_)[1]];
-    return (a == la && b == lb) || (a == lb && b == la);
+    return (a == end_class_[0] && b == end_class_[1]) || (a == end_class_[1] && b == end_class_[0]);
   }
 
-  // Greedy merging of adjacent classes, best energy decrease first; class adjacency rebuilt from
-  // the node graph so that it also serves after ICM moves.
+  // Greedy merging of adjacent classes, best energy decrease first (SEG-20). Class adjacency
+  // (Potts weight between classes) is rebuilt from the node graph, so that it also serves after
+  // ICM moves. Each class keeps its best merge (most negative ΔE, then smallest partner id) in an
+  // indexed heap of classes; a merge moves the smaller adjacency into the larger.
   std::size_t greedy() {
     const std::size_t n = node_.size();
-    std::vector<std::vector<Edge>> cadj(n);
+    std::vector<std::unordered_map<std::uint32_t, double>> cadj(n);
     for (std::size_t i = 0; i < n; ++i)
       for (const Edge& e : adj_[i]) {
         const std::uint32_t a = label_[i], b = label_[e.to];
-        if (a != b) cadj[a].push_back({b, e.w});
+        if (a != b) cadj[a][b] += e.w;
       }
-    for (auto& list : cadj) compact(list);
-    std::vector<std::uint32_t> version(n, 0);
-    using Entry = std::tuple<double, std::uint32_t, std::uint32_t, std::uint32_t, std::uint32_t>;
-    std::priority_queue<Entry, std::vector<Entry>, std::greater<>> heap;
-    auto push = [&](std::uint32_t a, std::uint32_t b, double w) {
-      if (a > b) std::swap(a, b);
-      if (forbidden(a, b)) return;
+    struct Best {
+      double delta = 0;
+      std::uint32_t partner = kNone;
+    };
+    if (apart_) end_class_ = {label_[(*apart_)[0]], label_[(*apart_)[1]]};
+    std::vector<Best> best(n);
+    ClassHeap heap(n);
+    auto delta_of = [&](std::uint32_t a, std::uint32_t b, double w) {
+      ++evaluations_;
+      if (forbidden(a, b)) return 0.0;  // never merged
       Stats s = stats_[a];
       s += stats_[b];
-      const double delta = model_.cost(s) - cost_[a] - cost_[b] - 2.0 * gamma_ * w;
-      if (delta < 0) heap.emplace(delta, a, b, version[a], version[b]);
+      return model_.cost(s) - cost_[a] - cost_[b] - 2.0 * gamma_ * w;
     };
-    for (std::uint32_t a = 0; a < n; ++a)
-      for (const Edge& e : cadj[a])
-        if (a < e.to) push(a, e.to, e.w);
+    auto better = [](double d, std::uint32_t p, const Best& b) {
+      return d < b.delta || (d == b.delta && b.partner != kNone && p < b.partner);
+    };
+    auto publish = [&](std::uint32_t c) {
+      if (best[c].partner != kNone)
+        heap.set({best[c].delta, c, best[c].partner});
+      else
+        heap.erase(c);
+    };
+    auto rescan = [&](std::uint32_t c) {
+      best[c] = Best{};
+      for (const auto& [x, w] : cadj[c]) {
+        const double d = delta_of(c, x, w);
+        if (d < 0 && better(d, x, best[c])) best[c] = {d, x};
+      }
+      publish(c);
+    };
+    for (std::uint32_t c = 0; c < n; ++c)
+      if (members_[c] > 0) rescan(c);
+    // Lazy re-scoring: a merge only marks the merged class and its neighbours dirty; a dirty class
+    // is re-scored when it reaches the top of the heap (and re-inserted), or, if it has no entry,
+    // by the sweep over all dirty classes once the heap is empty. So a merge into a large class
+    // costs flags, not energy evaluations, for its many neighbours; the merge order stays
+    // best-first up to stale keys, and the loop ends only when no class has a merge that lowers E.
+    std::vector<std::uint8_t> dirty(n, 0);
     std::vector<std::uint32_t> parent(n);
     for (std::uint32_t i = 0; i < n; ++i) parent[i] = i;
     std::size_t merges = 0;
-    while (!heap.empty()) {
-      const auto [delta, a, b, va, vb] = heap.top();
-      heap.pop();
-      if (version[a] != va || version[b] != vb || members_[a] == 0 || members_[b] == 0) continue;
-      // b into a.
-      stats_[a] += stats_[b];
-      cost_[a] = model_.cost(stats_[a]);
-      members_[a] += members_[b];
-      members_[b] = 0;
-      stats_[b] = Stats{};
-      cost_[b] = 0;
-      parent[b] = a;
-      ++version[a];
-      ++version[b];
-      ++merges;
-      std::vector<Edge> merged;
-      merged.reserve(cadj[a].size() + cadj[b].size());
-      for (const Edge& e : cadj[a])
-        if (e.to != b) merged.push_back(e);
-      for (const Edge& e : cadj[b])
-        if (e.to != a) merged.push_back(e);
-      compact(merged);
-      std::vector<Edge>().swap(cadj[b]);
-      cadj[a] = std::move(merged);
-      for (const Edge& e : cadj[a]) {
-        auto& list = cadj[e.to];
-        std::erase_if(list, [&](const Edge& x) { return x.to == a || x.to == b; });
-        list.insert(std::lower_bound(list.begin(), list.end(), a, [](const Edge& x, std::uint32_t v) { return x.to < v; }),
-                    {a, e.w});
-        push(a, e.to, e.w);
+    for (;;) {
+      while (!heap.empty()) {
+        auto [delta, a, b] = heap.top();
+        if (dirty[a]) {
+          dirty[a] = 0;
+          rescan(a);
+          continue;
+        }
+        if (cadj[a].size() < cadj[b].size()) std::swap(a, b);  // b (the smaller adjacency) into a
+        stats_[a] += stats_[b];
+        cost_[a] = model_.cost(stats_[a]);
+        members_[a] += members_[b];
+        members_[b] = 0;
+        stats_[b] = Stats{};
+        cost_[b] = 0;
+        parent[b] = a;
+        for (auto& e : end_class_)
+          if (e == b) e = a;
+        best[b] = Best{};
+        heap.erase(b);
+        dirty[b] = 0;
+        ++merges;
+        cadj[a].erase(b);
+        for (const auto& [x, w] : cadj[b]) {
+          if (x == a) continue;
+          cadj[a][x] += w;
+          auto& back = cadj[x];
+          back.erase(b);
+          back[a] += w;
+        }
+        std::unordered_map<std::uint32_t, double>().swap(cadj[b]);
+        heap.erase(a);
+        dirty[a] = 1;
+        for (const auto& [x, w] : cadj[a]) dirty[x] = 1;
       }
+      bool any = false;
+      for (std::uint32_t c = 0; c < n; ++c)
+        if (dirty[c] && members_[c] > 0) {
+          dirty[c] = 0;
+          rescan(c);
+          any = any || best[c].partner != kNone;
+        }
+      if (!any) break;
     }
     // Node labels follow the merges.
     auto find = [&](std::uint32_t x) {
@@ -216,6 +323,7 @@ class Solver {
           Stats joined = stats_[s.to];
           joined += node_[i];
           const double delta = base + model_.cost(joined) - cost_[s.to] + 2.0 * gamma_ * (w_from - s.w);
+          ++evaluations_;
           if (delta < best || (delta == best && target != kNone && s.to < target)) {
             best = delta;
             target = s.to;
@@ -248,18 +356,8 @@ class Solver {
     return moves;
   }
 
-  static void compact(std::vector<Edge>& list) {
-    std::sort(list.begin(), list.end(), [](const Edge& x, const Edge& y) { return x.to < y.to; });
-    std::size_t w = 0;
-    for (std::size_t r = 0; r < list.size(); ++r) {
-      if (w > 0 && list[w - 1].to == list[r].to)
-        list[w - 1].w += list[r].w;
-      else
-        list[w++] = list[r];
-    }
-    list.resize(w);
-  }
-
+  std::size_t evaluations_ = 0;
+  std::array<std::uint32_t, 2> end_class_{kNone, kNone};
   const Model& model_;
   std::vector<Stats> node_;
   std::vector<std::vector<Edge>> adj_;
@@ -297,21 +395,38 @@ std::string MrfGroupingOptions::validate() const {
 
 SupervertexGraph supervertex_adjacency(const FacesView& faces, std::span<const std::uint32_t> supervertex,
                                        std::uint32_t count) {
-  std::vector<std::uint64_t> pairs;
-  for (Eigen::Index f = 0; f < faces.rows(); ++f) {
-    const std::uint32_t s0 = supervertex[faces(f, 0)], s1 = supervertex[faces(f, 1)], s2 = supervertex[faces(f, 2)];
-    if (s0 == s1 && s1 == s2) continue;
-    for (const auto& [a, b] : {std::pair{s0, s1}, std::pair{s1, s2}, std::pair{s2, s0}})
-      if (a != b) pairs.push_back(std::uint64_t{std::min(a, b)} << 32 | std::max(a, b));
-  }
-  tbb::parallel_sort(pairs.begin(), pairs.end());
-  // Unique pairs with counts, both directions.
+  // Face sides between different supervertices, bucketed by the smaller id (counting sort), each
+  // bucket then sorted on its own: linear but for the small per-bucket sorts.
+  std::vector<std::uint32_t> start(std::size_t{count} + 2, 0);
+  auto for_sides = [&](auto&& visit) {
+    for (Eigen::Index f = 0; f < faces.rows(); ++f) {
+      const std::uint32_t s0 = supervertex[faces(f, 0)], s1 = supervertex[faces(f, 1)], s2 = supervertex[faces(f, 2)];
+      if (s0 == s1 && s1 == s2) continue;
+      if (s0 != s1) visit(std::min(s0, s1), std::max(s0, s1));
+      if (s1 != s2) visit(std::min(s1, s2), std::max(s1, s2));
+      if (s2 != s0) visit(std::min(s2, s0), std::max(s2, s0));
+    }
+  };
+  for_sides([&](std::uint32_t a, std::uint32_t) { ++start[std::size_t{a} + 2]; });
+  for (std::size_t k = 2; k < start.size(); ++k) start[k] += start[k - 1];
+  std::vector<std::uint32_t> other(start.back());
+  for_sides([&](std::uint32_t a, std::uint32_t b) { other[start[std::size_t{a} + 1]++] = b; });
+  // Now bucket a is other[start[a] … start[a + 1]).
   std::vector<std::pair<std::uint64_t, std::uint32_t>> unique;
-  for (std::size_t i = 0; i < pairs.size();) {
-    std::size_t j = i;
-    while (j < pairs.size() && pairs[j] == pairs[i]) ++j;
-    unique.emplace_back(pairs[i], static_cast<std::uint32_t>(j - i));
-    i = j;
+  {
+    std::vector<std::vector<std::pair<std::uint64_t, std::uint32_t>>> per(count);
+    tbb::parallel_for(tbb::blocked_range<std::uint32_t>(0, count, 256), [&](const auto& r) {
+      for (std::uint32_t a = r.begin(); a < r.end(); ++a) {
+        std::sort(other.begin() + start[a], other.begin() + start[a + 1]);
+        for (std::uint32_t i = start[a]; i < start[a + 1];) {
+          std::uint32_t j = i;
+          while (j < start[a + 1] && other[j] == other[i]) ++j;
+          per[a].emplace_back(std::uint64_t{a} << 32 | other[i], j - i);
+          i = j;
+        }
+      }
+    });
+    for (auto& list : per) unique.insert(unique.end(), list.begin(), list.end());
   }
   SupervertexGraph g;
   g.offsets.assign(std::size_t{count} + 1, 0);
@@ -362,6 +477,7 @@ SupervertexFeatures supervertex_features(const NormalsView& normals, const Color
 MrfGroupingResult mrf_grouping(const SupervertexFeatures& features, const SupervertexGraph& graph,
                                const MrfGroupingOptions& options) {
   MrfGroupingResult out;
+  if (out.error = options.validate(); !out.error.empty()) return out;
   const auto count = static_cast<std::uint32_t>(features.size.size());
   if (features.color.rows() != count || features.normal.rows() != count || graph.offsets.size() != count + std::size_t{1}) {
     out.error = "features and graph disagree on the supervertex count";

@@ -50,9 +50,9 @@ struct SupervertexFeatures {
 
 struct MrfGroupingOptions {
   double gamma = 0.5;           // Potts weight γ (paper: 0.5; the §6 split uses a small one)
-  double color_sigma = 0.03;    // σ of the prior covariance for colour (RGB in [0, 1])
-  double normal_sigma = 0.1;    // σ of the prior covariance for normals (unit vectors)
-  double prior_strength = 1.0;  // κ: pseudo-observations of the prior covariance
+  double color_sigma = 0.2;     // σ of the prior covariance for colour (RGB in [0, 1])
+  double normal_sigma = 0.4;    // σ of the prior covariance for normals (unit vectors)
+  double prior_strength = 3.0;  // κ: pseudo-observations of the prior covariance
   bool boundary_weighted = false;  // wᵢⱼ ∝ shared boundary instead of 1
   int max_rounds = 4;              // greedy + ICM rounds
   int icm_sweeps = 5;              // per round, at most
@@ -71,6 +71,7 @@ struct MrfGroupingResult {
   std::uint32_t region_count = 0;
   double energy = 0.0;  // E of the returned regions (each region its own class)
   std::size_t merges = 0, icm_moves = 0, rounds = 0;
+  std::size_t evaluations = 0;  // class-pair and move energy evaluations (work done)
   std::string error;  // not empty: inconsistent input (ids out of range, sizes differ)
 };
 

@@ -5,9 +5,6 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
-#include <chrono>
-#include <cstdio>
-#include <cstdlib>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -15,6 +12,7 @@
 #include "algorithms/marching_cubes.hpp"
 #include "algorithms/scene_models.hpp"
 #include "algorithms/scene_sdf.hpp"
+#include "algorithms/scene_texture.hpp"
 
 namespace sm::algo {
 
@@ -30,117 +28,6 @@ constexpr std::string_view kCategories[] = {
 constexpr int kBlock = 8;
 constexpr double kTolerance = 0.04;  // accept a pass within 4 % (the promise is 5 %)
 constexpr double kTypicalArea = 130.0;  // m² of surface in a furnished room, for the first guess
-
-// ---- hashing and noise (pure functions of their inputs: parallel loops stay deterministic) ----
-
-std::uint64_t mix(std::uint64_t z) {
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-  return z ^ (z >> 31);
-}
-float hash01(std::uint64_t x) { return static_cast<float>(mix(x) >> 40) * 0x1.0p-24f; }
-
-std::uint64_t lattice_key(std::uint64_t seed, int x, int y, int z) {
-  return seed ^ (static_cast<std::uint64_t>(static_cast<std::int64_t>(x)) * 0x9e3779b97f4a7c15ull) ^
-         (static_cast<std::uint64_t>(static_cast<std::int64_t>(y)) * 0xc2b2ae3d27d4eb4full) ^
-         (static_cast<std::uint64_t>(static_cast<std::int64_t>(z)) * 0x165667b19e3779f9ull);
-}
-
-// Value noise in [0, 1]: hashed lattice values, smoothstep-weighted trilinear interpolation.
-float value_noise(const Eigen::Vector3f& p, std::uint64_t seed) {
-  const float fx = std::floor(p.x()), fy = std::floor(p.y()), fz = std::floor(p.z());
-  const int ix = static_cast<int>(fx), iy = static_cast<int>(fy), iz = static_cast<int>(fz);
-  auto s = [](float t) { return t * t * (3 - 2 * t); };
-  const float tx = s(p.x() - fx), ty = s(p.y() - fy), tz = s(p.z() - fz);
-  float c[2][2][2];
-  for (int dz = 0; dz < 2; ++dz)
-    for (int dy = 0; dy < 2; ++dy)
-      for (int dx = 0; dx < 2; ++dx) c[dz][dy][dx] = hash01(lattice_key(seed, ix + dx, iy + dy, iz + dz));
-  auto lerp = [](float a, float b, float t) { return a + (b - a) * t; };
-  const float y0 = lerp(lerp(c[0][0][0], c[0][0][1], tx), lerp(c[0][1][0], c[0][1][1], tx), ty);
-  const float y1 = lerp(lerp(c[1][0][0], c[1][0][1], tx), lerp(c[1][1][0], c[1][1][1], tx), ty);
-  return lerp(y0, y1, tz);
-}
-
-float fbm(const Eigen::Vector3f& p, std::uint64_t seed, int octaves) {
-  float sum = 0, amp = 1, norm = 0;
-  Eigen::Vector3f q = p;
-  for (int i = 0; i < octaves; ++i) {
-    sum += amp * value_noise(q, seed + static_cast<std::uint64_t>(i));
-    norm += amp;
-    amp *= 0.5f;
-    q *= 2.03f;
-  }
-  return sum / norm;
-}
-
-float fract(float x) { return x - std::floor(x); }
-
-// Albedo of a material at texture coordinate tc (object frame, metres, offset per instance).
-Eigen::Vector3f albedo(const Material& m, const Eigen::Vector3f& tc, std::uint64_t seed) {
-  Eigen::Vector3f a = m.albedo;
-  const float g = m.grain;
-  auto signed_noise = [&](const Eigen::Vector3f& p, std::uint64_t s) { return 2.0f * value_noise(p, s) - 1.0f; };
-  switch (m.pattern) {
-    case Pattern::plain:
-      a *= 1.0f + g * signed_noise(tc / m.scale, seed);
-      break;
-    case Pattern::paint:
-      a *= 1.0f + g * (2.0f * fbm(tc / m.scale, seed, 2) - 1.0f);
-      break;
-    case Pattern::wood: {
-      const float streak = signed_noise(Eigen::Vector3f(tc.x() / 0.25f, tc.y() / m.scale, tc.z() / m.scale), seed);
-      a *= 1.0f + g * streak + 0.04f * signed_noise(tc / 0.08f, seed + 3);
-      break;
-    }
-    case Pattern::planks: {
-      const float board = std::floor(tc.y() / 0.16f);
-      const float offset = 1.3f * hash01(static_cast<std::uint64_t>(static_cast<std::int64_t>(board)) ^ seed);
-      const float along = (tc.x() + offset) / 1.3f;
-      const auto piece = lattice_key(seed, static_cast<int>(board), static_cast<int>(std::floor(along)), 0);
-      a *= 0.92f + 0.16f * hash01(piece);
-      const float streak = signed_noise(Eigen::Vector3f(tc.x() / 0.3f, tc.y() / m.scale, 0.0f), seed + 1);
-      a *= 1.0f + g * streak;
-      if (fract(tc.y() / 0.16f) < 0.025f || fract(along) < 0.004f) a *= 0.72f;
-      break;
-    }
-    case Pattern::tiles: {
-      const float u = fract(tc.x() / 0.4f), v = fract(tc.y() / 0.4f);
-      const auto tile = lattice_key(seed, static_cast<int>(std::floor(tc.x() / 0.4f)), static_cast<int>(std::floor(tc.y() / 0.4f)), 1);
-      a *= 0.96f + 0.08f * hash01(tile) + g * signed_noise(tc / m.scale, seed);
-      if (u < 0.012f || v < 0.012f) a = 0.8f * a + Eigen::Vector3f::Constant(0.07f);
-      break;
-    }
-    case Pattern::carpet:
-      a *= 1.0f + g * signed_noise(tc / m.scale, seed) + 0.04f * signed_noise(tc / 0.4f, seed + 5);
-      break;
-    case Pattern::fabric:
-      a *= 1.0f + g * signed_noise(tc / m.scale, seed) + 0.03f * signed_noise(tc / 0.002f, seed + 9);
-      break;
-    case Pattern::foliage: {
-      const float n = value_noise(tc / m.scale, seed), k = value_noise(tc / (0.4f * m.scale), seed + 2);
-      a = a.cwiseProduct(Eigen::Vector3f(0.7f + 0.7f * n, 0.75f + 0.5f * n, 0.7f + 0.3f * n)) * (0.75f + 0.5f * k);
-      break;
-    }
-    case Pattern::screen:
-      a += Eigen::Vector3f::Constant(0.04f * value_noise(tc / 0.3f, seed));
-      break;
-    case Pattern::keys: {
-      const float u = fract(tc.x() / m.scale), v = fract(tc.y() / m.scale);
-      const bool key = u > 0.12f && u < 0.88f && v > 0.12f && v < 0.88f;
-      a *= key ? 1.15f : 0.7f;
-      break;
-    }
-    case Pattern::painting: {
-      const float n1 = fbm(tc / m.scale, seed, 3), n2 = fbm(tc / (0.5f * m.scale), seed + 11, 2);
-      const Eigen::Vector3f other(1.0f - a.x() * 0.6f, 0.4f + 0.5f * a.z(), 0.3f + 0.4f * a.y());
-      a = (1.0f - n1) * a + n1 * other;
-      a *= 0.7f + 0.6f * n2;
-      break;
-    }
-  }
-  return a.cwiseMax(0.0f).cwiseMin(1.0f);
-}
 
 // Large outputs are written once, right away: transparent huge pages make the first touch cheap.
 void advise_huge_pages(void* p, std::size_t bytes) {
@@ -184,14 +71,11 @@ Lattice make_lattice(const Layout& L, double h, bool missing_back_faces) {
   return lat;
 }
 
-double tnow() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
-#define TIMING(label) if (std::getenv("SM_TIMING")) std::fprintf(stderr, "  %-14s %.3f\n", label, tnow() - t_start), t_start = tnow()
-Pass mesh_at(const Layout& L, double h, bool missing_back_faces, const BandBlocks* reuse = nullptr) {
-  double t_start = tnow();
+Pass mesh_at(Layout& L, double h, bool missing_back_faces) {
+  L.sdf.resolution = static_cast<float>(h);
   Pass p;
   p.lattice = make_lattice(L, h, missing_back_faces);
-  p.band = reuse ? *reuse : narrow_band_blocks(L.sdf, p.lattice);
-  TIMING("band");
+  p.band = narrow_band_blocks(L.sdf, p.lattice);
   MarchingCubesOptions o;
   o.voxel_size = h;
   o.origin = p.lattice.origin;
@@ -202,17 +86,21 @@ Pass mesh_at(const Layout& L, double h, bool missing_back_faces, const BandBlock
   p.mc = marching_cubes(o, p.band.blocks, [&q, &L](std::size_t bi, const Eigen::Vector3i& b, std::span<float> s) {
     sample_block(L.sdf, q.lattice, q.band.of(bi), b, s);
   });
-  TIMING("mc");
   return p;
 }
 
-// The vertex count at the lattice's voxel size, from every `stride`-th narrow-band block (the
-// blocks are in spatial order, so this is a systematic sample over the whole room).
+// The vertex count at the lattice's voxel size, from one in `stride` narrow-band blocks (the
+// blocks are in spatial order, so this is a stratified sample over the whole room).
 double estimate_vertices(const Layout& L, const Lattice& lattice, const BandBlocks& band, std::size_t stride) {
   const std::size_t n = band.blocks.size();
   if (n == 0) return 0.0;
+  // One block at a hashed position in each run of `stride` (a fixed stride would alias with the
+  // rows of the block order).
   std::vector<std::size_t> picks;
-  for (std::size_t i = stride / 2; i < n; i += stride) picks.push_back(i);
+  for (std::size_t g = 0; g * stride < n; ++g) {
+    const std::size_t i = g * stride + static_cast<std::size_t>(mix(g + 0x5eedull) % stride);
+    if (i < n) picks.push_back(i);
+  }
   if (picks.empty()) picks.push_back(0);
   std::vector<std::size_t> counts(picks.size());
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, picks.size(), 8), [&](const tbb::blocked_range<std::size_t>& r) {
@@ -247,43 +135,65 @@ double punch_holes(MarchingCubesResult& m, double fraction, Rng rng) {
     float r;
     std::uint64_t seed;
   };
-  constexpr float kCell = 0.4f;  // ≥ the largest effective radius
-  auto cell_of = [](const Eigen::Vector3f& p) {
-    return lattice_key(0, static_cast<int>(std::floor(p.x() / kCell)), static_cast<int>(std::floor(p.y() / kCell)),
-                       static_cast<int>(std::floor(p.z() / kCell)));
+  // Patches live in a dense grid of cells at least twice the largest effective radius
+  // (0.15 · 1.3 m), so a face centroid meets only the patches of the 2 × 2 × 2 cells nearest it.
+  constexpr float kRadiusMin = 0.03f, kRadiusMax = 0.15f, kWobble = 0.3f;
+  constexpr float kCell = 2.0f * kRadiusMax * (1.0f + kWobble);
+  Eigen::Vector3f lo = Eigen::Vector3f::Constant(std::numeric_limits<float>::max()), hi = -lo;
+  for (Eigen::Index v = 0; v < m.positions.rows(); ++v) {
+    lo = lo.cwiseMin(m.positions.row(v).transpose());
+    hi = hi.cwiseMax(m.positions.row(v).transpose());
+  }
+  lo.array() -= kCell;
+  const Eigen::Vector3i cells = (((hi - lo) / kCell).array().floor().cast<int>() + 2).matrix();
+  auto cell_index = [&](int x, int y, int z) {
+    return (static_cast<std::size_t>(z) * static_cast<std::size_t>(cells.y()) + static_cast<std::size_t>(y)) *
+               static_cast<std::size_t>(cells.x()) + static_cast<std::size_t>(x);
   };
+  std::vector<std::uint32_t> cell_begin(static_cast<std::size_t>(cells.prod()) + 1), in_cell;
   std::vector<std::uint8_t> removed(F, 0);
   double removed_area = 0;
   const double target = fraction * total;
-  for (int round = 0; round < 5 && removed_area < 0.97 * target; ++round) {
+  // A patch removes more than πr² where it meets a corner or both sides of a thin part, so the
+  // patches are planned short of the deficit, in rounds.
+  for (int round = 0; round < 6 && removed_area < 0.96 * target; ++round) {
     std::vector<Hole> holes;
-    for (double planned = 0; planned < (target - removed_area) * (round == 0 ? 1.0 : 1.1);) {
-      const float r = static_cast<float>(rng.uniform(0.03, 0.15));
+    for (double planned = 0; planned < (target - removed_area) * 0.7;) {
+      const float r = static_cast<float>(rng.uniform(kRadiusMin, kRadiusMax));
       holes.push_back({m.positions.row(rng.index(static_cast<int>(m.positions.rows()))).transpose(), r, rng.next()});
       planned += 3.14159 * r * r;
     }
-    std::vector<std::pair<std::uint64_t, std::uint32_t>> grid;
-    for (std::uint32_t i = 0; i < holes.size(); ++i) grid.emplace_back(cell_of(holes[i].c), i);
-    std::sort(grid.begin(), grid.end());
+    // Counting sort of the patches by cell.
+    std::vector<std::size_t> cell_of_hole(holes.size());
+    std::fill(cell_begin.begin(), cell_begin.end(), 0u);
+    for (std::size_t i = 0; i < holes.size(); ++i) {
+      const Eigen::Vector3i c = ((holes[i].c - lo) / kCell).array().floor().cast<int>();
+      cell_of_hole[i] = cell_index(c.x(), c.y(), c.z());
+      ++cell_begin[cell_of_hole[i] + 1];
+    }
+    for (std::size_t i = 1; i < cell_begin.size(); ++i) cell_begin[i] += cell_begin[i - 1];
+    in_cell.assign(holes.size(), 0);
+    std::vector<std::uint32_t> fill(cell_begin.begin(), cell_begin.end() - 1);
+    for (std::size_t i = 0; i < holes.size(); ++i) in_cell[fill[cell_of_hole[i]]++] = static_cast<std::uint32_t>(i);
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, F, 4096), [&](const tbb::blocked_range<std::size_t>& r) {
       for (std::size_t f = r.begin(); f != r.end(); ++f) {
         if (removed[f]) continue;
         const Eigen::Vector3f& c = centroid[f];
-        for (int dz = -1; dz <= 1 && !removed[f]; ++dz)
-          for (int dy = -1; dy <= 1 && !removed[f]; ++dy)
-            for (int dx = -1; dx <= 1 && !removed[f]; ++dx) {
-              const Eigen::Vector3f q = c + kCell * Eigen::Vector3f(dx, dy, dz);
-              const std::uint64_t key = cell_of(q);
-              auto it = std::lower_bound(grid.begin(), grid.end(), std::make_pair(key, std::uint32_t{0}));
-              for (; it != grid.end() && it->first == key; ++it) {
-                const Hole& h = holes[it->second];
-                const float wobble = 0.7f + 0.6f * value_noise(c / (0.5f * h.r), h.seed);
-                if ((c - h.c).squaredNorm() < h.r * h.r * wobble * wobble) {
-                  removed[f] = 1;
-                  break;
-                }
-              }
+        const Eigen::Vector3f u = (c - lo) / kCell;
+        const Eigen::Vector3i base = (u.array() - 0.5f).floor().cast<int>();  // the 2 cells nearest along each axis
+        for (int k = 0; k < 8 && !removed[f]; ++k) {
+          const std::size_t cell = cell_index(base.x() + (k & 1), base.y() + ((k >> 1) & 1), base.z() + ((k >> 2) & 1));
+          for (std::uint32_t j = cell_begin[cell]; j < cell_begin[cell + 1]; ++j) {
+            const Hole& h = holes[in_cell[j]];
+            const float d2 = (c - h.c).squaredNorm(), reach = h.r * (1.0f + kWobble);
+            if (d2 >= reach * reach) continue;
+            const float wobble = 1.0f - kWobble + 2.0f * kWobble * value_noise(c / (0.5f * h.r), h.seed);
+            if (d2 < h.r * h.r * wobble * wobble) {
+              removed[f] = 1;
+              break;
             }
+          }
+        }
       }
     });
     removed_area = 0;
@@ -336,43 +246,64 @@ std::span<const std::string_view> scene_categories() { return kCategories; }
 
 SceneResult generate_scene(const SceneOptions& o) {
   if (const std::string e = o.validate(); !e.empty()) throw std::invalid_argument("generate_scene: " + e);
-  double t_start = tnow();
   const double target = static_cast<double>(o.target_vertices);
   const double mesh_target = target / (1.0 - o.hole_fraction);
-  const Layout L = build_layout(o.seed, std::sqrt(kTypicalArea / target), o.ceiling, !o.missing_back_faces, o.broken_thin_parts);
+  Layout L = build_layout(o.seed, std::sqrt(kTypicalArea / target), o.ceiling, !o.missing_back_faces, o.broken_thin_parts);
 
-  TIMING("layout");
-  // Voxel size: estimate the vertex count from a sample of narrow-band blocks and correct
-  // h ∝ √(V / target) until the estimate is close; then mesh, and correct again if needed.
+  // Voxel size: V(h) ≈ C / h². A rough h from the layout's area, then estimates of the vertex
+  // count from samples of narrow-band blocks (the last two pooled), then the mesh itself, which
+  // is redone with a corrected h when it misses.
   double h = std::sqrt(L.surface_area / mesh_target);
-  BandBlocks band;
+  double pooled = 0.0, weight = 0.0;
   for (int i = 0; i < 3; ++i) {
     const Lattice lattice = make_lattice(L, h, o.missing_back_faces);
-    band = narrow_band_blocks(L.sdf, lattice);
-    const double estimate = estimate_vertices(L, lattice, band, i == 0 ? 32 : 12);
+    L.sdf.resolution = static_cast<float>(h);
+    const BandBlocks band = narrow_band_blocks(L.sdf, lattice);
+    // Sample enough blocks for a few per cent accuracy (all of them for small scenes).
+    const std::size_t stride = std::clamp<std::size_t>(band.blocks.size() / (i == 0 ? 1000 : 2500), 1, i == 0 ? 32 : 12);
+    const double estimate = estimate_vertices(L, lattice, band, stride);
     if (estimate <= 0) break;
-    const double ratio = estimate / mesh_target;
-    if (std::getenv("SM_TIMING")) std::fprintf(stderr, "  estimate h %.5f -> %.0f (blocks %zu)\n", h, estimate, band.blocks.size());
-    if (i > 0 && std::abs(ratio - 1.0) < 0.015) break;
-    h *= std::sqrt(ratio);
-    band = BandBlocks();
+    double c = estimate * h * h;
+    if (i > 0) {
+      const double w = static_cast<double>(band.blocks.size()) / static_cast<double>(stride);
+      pooled += w * c;
+      weight += w;
+      c = pooled / weight;
+    }
+    h = std::sqrt(c / mesh_target);
   }
-  TIMING("estimate");
-  Pass pass;
+  // Mesh; on a miss, correct h by the power law, or (once the target is bracketed, as small
+  // scenes count jumpily when thin parts appear and vanish) by log-log interpolation inside the
+  // bracket. The closest mesh wins if none lands within tolerance.
+  Pass pass, best;
   SceneResult result;
-  double removed = 0.0;
-  for (int i = 1;; ++i) {
-    pass = mesh_at(L, h, o.missing_back_faces, band.blocks.empty() ? nullptr : &band);
-    band = BandBlocks();
-    TIMING("fine");
+  double removed = 0.0, best_removed = 0.0, best_error = std::numeric_limits<double>::infinity();
+  double below_h = 0, below_v = 0, above_h = 0, above_v = 0;  // V < target at below_h; V > target at above_h
+  for (int i = 1; i <= 8; ++i) {
+    pass = mesh_at(L, h, o.missing_back_faces);
     removed = punch_holes(pass.mc, o.hole_fraction, Rng(o.seed ^ 0x401e5ull));
-    TIMING("holes");
     const double v = static_cast<double>(pass.mc.positions.rows());
-    if (std::getenv("SM_TIMING")) std::fprintf(stderr, "  mesh h %.5f -> %.0f\n", h, v);
+    const double error = std::abs(v / target - 1.0);
+    if (error < best_error) {
+      best_error = error;
+      best = std::move(pass);
+      best_removed = removed;
+      result.voxel_size = h;
+    }
     result.meshing_passes = i;
-    if (std::abs(v / target - 1.0) <= kTolerance || i == 6 || v == 0) break;
-    h *= std::sqrt(v / target);
+    if (error <= kTolerance || v == 0) break;
+    if (v < target && (below_h == 0 || h < below_h)) below_h = h, below_v = v;
+    if (v > target && (above_h == 0 || h > above_h)) above_h = h, above_v = v;
+    if (below_h > 0 && above_h > 0 && above_h < below_h) {
+      const double t = std::log(above_v / target) / std::log(above_v / below_v);
+      h = above_h * std::pow(below_h / above_h, std::clamp(t, 0.2, 0.8));
+    } else {
+      h *= std::sqrt(v / target);
+    }
   }
+  pass = std::move(best);
+  removed = best_removed;
+  L.sdf.resolution = static_cast<float>(result.voxel_size);
 
   // Per vertex: the nearest primitive gives the instance, the material and the shading normal.
   MarchingCubesResult& m = pass.mc;
@@ -408,7 +339,9 @@ SceneResult generate_scene(const SceneOptions& o) {
       const Eigen::Vector3f tc = world_to_object[inst] * p + texture_offset[inst];
       const Material& mat = L.materials[static_cast<std::size_t>(pr.material)];
       const Eigen::Vector3f a = albedo(mat, tc, colour_seed + static_cast<std::uint64_t>(pr.material) * 131);
-      const float shade = 0.56f + 0.44f * std::max(0.0f, n.dot(light));
+      // Baked lighting as in a capture: a key light from above, sky-like ambient (surfaces facing
+      // down get less), never black.
+      const float shade = 0.62f + 0.26f * std::max(0.0f, n.dot(light)) + 0.1f * (0.5f + 0.5f * n.z());
       const float sensor = 2.0f * (hash01(colour_seed ^ (v * 0x9e3779b97f4a7c15ull)) - 0.5f);
       for (int k = 0; k < 3; ++k)
         result.colors(static_cast<Eigen::Index>(v), k) =
@@ -416,7 +349,6 @@ SceneResult generate_scene(const SceneOptions& o) {
     }
   });
 
-  TIMING("colour");
   // Instances without vertices (too small for the voxel size, or lost to defects) are dropped.
   std::vector<std::size_t> count(L.instances.size(), 0);
   for (const std::int32_t i : instance) ++count[static_cast<std::size_t>(i)];
@@ -443,11 +375,9 @@ SceneResult generate_scene(const SceneOptions& o) {
         }
     });
   }
-  TIMING("rest");
   result.positions = std::move(m.positions);
   result.faces = std::move(m.faces);
   result.room_bounds = L.room;
-  result.voxel_size = h;
   result.wall_thickness = L.wall_thickness;
   result.removed_surface_fraction = removed;
   return result;

@@ -21,6 +21,11 @@ Model model(const std::string& category, const std::string& variant, int slots) 
   return m;
 }
 
+Primitive thin_wall(Primitive hole, float wall) {
+  hole.detail = wall;
+  return hole;
+}
+
 void add(Model& m, const Primitive& p, bool thin = false) { m.solids.push_back({p, {}, thin}); }
 void add(Model& m, const Primitive& p, std::vector<Primitive> holes) { m.solids.push_back({p, std::move(holes), false}); }
 
@@ -34,6 +39,28 @@ void leg(Model& m, float x, float y, float z_top, float half_width, int slot, bo
 [[noreturn]] void unknown(const std::string& what) { throw std::invalid_argument("unknown scene model " + what); }
 
 }  // namespace
+
+// ---- palettes ----
+
+Material wood(Rng& rng) {
+  return {pick<5>(rng, {rgb(184, 140, 92), rgb(140, 97, 58), rgb(103, 70, 44), rgb(204, 174, 128), rgb(120, 82, 55)}),
+          Pattern::wood, 0.10f, 0.004f};
+}
+Material fabric(Rng& rng) {
+  return {pick<7>(rng, {rgb(92, 98, 108), rgb(140, 132, 120), rgb(62, 76, 112), rgb(112, 52, 48), rgb(76, 98, 78),
+                        rgb(52, 52, 56), rgb(160, 150, 130)}),
+          Pattern::fabric, 0.06f, 0.01f};
+}
+Material metal(Rng& rng) {
+  return {pick<3>(rng, {rgb(150, 152, 156), rgb(40, 40, 42), rgb(190, 190, 186)}), Pattern::plain, 0.03f, 0.02f};
+}
+Material plastic(Rng& rng) {
+  return {pick<4>(rng, {rgb(226, 226, 222), rgb(32, 32, 34), rgb(150, 150, 152), rgb(196, 84, 52)}), Pattern::plain,
+          0.03f, 0.03f};
+}
+Material plain(const Eigen::Vector3f& c, float grain, float scale) {
+  return {c, Pattern::plain, grain, scale};
+}
 
 Eigen::AlignedBox3f Model::bounds() const {
   Eigen::AlignedBox3f b;
@@ -194,7 +221,7 @@ Model make_desk(const std::string& variant) {
   if (variant == "pedestal-a") {
     add(m, box(V(0, 0, 0.725f), V(0.7f, 0.35f, 0.015f), 0.004f, 0));
     std::vector<Primitive> seams;
-    for (const float z : {0.25f, 0.48f}) seams.push_back(box(V(0.48f, 0.33f, z), V(0.19f, 0.012f, 0.005f), 0, 1));
+    for (const float z : {0.25f, 0.48f}) seams.push_back(thin_wall(box(V(0.48f, 0.33f, z), V(0.19f, 0.012f, 0.005f), 0, 1), 0.01f));
     add(m, box(V(0.48f, 0, 0.355f), V(0.2f, 0.33f, 0.36f), 0.003f, 1), seams);
     for (const float z : {0.19f, 0.42f, 0.65f})
       add(m, capsule(V(0.43f, 0.334f, z), V(0.53f, 0.334f, z), 0.007f, 2), true);
@@ -298,12 +325,12 @@ Model make_cabinet(const std::string& variant) {
   std::vector<Primitive> holes;
   holes.push_back(box(V(0, front, 0.02f), V(0.5f * w - 0.01f, 0.04f, 0.05f), 0, 0));  // toe kick
   if (doors) {
-    holes.push_back(box(V(0, front, 0.5f * h), V(0.005f, 0.012f, 0.5f * h - 0.1f), 0, 0));
+    holes.push_back(thin_wall(box(V(0, front, 0.5f * h), V(0.005f, 0.012f, 0.5f * h - 0.1f), 0, 0), 0.01f));
     for (const float sx : {-0.04f, 0.04f})
       add(m, capsule(V(sx, front + 0.004f, 0.5f * h + 0.05f), V(sx, front + 0.004f, 0.5f * h + 0.2f), 0.008f, 1), true);
   } else {
     for (int i = 1; i < 3; ++i)
-      holes.push_back(box(V(0, front, 0.08f + i * (h - 0.1f) / 3), V(0.5f * w - 0.03f, 0.012f, 0.005f), 0, 0));
+      holes.push_back(thin_wall(box(V(0, front, 0.08f + i * (h - 0.1f) / 3), V(0.5f * w - 0.03f, 0.012f, 0.005f), 0, 0), 0.01f));
     for (int i = 0; i < 3; ++i) {
       const float z = 0.08f + (i + 0.75f) * (h - 0.1f) / 3;
       add(m, capsule(V(-0.1f, front + 0.004f, z), V(0.1f, front + 0.004f, z), 0.008f, 1), true);
@@ -341,7 +368,7 @@ Model make_cup(const std::string& variant) {
   if (!tall && variant != "mug-a") unknown("cup/" + variant);
   const float r = tall ? 0.036f : 0.041f, h = tall ? 0.11f : 0.095f;
   add(m, cylinder(V(0, 0, 0.5f * (h - kSink)), r, 0.5f * (h + kSink), 0.003f, 0),
-      {cylinder(V(0, 0, 0.008f + 0.1f), r - 0.006f, 0.1f, 0.0f, 0)});
+      {thin_wall(cylinder(V(0, 0, 0.008f + 0.1f), r - 0.007f, 0.1f, 0.0f, 0), 0.007f)});
   add(m, torus(V(r, 0, 0.5f * h), 0.024f, 0.006f, 0, rot_x(0.5f * kPi)),
       {box(V(r - 0.052f, 0, 0.5f * h), V(0.05f, 0.05f, 0.05f), 0.0f, 0)});
   return m;
@@ -362,12 +389,12 @@ Model make_lamp(const std::string& variant) {
   if (variant == "floor-a") {
     add(m, cylinder(V(0, 0, 0.0125f), 0.15f, 0.0175f, 0.005f, 0));
     add(m, cylinder(V(0, 0, 0.8f), 0.012f, 0.78f, 0.0f, 0), true);
-    add(m, cone(V(0, 0, 1.55f), 0.22f, 0.15f, 0.15f, 1), {cone(V(0, 0, 1.55f), 0.2257f, 0.1323f, 0.2f, 1)});
+    add(m, cone(V(0, 0, 1.55f), 0.22f, 0.15f, 0.15f, 1), {thin_wall(cone(V(0, 0, 1.55f), 0.2257f, 0.1323f, 0.2f, 1), 0.006f)});
   } else if (variant == "desk-a") {
     add(m, cylinder(V(0, -0.05f, 0.01f), 0.08f, 0.014f, 0.004f, 0));
     add(m, capsule(V(0, -0.05f, 0.02f), V(0, -0.02f, 0.36f), 0.009f, 0), true);
     add(m, capsule(V(0, -0.02f, 0.36f), V(0, 0.16f, 0.40f), 0.009f, 0), true);
-    add(m, cone(V(0, 0.18f, 0.37f), 0.07f, 0.03f, 0.05f, 1), {cone(V(0, 0.18f, 0.35f), 0.0717f, 0.0317f, 0.05f, 1)});
+    add(m, cone(V(0, 0.18f, 0.37f), 0.07f, 0.03f, 0.05f, 1), {thin_wall(cone(V(0, 0.18f, 0.35f), 0.0717f, 0.0317f, 0.05f, 1), 0.006f)});
   } else {
     unknown("lamp/" + variant);
   }
@@ -385,7 +412,7 @@ Model make_plant(const std::string& variant) {
   else if (variant == "potted-c") { pot_r = 0.065f; pot_h = 0.1f; crown_lo = 0.13f; crown_hi = 0.24f; spread = 0.07f; leaf = 0.055f; clusters = 7; seed = 13; }
   else unknown("plant/" + variant);
   add(m, cone(V(0, 0, 0.5f * (pot_h - kSink)), 0.75f * pot_r, pot_r, 0.5f * (pot_h + kSink), 0),
-      {cylinder(V(0, 0, pot_h - 0.02f + 0.2f), pot_r - 0.012f, 0.2f, 0.0f, 2)});
+      {thin_wall(cylinder(V(0, 0, pot_h - 0.02f + 0.2f), pot_r - 0.012f, 0.2f, 0.0f, 2), 0.012f)});
   Rng rng(seed);
   const V stem_base(0, 0, pot_h - 0.03f);
   if (crown_lo > 0.5f) add(m, capsule(stem_base, V(0, 0, crown_lo + 0.1f), 0.018f, 1), true);
@@ -411,14 +438,14 @@ Model make_box(const std::string& variant) {
   else unknown("box/" + variant);
   Model m = model("box", variant, 1);
   add(m, box(V(0, 0, half.z() - kSink), half, 0.006f, 0),
-      {box(V(0, 0, 2 * half.z() - kSink), V(half.x() - 0.01f, 0.003f, 0.004f), 0.0f, 0)});
+      {thin_wall(box(V(0, 0, 2 * half.z() - kSink), V(half.x() - 0.01f, 0.003f, 0.004f), 0.0f, 0), 0.006f)});
   return m;
 }
 
 // Slot 0: plastic.
 Model make_trash_can() {
   Model m = model("trash can", "round-a", 1);
-  add(m, cylinder(V(0, 0, 0.175f), 0.14f, 0.18f, 0.005f, 0), {cylinder(V(0, 0, 0.35f), 0.13f, 0.33f, 0.0f, 0)});
+  add(m, cylinder(V(0, 0, 0.175f), 0.14f, 0.18f, 0.005f, 0), {thin_wall(cylinder(V(0, 0, 0.35f), 0.13f, 0.33f, 0.0f, 0), 0.01f)});
   return m;
 }
 

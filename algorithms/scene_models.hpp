@@ -9,7 +9,9 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include <array>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -50,6 +52,19 @@ struct Material {
   float grain = 0.04f;  // relative amplitude of the texture noise
   float scale = 0.05f;  // feature size of the texture noise, metres
 };
+
+// Palettes: a colour from a list, varied a little; materials of common kinds.
+inline Eigen::Vector3f rgb(int r, int g, int b) { return Eigen::Vector3f(static_cast<float>(r), static_cast<float>(g), static_cast<float>(b)) / 255.0f; }
+template <std::size_t N>
+Eigen::Vector3f pick(Rng& rng, const std::array<Eigen::Vector3f, N>& colours) {
+  const Eigen::Vector3f c = colours[static_cast<std::size_t>(rng.index(static_cast<int>(N)))];
+  return (c * static_cast<float>(rng.uniform(0.93, 1.05))).cwiseMin(1.0f);
+}
+Material wood(Rng& rng);
+Material fabric(Rng& rng);
+Material metal(Rng& rng);
+Material plastic(Rng& rng);
+Material plain(const Eigen::Vector3f& c, float grain = 0.03f, float scale = 0.03f);
 
 // One solid of a model: its body and holes (object frame, material = the model's slot index).
 struct ModelSolid {

@@ -95,7 +95,7 @@ float SceneSdf::solid_distance(std::uint32_t s, const Eigen::Vector3f& x) const 
   const Solid& solid = solids[s];
   float d = primitive_distance(prims[solid.first], x);
   for (std::uint32_t i = solid.first + 1; i < solid.first + solid.count; ++i)
-    d = std::max(d, -primitive_distance(prims[i], x));
+    if (prims[i].detail >= resolution || prims[i].detail == 0.0f) d = std::max(d, -primitive_distance(prims[i], x));
   return d;
 }
 
@@ -104,6 +104,7 @@ float SceneSdf::solid_distance(std::uint32_t s, const Eigen::Vector3f& x, std::u
   float d = primitive_distance(prims[solid.first], x);
   attaining = solid.first;
   for (std::uint32_t i = solid.first + 1; i < solid.first + solid.count; ++i) {
+    if (prims[i].detail < resolution && prims[i].detail != 0.0f) continue;
     const float cut = -primitive_distance(prims[i], x);
     if (cut > d) {
       d = cut;
@@ -264,47 +265,61 @@ void sample_block(const SceneSdf& sdf, const Lattice& L, std::span<const std::ui
         kept_begin[static_cast<std::size_t>(i) + 1] = static_cast<std::uint32_t>(kept.size());
       }
   // Pass 2: a sample is evaluated exactly only if no sub-block centre proves |f| > h there (so
-  // it cannot be the end of a crossed edge); otherwise it gets the bound, which has the right sign.
-  const float unknown = std::numeric_limits<float>::quiet_NaN();
-  const float limit = 1.01f * h;
+  // it cannot be the end of a crossed edge); otherwise it gets the bound, which has the right
+  // sign. The strongest bound comes from the containing centre of largest |f|: a separable
+  // max-by-magnitude filter over the (up to 2 per axis) sub-blocks holding each sample.
+  auto stronger = [](float a, float b) { return std::abs(b) > std::abs(a) ? b : a; };
+  thread_local std::vector<float> m1, m2, m3;
+  m1.resize(static_cast<std::size_t>(S * S * P));
+  m2.resize(static_cast<std::size_t>(S * P * P));
+  m3.resize(static_cast<std::size_t>(P * P * P));
+  auto lo = [](int i) { return std::max(0, (i - 1) / 2); };  // sub-blocks along an axis holding
+  auto hi = [S](int i) { return std::min(S - 1, i / 2); };    // lattice index i: lo(i)..hi(i)
+  for (int sz = 0; sz < S; ++sz)
+    for (int sy = 0; sy < S; ++sy)
+      for (int x = 0; x < P; ++x) {
+        float v = centre[static_cast<std::size_t>((sz * S + sy) * S + lo(x))];
+        if (hi(x) != lo(x)) v = stronger(v, centre[static_cast<std::size_t>((sz * S + sy) * S + hi(x))]);
+        m1[static_cast<std::size_t>((sz * S + sy) * P + x)] = v;
+      }
+  for (int sz = 0; sz < S; ++sz)
+    for (int y = 0; y < P; ++y)
+      for (int x = 0; x < P; ++x) {
+        float v = m1[static_cast<std::size_t>((sz * S + lo(y)) * P + x)];
+        if (hi(y) != lo(y)) v = stronger(v, m1[static_cast<std::size_t>((sz * S + hi(y)) * P + x)]);
+        m2[static_cast<std::size_t>((sz * P + y) * P + x)] = v;
+      }
   for (int z = 0; z < P; ++z)
     for (int y = 0; y < P; ++y)
       for (int x = 0; x < P; ++x) {
-        float& out = samples[static_cast<std::size_t>((z * P + y) * P + x)];
+        float v = m2[static_cast<std::size_t>((lo(z) * P + y) * P + x)];
+        if (hi(z) != lo(z)) v = stronger(v, m2[static_cast<std::size_t>((hi(z) * P + y) * P + x)]);
+        m3[static_cast<std::size_t>((z * P + y) * P + x)] = v;
+      }
+  const float unknown = std::numeric_limits<float>::quiet_NaN();
+  const float limit = 1.01f * h;
+  const float delta[4] = {0.0f, h, std::sqrt(2.0f) * h, std::sqrt(3.0f) * h};
+  for (int z = 0; z < P; ++z)
+    for (int y = 0; y < P; ++y)
+      for (int x = 0; x < P; ++x) {
+        const auto n = static_cast<std::size_t>((z * P + y) * P + x);
         if (!(seen[0][x] && seen[1][y] && seen[2][z])) {
-          out = unknown;
+          samples[n] = unknown;
           continue;
         }
-        // Sub-blocks holding this sample: centre index 2s+1 within one of the sample.
         const int even = (x % 2 == 0) + (y % 2 == 0) + (z % 2 == 0);
-        const float delta = h * std::sqrt(static_cast<float>(even));
-        float bound = -kInf, signed_bound = 0;
-        int exact_from = -1;
-        for (int sz = (z - 1) / 2; sz <= z / 2; ++sz) {
-          if (sz < 0 || sz >= S || std::abs(2 * sz + 1 - z) > 1) continue;
-          for (int sy = (y - 1) / 2; sy <= y / 2; ++sy) {
-            if (sy < 0 || sy >= S || std::abs(2 * sy + 1 - y) > 1) continue;
-            for (int sx = (x - 1) / 2; sx <= x / 2; ++sx) {
-              if (sx < 0 || sx >= S || std::abs(2 * sx + 1 - x) > 1) continue;
-              const int i = (sz * S + sy) * S + sx;
-              const float f = centre[static_cast<std::size_t>(i)];
-              const float b = std::abs(f) - delta;
-              if (b > bound) {
-                bound = b;
-                signed_bound = f > 0 ? b : -b;
-              }
-              if (exact_from < 0 && kept_begin[static_cast<std::size_t>(i) + 1] > kept_begin[static_cast<std::size_t>(i)]) exact_from = i;
-            }
-          }
+        const float f = m3[n], bound = std::abs(f) - delta[even];
+        if (bound > limit) {
+          samples[n] = f > 0 ? bound : -bound;
+          continue;
         }
-        if (bound > limit || exact_from < 0) {
-          out = signed_bound;
-        } else if (even == 0) {
-          out = centre[static_cast<std::size_t>(exact_from)];
+        const auto i = static_cast<std::size_t>((hi(z) * S + hi(y)) * S + hi(x));
+        if (even == 0) {
+          samples[n] = centre[i];
         } else {
-          const auto i = static_cast<std::size_t>(exact_from);
-          out = sdf.distance(std::span<const std::uint32_t>(kept.data() + kept_begin[i], kept.data() + kept_begin[i + 1]),
-                             Eigen::Vector3f(coord[0][x], coord[1][y], coord[2][z]));
+          // Every sub-block holding the sample is near the surface, so each has its kept list.
+          samples[n] = sdf.distance(std::span<const std::uint32_t>(kept.data() + kept_begin[i], kept.data() + kept_begin[i + 1]),
+                                    Eigen::Vector3f(coord[0][x], coord[1][y], coord[2][z]));
         }
       }
 }

@@ -32,6 +32,9 @@ struct Primitive {
   Eigen::Vector3f center = Eigen::Vector3f::Zero();
   std::int32_t instance = -1;
   std::int32_t material = 0;
+  // For a hole: the thickness of the wall it leaves. Below the voxel size it would mesh as
+  // fragments, so it is not cut at coarser resolutions (SceneSdf::resolution). 0: always cut.
+  float detail = 0.0f;
 };
 
 float primitive_distance(const Primitive& p, const Eigen::Vector3f& x);
@@ -48,6 +51,7 @@ struct Solid {
 struct SceneSdf {
   std::vector<Primitive> prims;
   std::vector<Solid> solids;
+  float resolution = 0.0f;  // the voxel size being meshed
 
   void add_solid(const Primitive& body, std::span<const Primitive> holes = {});
 

@@ -5,21 +5,26 @@
 #include <sys/mman.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_invoke.h>
 #include <tbb/task_arena.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <limits>
-#include <memory>
 #include <new>
+#include <stdexcept>
 
 namespace sm::algo {
 
 namespace {
 
-// First touch of fresh pages dominates large passes here; transparent huge pages (madvise mode)
-// make it ~20× cheaper (DESIGN.md). Advises the 2 MiB-aligned interior of [p, p + bytes).
+template <typename T>
+using Scratch = PageVector<T>;  // uninitialised
+
+int thread_count(int requested) { return requested > 0 ? requested : tbb::this_task_arena::max_concurrency(); }
+
+// The first touch of the result's pages is what allocating it costs: advise huge pages on it.
 void advise_huge_pages(void* p, std::size_t bytes) {
   constexpr std::uintptr_t kHuge = std::uintptr_t{2} << 20;
   if (bytes < 2 * kHuge) return;
@@ -27,36 +32,6 @@ void advise_huge_pages(void* p, std::size_t bytes) {
   const auto end = (reinterpret_cast<std::uintptr_t>(p) + bytes) & ~(kHuge - 1);
   if (end > begin) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
 }
-
-// An uninitialised scratch array on huge pages.
-template <typename T>
-class Scratch {
- public:
-  explicit Scratch(std::size_t n) : n_(n) {
-    constexpr std::size_t kHuge = std::size_t{2} << 20;
-    const std::size_t bytes = std::max<std::size_t>(n * sizeof(T), 1);
-    if (bytes >= 2 * kHuge) {
-      p_ = static_cast<T*>(std::aligned_alloc(kHuge, (bytes + kHuge - 1) / kHuge * kHuge));
-      if (p_) madvise(p_, (bytes + kHuge - 1) / kHuge * kHuge, MADV_HUGEPAGE);
-    } else {
-      p_ = static_cast<T*>(std::malloc(bytes));
-    }
-    if (!p_) throw std::bad_alloc();
-  }
-  ~Scratch() { std::free(p_); }
-  Scratch(const Scratch&) = delete;
-  Scratch& operator=(const Scratch&) = delete;
-  T* data() { return p_; }
-  T& operator[](std::size_t i) { return p_[i]; }
-  const T& operator[](std::size_t i) const { return p_[i]; }
-  std::size_t size() const { return n_; }
-
- private:
-  T* p_ = nullptr;
-  std::size_t n_ = 0;
-};
-
-int thread_count(int requested) { return requested > 0 ? requested : tbb::this_task_arena::max_concurrency(); }
 
 NormalsMatrix uninitialised_normals(std::size_t n) {
   NormalsMatrix m(static_cast<Eigen::Index>(n), 3);  // Eigen leaves it uninitialised
@@ -136,36 +111,46 @@ void paper_normals(const PositionsView& p, const FacesView& faces, std::span<con
   const auto nv = static_cast<std::size_t>(p.rows());
   out.normals = uninitialised_normals(nv);
   NormalsMatrix& n = out.normals;
-  n.setZero();
-  // Area-weighted: the unnormalised cross product is twice the area times the unit normal.
-  // Sequential, so the sums (and hence the bits) never depend on the thread count.
-  for (Eigen::Index f = 0; f < faces.rows(); ++f) {
-    const std::uint32_t i0 = faces(f, 0), i1 = faces(f, 1), i2 = faces(f, 2);
-    const Eigen::Vector3f p0 = p.row(i0).transpose();
-    const Eigen::Vector3f c = (p.row(i1).transpose() - p0).cross(p.row(i2).transpose() - p0);
-    const float sq = c.squaredNorm();
-    if (!(sq > 0.0f) || !std::isfinite(sq)) {
-      ++out.degenerate_faces;
-      continue;
-    }
-    n.row(i0) += c.transpose();
-    n.row(i1) += c.transpose();
-    n.row(i2) += c.transpose();
-  }
-  auto normalise_rows = [&](NormalsMatrix& m, const NormalsMatrix* keep) {
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nv, 1 << 14), [&](const auto& r) {
-      for (std::size_t v = r.begin(); v < r.end(); ++v) {
-        const float sq = m.row(v).squaredNorm();
-        if (sq > std::numeric_limits<float>::min() && std::isfinite(sq))
-          m.row(v) /= std::sqrt(sq);
-        else if (keep)
-          m.row(v) = keep->row(v);
-        else
-          m.row(v).setZero();
+  float* N = n.data();
+  // Area-weighted: the unnormalised cross product is twice the area times the unit normal. The
+  // faces are summed in two fixed halves, each into its own accumulator, in face order, and the
+  // halves added: parallel, yet the bits never depend on the thread count.
+  Scratch<float> second(3 * nv);
+  std::size_t degenerate[2] = {0, 0};
+  const auto nf = static_cast<std::size_t>(faces.rows());
+  auto accumulate = [&](float* acc, std::size_t first, std::size_t last, std::size_t& bad) {
+    std::fill(acc, acc + 3 * nv, 0.0f);
+    for (std::size_t f = first; f < last; ++f) {
+      const std::uint32_t i0 = faces(f, 0), i1 = faces(f, 1), i2 = faces(f, 2);
+      const Eigen::Vector3f p0 = p.row(i0).transpose();
+      const Eigen::Vector3f c = (p.row(i1).transpose() - p0).cross(p.row(i2).transpose() - p0);
+      const float sq = c.squaredNorm();
+      if (!(sq > 0.0f) || !std::isfinite(sq)) {
+        ++bad;
+        continue;
       }
-    });
+      for (const std::uint32_t i : {i0, i1, i2}) {
+        float* x = acc + 3 * std::size_t{i};
+        x[0] += c(0), x[1] += c(1), x[2] += c(2);
+      }
+    }
   };
-  normalise_rows(n, nullptr);
+  tbb::parallel_invoke([&] { accumulate(N, 0, nf / 2, degenerate[0]); },
+                       [&] { accumulate(second.data(), nf / 2, nf, degenerate[1]); });
+  out.degenerate_faces = degenerate[0] + degenerate[1];
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, 3 * nv, 1 << 16), [&](const auto& r) {
+    for (std::size_t i = r.begin(); i < r.end(); ++i) N[i] += second[i];
+  });
+  Scratch<float>().swap(second);
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nv, 1 << 14), [&](const auto& r) {
+    for (std::size_t v = r.begin(); v < r.end(); ++v) {
+      const float sq = n.row(v).squaredNorm();
+      if (sq > std::numeric_limits<float>::min() && std::isfinite(sq))
+        n.row(v) /= std::sqrt(sq);
+      else
+        n.row(v).setZero();  // missing: the fallback below
+    }
+  });
   std::vector<std::uint8_t> missing(nv);
   for (std::size_t v = 0; v < nv; ++v) missing[v] = n(v, 0) == 0.0f && n(v, 1) == 0.0f && n(v, 2) == 0.0f;
   out.fallback_vertices = apply_fallback(n, faces, missing);
@@ -192,30 +177,79 @@ void paper_normals(const PositionsView& p, const FacesView& faces, std::span<con
   const double sigma_s = options.smoothing * out.mean_edge_length;
   const float inv_s = sigma_s > 0.0 ? static_cast<float>(1.0 / (2.0 * sigma_s * sigma_s)) : 0.0f;
   const float inv_r = static_cast<float>(1.0 / (2.0 * options.normal_sigma * options.normal_sigma));
-  Scratch<float> weight(ne);
-  NormalsMatrix acc = uninitialised_normals(nv);
+  // Jacobi passes: acc = n + Σ w·n_other over the edges, then n = acc / |acc|. As above, the
+  // edges are summed in two fixed halves into two accumulators, each in edge order.
+  Scratch<float> acc(3 * nv), half(3 * nv);
+  auto scatter = [&](float* sum, std::size_t first, std::size_t last) {
+    for (std::size_t k = first; k < last; ++k) {
+      const auto [a, b] = half_edge_ends(faces, edges[k]);
+      const float* pa = p.data() + a * p.outerStride();
+      const float* pb = p.data() + b * p.outerStride();
+      const float* na = N + 3 * std::size_t{a};
+      const float* nb = N + 3 * std::size_t{b};
+      const float dx = pa[0] - pb[0], dy = pa[1] - pb[1], dz = pa[2] - pb[2];
+      const float ex = na[0] - nb[0], ey = na[1] - nb[1], ez = na[2] - nb[2];
+      const float w = std::exp(-((dx * dx + dy * dy + dz * dz) * inv_s + (ex * ex + ey * ey + ez * ez) * inv_r));
+      float* sa = sum + 3 * std::size_t{a};
+      float* sb = sum + 3 * std::size_t{b};
+      sa[0] += w * nb[0], sa[1] += w * nb[1], sa[2] += w * nb[2];
+      sb[0] += w * na[0], sb[1] += w * na[1], sb[2] += w * na[2];
+    }
+  };
   for (int it = 0; it < options.iterations; ++it) {
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, ne, 1 << 14), [&](const auto& r) {
-      for (std::size_t k = r.begin(); k < r.end(); ++k) {
-        const auto [a, b] = half_edge_ends(faces, edges[k]);
-        const float d2 = (p.row(a) - p.row(b)).squaredNorm();
-        const float r2 = (n.row(a) - n.row(b)).squaredNorm();
-        weight[k] = std::exp(-(d2 * inv_s + r2 * inv_r));
+    tbb::parallel_invoke(
+        [&] {
+          std::copy(N, N + 3 * nv, acc.data());  // self weight 1
+          scatter(acc.data(), 0, ne / 2);
+        },
+        [&] {
+          std::fill(half.begin(), half.end(), 0.0f);
+          scatter(half.data(), ne / 2, ne);
+        });
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, 3 * nv, 1 << 16), [&](const auto& r) {
+      for (std::size_t i = r.begin(); i < r.end(); ++i) acc[i] += half[i];
+    });
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nv, 1 << 14), [&](const auto& r) {
+      for (std::size_t v = r.begin(); v < r.end(); ++v) {
+        const float* x = acc.data() + 3 * v;
+        const float sq = x[0] * x[0] + x[1] * x[1] + x[2] * x[2];
+        if (sq > std::numeric_limits<float>::min() && std::isfinite(sq)) {  // else: opposite normals cancel, keep n
+          const float inv = 1.0f / std::sqrt(sq);
+          N[3 * v] = x[0] * inv, N[3 * v + 1] = x[1] * inv, N[3 * v + 2] = x[2] * inv;
+        }
       }
     });
-    acc = n;  // self weight 1
-    for (std::size_t k = 0; k < ne; ++k) {
-      const auto [a, b] = half_edge_ends(faces, edges[k]);
-      const float w = weight[k];
-      acc.row(a) += w * n.row(b);
-      acc.row(b) += w * n.row(a);
-    }
-    normalise_rows(acc, &n);  // opposite normals cancelling: keep the previous one
-    n.swap(acc);
   }
 }
 
 }  // namespace
+
+void* page_allocate(std::size_t bytes) {
+  constexpr std::size_t kHuge = std::size_t{2} << 20;
+  if (bytes < kHuge) {
+    void* p = std::malloc(bytes == 0 ? 1 : bytes);
+    if (!p) throw std::bad_alloc();
+    return p;
+  }
+  const std::size_t len = (bytes + kHuge - 1) / kHuge * kHuge;
+  void* raw = mmap(nullptr, len + kHuge, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+  if (raw == MAP_FAILED) throw std::bad_alloc();
+  const auto base = reinterpret_cast<std::uintptr_t>(raw);
+  const auto aligned = (base + kHuge - 1) & ~(kHuge - 1);
+  if (aligned > base) munmap(raw, aligned - base);
+  if (base + kHuge > aligned) munmap(reinterpret_cast<void*>(aligned + len), base + kHuge - aligned);
+  madvise(reinterpret_cast<void*>(aligned), len, MADV_HUGEPAGE);  // advisory: failure costs speed only
+  return reinterpret_cast<void*>(aligned);
+}
+
+void page_deallocate(void* p, std::size_t bytes) noexcept {
+  constexpr std::size_t kHuge = std::size_t{2} << 20;
+  if (!p) return;
+  if (bytes < kHuge)
+    std::free(p);
+  else
+    munmap(p, (bytes + kHuge - 1) / kHuge * kHuge);
+}
 
 std::string VertexNormalsOptions::validate() const {
   if (!(smoothing >= 0.0) || !std::isfinite(smoothing)) return "smoothing must be finite and >= 0";
@@ -225,33 +259,58 @@ std::string VertexNormalsOptions::validate() const {
   return {};
 }
 
-std::vector<std::uint32_t> vertex_graph_edges(const FacesView& faces, std::size_t vertex_count, int threads) {
+PageVector<std::uint32_t> vertex_graph_edges(const FacesView& faces, std::size_t vertex_count, int threads) {
   const auto nf = static_cast<std::size_t>(faces.rows());
-  std::vector<std::uint32_t> out;
+  PageVector<std::uint32_t> out;
   if (nf == 0 || vertex_count == 0) return out;
   tbb::task_arena arena(thread_count(threads));
   arena.execute([&] {
-    // Bucket every half-edge by its smaller endpoint (counting sort, ascending id within a bucket).
-    Scratch<std::uint32_t> start(vertex_count + 1);
-    std::fill(start.data(), start.data() + vertex_count + 1, 0u);
-    for (std::size_t f = 0; f < nf; ++f) {
-      const std::uint32_t v0 = faces(f, 0), v1 = faces(f, 1), v2 = faces(f, 2);
-      if (v0 != v1) ++start[std::min(v0, v1) + 1];
-      if (v0 != v2) ++start[std::min(v0, v2) + 1];
-      if (v2 != v1) ++start[std::min(v2, v1) + 1];
+    // Bucket every half-edge by its smaller endpoint (counting sort, ascending id within a
+    // bucket), the faces in two fixed halves counted and filled in parallel.
+    const std::size_t mid = nf / 2;
+    Scratch<std::uint32_t> start(vertex_count + 1), upper(vertex_count);
+    auto count = [&](std::uint32_t* c, std::size_t first, std::size_t last) {
+      for (std::size_t f = first; f < last; ++f) {
+        const std::uint32_t v0 = faces(f, 0), v1 = faces(f, 1), v2 = faces(f, 2);
+        if (v0 != v1) ++c[std::min(v0, v1)];
+        if (v0 != v2) ++c[std::min(v0, v2)];
+        if (v2 != v1) ++c[std::min(v2, v1)];
+      }
+    };
+    tbb::parallel_invoke(
+        [&] {
+          std::fill(start.begin(), start.end(), 0u);
+          count(start.data() + 1, 0, mid);
+        },
+        [&] {
+          std::fill(upper.begin(), upper.end(), 0u);
+          count(upper.data(), mid, nf);
+        });
+    // start[v + 1] holds the lower half's count of v, upper[v] the upper half's: prefix sums,
+    // and upper[v] becomes the upper half's write cursor.
+    std::size_t run = 0;
+    for (std::size_t v = 0; v < vertex_count; ++v) {
+      const std::uint32_t lower = start[v + 1], up = upper[v];
+      start[v] = static_cast<std::uint32_t>(run);
+      upper[v] = static_cast<std::uint32_t>(run + lower);
+      run += lower + up;
     }
-    for (std::size_t v = 0; v < vertex_count; ++v) start[v + 1] += start[v];
-    const std::size_t total = start[vertex_count];
-    Scratch<std::uint32_t> cursor(vertex_count);
-    std::copy(start.data(), start.data() + vertex_count, cursor.data());
-    Scratch<std::uint32_t> entry(total);
-    for (std::size_t f = 0; f < nf; ++f) {
-      const std::uint32_t v0 = faces(f, 0), v1 = faces(f, 1), v2 = faces(f, 2);
-      const auto e = static_cast<std::uint32_t>(3 * f);
-      if (v0 != v1) entry[cursor[std::min(v0, v1)]++] = e;
-      if (v0 != v2) entry[cursor[std::min(v0, v2)]++] = e + 1;
-      if (v2 != v1) entry[cursor[std::min(v2, v1)]++] = e + 2;
+    start[vertex_count] = static_cast<std::uint32_t>(run);
+    Scratch<std::uint32_t> entry(run);
+    {
+      Scratch<std::uint32_t> cursor(start.begin(), start.end() - 1);
+      auto fill = [&](std::uint32_t* cur, std::size_t first, std::size_t last) {
+        for (std::size_t f = first; f < last; ++f) {
+          const std::uint32_t v0 = faces(f, 0), v1 = faces(f, 1), v2 = faces(f, 2);
+          const auto e = static_cast<std::uint32_t>(3 * f);
+          if (v0 != v1) entry[cur[std::min(v0, v1)]++] = e;
+          if (v0 != v2) entry[cur[std::min(v0, v2)]++] = e + 1;
+          if (v2 != v1) entry[cur[std::min(v2, v1)]++] = e + 2;
+        }
+      };
+      tbb::parallel_invoke([&] { fill(cursor.data(), 0, mid); }, [&] { fill(upper.data(), mid, nf); });
     }
+    Scratch<std::uint32_t>().swap(upper);
     // Per bucket: order by the other endpoint (then id); the first id of each run is kept.
     Scratch<std::uint8_t> keep(3 * nf);
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, 3 * nf, 1 << 18), [&](const auto& r) {
@@ -274,6 +333,8 @@ std::vector<std::uint32_t> vertex_graph_edges(const FacesView& faces, std::size_
           if (i == 0 || (keys[i] >> 32) != (keys[i - 1] >> 32)) keep[static_cast<std::uint32_t>(keys[i])] = 1;
       }
     });
+    Scratch<std::uint32_t>().swap(entry);
+    Scratch<std::uint32_t>().swap(start);
     // Ascending ids: count per block, then write.
     constexpr std::size_t kBlock = 1 << 18;
     const std::size_t blocks = (3 * nf + kBlock - 1) / kBlock;
@@ -284,8 +345,6 @@ std::vector<std::uint32_t> vertex_graph_edges(const FacesView& faces, std::size_
       block_start[k + 1] = n;
     });
     for (std::size_t k = 0; k < blocks; ++k) block_start[k + 1] += block_start[k];
-    out.reserve(block_start[blocks]);
-    advise_huge_pages(out.data(), block_start[blocks] * sizeof(std::uint32_t));
     out.resize(block_start[blocks]);
     tbb::parallel_for(std::size_t{0}, blocks, [&](std::size_t k) {
       std::size_t w = block_start[k];
@@ -298,6 +357,7 @@ std::vector<std::uint32_t> vertex_graph_edges(const FacesView& faces, std::size_
 
 VertexNormalsResult vertex_normals(const PositionsView& positions, const FacesView& faces,
                                    std::span<const std::uint32_t> edges, const VertexNormalsOptions& options) {
+  if (auto e = options.validate(); !e.empty()) throw std::invalid_argument("vertex_normals: " + e);
   VertexNormalsResult out;
   tbb::task_arena arena(thread_count(options.threads));
   arena.execute([&] {

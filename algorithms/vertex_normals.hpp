@@ -20,6 +20,9 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <new>
+#include <type_traits>
+#include <utility>
 #include <span>
 #include <string>
 #include <vector>
@@ -27,6 +30,40 @@
 #include "algorithms/rasterize.hpp"  // PositionsView, FacesView
 
 namespace sm::algo {
+
+// Bulk scratch and edge arrays come straight from the kernel: 2 MiB-aligned with transparent huge
+// pages advised (the first touch of fresh pages is what large passes pay for, DESIGN.md), and
+// unmapped when freed, so that a phase's temporaries leave the resident set before the next
+// phase (glibc keeps freed heap blocks mapped once its mmap threshold has grown). Small blocks
+// use malloc.
+void* page_allocate(std::size_t bytes);
+void page_deallocate(void* p, std::size_t bytes) noexcept;
+
+// Elements are default-initialised: a vector of n trivial elements is not zeroed.
+template <typename T>
+struct PageAllocator {
+  using value_type = T;
+  PageAllocator() = default;
+  template <typename U>
+  PageAllocator(const PageAllocator<U>&) noexcept {}
+  T* allocate(std::size_t n) {
+    if (n > static_cast<std::size_t>(-1) / sizeof(T)) throw std::bad_array_new_length();
+    return static_cast<T*>(page_allocate(n * sizeof(T)));
+  }
+  void deallocate(T* p, std::size_t n) noexcept { page_deallocate(p, n * sizeof(T)); }
+  template <typename U>
+  void construct(U* p) noexcept(std::is_nothrow_default_constructible_v<U>) {
+    ::new (static_cast<void*>(p)) U;
+  }
+  template <typename U, typename... Args>
+  void construct(U* p, Args&&... args) {
+    ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+  }
+  template <typename U>
+  bool operator==(const PageAllocator<U>&) const noexcept { return true; }
+};
+template <typename T>
+using PageVector = std::vector<T, PageAllocator<T>>;
 
 using NormalsMatrix = Eigen::Matrix<float, Eigen::Dynamic, 3, Eigen::RowMajor>;  // #V by 3
 
@@ -55,7 +92,7 @@ struct VertexNormalsResult {
 // face f names the edge (f₀, f₁), (f₀, f₂), (f₂, f₁) for c = 0, 1, 2 — the Segmentator's edge
 // order. Of the half-edges of one undirected edge the smallest id is kept; edges with both ends
 // equal are dropped. Ascending. Needs 3·#F < 2³².
-std::vector<std::uint32_t> vertex_graph_edges(const FacesView& faces, std::size_t vertex_count, int threads = 0);
+PageVector<std::uint32_t> vertex_graph_edges(const FacesView& faces, std::size_t vertex_count, int threads = 0);
 
 // The two endpoints of half-edge e (see vertex_graph_edges), in the Segmentator's direction.
 inline std::array<std::uint32_t, 2> half_edge_ends(const FacesView& faces, std::uint32_t e) {

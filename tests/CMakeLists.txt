@@ -57,8 +57,12 @@ add_dependencies(sm_cli_tests scenemark)
 sm_test_suite(sm_algorithms_tests
   algorithms/test_rasterize.cpp
   algorithms/test_marching_cubes.cpp
+  algorithms/test_scene_generator.cpp
   # -- automatic 3D segmentation and OCE --
+  algorithms/test_vertex_normals.cpp
   algorithms/test_graph_segmentation.cpp
+  algorithms/test_mrf_grouping.cpp
+  algorithms/test_oce.cpp
 )
 target_link_libraries(sm_algorithms_tests PRIVATE sm_algorithms sm_format nlohmann_json::nlohmann_json)
 

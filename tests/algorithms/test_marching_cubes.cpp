@@ -155,7 +155,7 @@ std::vector<std::array<long, 3>> vertex_set(const MarchingCubesResult& r) {
 
 }  // namespace
 
-TEST_CASE("every marching cubes case triangulates exactly its crossed edges, with open edges on cube faces") {
+TEST_CASE("MC-3: every marching cubes case triangulates exactly its crossed edges, with open edges on cube faces") {
   const auto& cases = marching_cubes_cases();
   for (int k = 0; k < 256; ++k) {
     CAPTURE(k);
@@ -182,7 +182,7 @@ TEST_CASE("every marching cubes case triangulates exactly its crossed edges, wit
   CHECK(cases[1].triangle_count == 1);
 }
 
-TEST_CASE("neighbouring marching cubes cases meet on their shared face with matching, opposite segments (no cracks)") {
+TEST_CASE("MC-3: neighbouring marching cubes cases meet on their shared face with matching, opposite segments (no cracks)") {
   const auto& cases = marching_cubes_cases();
   int pairs = 0;
   for (int axis = 0; axis < 3; ++axis)
@@ -215,7 +215,7 @@ TEST_CASE("neighbouring marching cubes cases meet on their shared face with matc
   CHECK(pairs == 3 * 256 * 16);
 }
 
-TEST_CASE("marching cubes of a sphere is a closed, consistently oriented 2-manifold with Euler characteristic 2") {
+TEST_CASE("MC-1: marching cubes of a sphere is a closed, consistently oriented 2-manifold with Euler characteristic 2") {
   const auto r = mesh_field(sphere, 0.05, 1.0, 8);
   const Topology t = topology(r);
   CHECK(r.positions.rows() > 1000);
@@ -231,7 +231,7 @@ TEST_CASE("marching cubes of a sphere is a closed, consistently oriented 2-manif
     CHECK_MESSAGE(std::abs(r.positions.row(i).cast<double>().norm() - 0.8) < 0.01, "vertex off the sphere");
 }
 
-TEST_CASE("marching cubes of a torus is a closed 2-manifold with Euler characteristic 0") {
+TEST_CASE("MC-1: marching cubes of a torus is a closed 2-manifold with Euler characteristic 0") {
   for (const double h : {0.1, 0.043, 0.02}) {
     CAPTURE(h);
     const auto r = mesh_field(torus, h, 1.0, 8);
@@ -245,7 +245,7 @@ TEST_CASE("marching cubes of a torus is a closed 2-manifold with Euler character
   }
 }
 
-TEST_CASE("a sparse narrow band of blocks, all blocks and any block size give the same welded mesh") {
+TEST_CASE("MC-1: a sparse narrow band of blocks, all blocks and any block size give the same welded mesh") {
   const auto band = mesh_field(torus, 0.03, 1.0, 8);
   const auto dense = mesh_field(torus, 0.03, 1.0, 8, false);
   const auto b16 = mesh_field(torus, 0.03, 1.0, 16);
@@ -260,7 +260,7 @@ TEST_CASE("a sparse narrow band of blocks, all blocks and any block size give th
   CHECK(topology(b3).euler == 0);
 }
 
-TEST_CASE("marching cubes leaves no duplicate vertex where a neighbouring block is missing") {
+TEST_CASE("MC-1: marching cubes leaves no duplicate vertex where a neighbouring block is missing") {
   // Drop a block the surface passes through: its cells vanish, leaving a hole whose rim vertices
   // are owned by the missing block and must still be shared by the cells around them.
   std::vector<Eigen::Vector3i> drop;
@@ -284,7 +284,7 @@ TEST_CASE("marching cubes leaves no duplicate vertex where a neighbouring block 
   CHECK(t.euler == 1);  // a sphere with one hole is a disk
 }
 
-TEST_CASE("unknown (NaN) samples suppress every cell that touches them and leave no unused vertex") {
+TEST_CASE("MC-2: unknown (NaN) samples suppress every cell that touches them and leave no unused vertex") {
   auto half_known = [](const Eigen::Vector3d& p) { return p.x() > 0.2 ? std::nan("") : sphere(p); };
   const double h = 0.05;
   const auto r = mesh_field(half_known, h, 1.0, 8);

@@ -8,7 +8,6 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <span>
@@ -40,8 +39,10 @@ void check_mesh(const sm::Result<sm::model::MeshData>& mesh, const char* who) {
 
 const std::filesystem::path& temp_path() {
   static const std::filesystem::path path = [] {
-    auto p = std::filesystem::path("/dev/shm") / ("sm_fuzz_ply_" + std::to_string(::getpid()) + ".ply");
-    std::atexit([] { std::error_code ec; std::filesystem::remove(temp_path(), ec); });
+    std::error_code ec;
+    const bool shm = std::filesystem::is_directory("/dev/shm", ec);  // memory-backed: no disk I/O per run
+    auto p = (shm ? std::filesystem::path("/dev/shm") : std::filesystem::temp_directory_path()) /
+             ("sm_fuzz_ply_" + std::to_string(::getpid()) + ".ply");
     return p;
   }();
   return path;
@@ -57,13 +58,13 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (header) {
     if (header->body_offset > size) fail("parse_ply_header", "the body starts past the end of the file");
     auto layout = sm::format::ply_mesh_layout(*header, name);
+    if (!layout && layout.error().message.empty()) fail("ply_mesh_layout", "an error without a message");
     if (header->encoding != sm::format::PlyEncoding::ascii) {
       const sm::Status extent = sm::format::check_binary_ply_extent(*header, file, name);
       if (!extent.ok() && extent.error().message.empty()) fail("check_binary_ply_extent", "an error without a message");
     }
     if (header->encoding == sm::format::PlyEncoding::binary_little_endian)
       check_mesh(sm::format::decode_binary_ply(*header, file, name), "decode_binary_ply");
-    (void)layout;
   }
 
   {
@@ -71,6 +72,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     out.write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
     if (!out) fail("cannot write", temp_path().string());
   }
-  check_mesh(sm::format::read_ply(temp_path()), "read_ply");
+  auto mesh = sm::format::read_ply(temp_path());
+  std::error_code ec;
+  std::filesystem::remove(temp_path(), ec);  // libFuzzer may end the process without running atexit
+  check_mesh(mesh, "read_ply");
   return 0;
 }
