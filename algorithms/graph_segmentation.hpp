@@ -1,10 +1,10 @@
 #pragma once
 // Felzenszwalb–Huttenlocher graph segmentation on the vertex graph of a mesh: vertex →
-// supervertex (paper §5.1; spec/segmentation.md SEG-6 … SEG-15).
+// supervertex (paper §5.1; spec/segmentation.md SEG-6 … SEG-14).
 //
 // Edge weight w = 1 − nᵢ·nⱼ over the edges of the faces. Edges are taken in increasing (w, edge
 // id) order (a total order, so the result is deterministic and independent of the thread count);
-// components A ≠ B over an edge w merge when w ≤ τ(A) and w ≤ τ(B), where τ(C) = k/|C| for a
+// components A ≠ B over an edge w merge when w ≤ τ(A) and w ≤ τ(B), where τ = k for a
 // single vertex and τ = w + k/|C| after the merge of C over w. A second pass over the same order
 // joins every pair of components across an edge where either has fewer than `min_size` vertices.
 //
@@ -12,7 +12,7 @@
 //  - `paper` (default): the paper's user-facing parameters (smoothing 0.5, k 500, min size 20).
 //    Normals area-weighted and bilateral-filtered (vertex_normals, paper flavour). Each undirected
 //    edge once. Weights are scaled: the merge test runs on w' = weight_scale · w, so k is in units
-//    of w' (SEG-9 says why the scale is kPaperWeightScale).
+//    of w' (SEG-9 says why the scale is kPaperWeightScale = 1000).
 //  - `scannet`: ScanNet's public Segmentator exactly (defaults k 0.01, min size 20): its normals,
 //    three directed edges per face (f₀,f₁), (f₀,f₂), (f₂,f₁) with duplicates, convex squaring
 //    w ← w² when n_b·normalize(p_b − p_a) > 0, float arithmetic as there. Ties in w, which
@@ -71,8 +71,9 @@ struct GraphSegmentationResult {
   GraphSegmentationStats stats;
 };
 
-// positions: #V by 3; faces: #F by 3 vertex indices (each < #V), 3·#F < 2³². Options must be
-// valid (validate()); an unreferenced vertex is a supervertex of its own.
+// positions: #V by 3; faces: #F by 3 vertex indices (each < #V). Throws std::invalid_argument
+// when options.validate() is not empty and std::length_error unless #V < 2³¹ and 3·#F < 2³²
+// (callers' bugs: the command validates first). An unreferenced vertex is a supervertex of its own.
 GraphSegmentationResult graph_segmentation(const PositionsView& positions, const FacesView& faces,
                                            const GraphSegmentationOptions& options);
 

@@ -1,6 +1,6 @@
 #pragma once
 // MRF grouping of supervertices into regions (paper §5.2) and the §6 split (MRF re-run on a
-// subset with two supervertices forced apart); spec/segmentation.md SEG-16 … SEG-29.
+// subset with two supervertices forced apart); spec/segmentation.md SEG-16 … SEG-26.
 //
 // Nodes are supervertices with their mean colour c̄ (RGB / 255) and mean normal n̄ (normalised);
 // edges join supervertices that share a mesh edge. Energy of a labelling L (classes = labels):
@@ -11,8 +11,9 @@
 //   pseudo-observations, so that a class of one supervertex has a finite, non-degenerate
 //   likelihood (SEG-18).
 // Optimiser (deterministic, SEG-20): greedy merging of adjacent classes in order of energy decrease
-// (a heap, re-scored locally after each merge) until no merge lowers E, then ICM sweeps in which
-// single supervertices move to a neighbouring or a new class; repeated while either changes L.
+// (a heap of each class's best merge, re-scored lazily after each merge) until no merge lowers E,
+// then ICM sweeps in which single supervertices move to a neighbouring or a new class; repeated
+// while ICM moves anything.
 // Regions are the connected parts of the final classes, numbered by their smallest node.
 
 #include <Eigen/Core>

@@ -102,11 +102,12 @@ inline std::array<std::uint32_t, 2> half_edge_ends(const FacesView& faces, std::
   return {a, b};
 }
 
-// positions: #V by 3; faces: #F by 3 vertex indices (each < #V).
+// positions: #V by 3; faces: #F by 3 vertex indices (each < #V). Throws std::invalid_argument
+// when options.validate() is not empty.
 VertexNormalsResult vertex_normals(const PositionsView& positions, const FacesView& faces,
                                    const VertexNormalsOptions& options);
 
-// The same with the vertex graph already built (`edges` from vertex_graph_edges).
+// The same with the vertex graph already built (`edges` from vertex_graph_edges; empty: no filter).
 VertexNormalsResult vertex_normals(const PositionsView& positions, const FacesView& faces,
                                    std::span<const std::uint32_t> edges, const VertexNormalsOptions& options);
 
