@@ -8,6 +8,7 @@ add_library(sm_algorithms STATIC
   view_camera.cpp
   # -- meshing and the synthetic scene generator --
   marching_cubes.cpp
+  page_memory.cpp
   scene_furnish.cpp
   scene_generator.cpp
   scene_layout.cpp

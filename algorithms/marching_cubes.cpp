@@ -1,4 +1,5 @@
 #include "algorithms/marching_cubes.hpp"
+#include "algorithms/page_memory.hpp"
 
 #include <sys/mman.h>
 #include <tbb/blocked_range.h>
@@ -145,15 +146,6 @@ struct Foreign {
 };
 
 constexpr std::size_t kHugePage = std::size_t{2} << 20;
-
-// Large outputs are first-touched right away; transparent huge pages make that ~20× cheaper.
-void advise_huge_pages(void* p, std::size_t bytes) {
-  constexpr std::uintptr_t kHuge = kHugePage;
-  if (bytes < 2 * kHuge) return;
-  const auto begin = (reinterpret_cast<std::uintptr_t>(p) + kHuge - 1) & ~(kHuge - 1);
-  const auto end = (reinterpret_cast<std::uintptr_t>(p) + bytes) & ~(kHuge - 1);
-  if (end > begin) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
-}
 
 // A bump allocator over huge-page-backed segments, one per thread: the per-block meshes live
 // until the blocks are stitched, and thousands of small fresh vectors would pay a page fault

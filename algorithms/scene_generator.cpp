@@ -1,3 +1,4 @@
+#include "algorithms/page_memory.hpp"
 #include "algorithms/scene_generator.hpp"
 
 #include <sys/mman.h>
@@ -28,15 +29,6 @@ constexpr std::string_view kCategories[] = {
 constexpr int kBlock = 8;
 constexpr double kTolerance = 0.04;  // accept a pass within 4 % (the promise is 5 %)
 constexpr double kTypicalArea = 130.0;  // m² of surface in a furnished room, for the first guess
-
-// Large outputs are written once, right away: transparent huge pages make the first touch cheap.
-void advise_huge_pages(void* p, std::size_t bytes) {
-  constexpr std::uintptr_t kHuge = std::uintptr_t{2} << 20;
-  if (bytes < 2 * kHuge) return;
-  const auto begin = (reinterpret_cast<std::uintptr_t>(p) + kHuge - 1) & ~(kHuge - 1);
-  const auto end = (reinterpret_cast<std::uintptr_t>(p) + bytes) & ~(kHuge - 1);
-  if (end > begin) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
-}
 
 // ---- meshing ----
 

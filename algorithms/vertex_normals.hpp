@@ -27,43 +27,10 @@
 #include <string>
 #include <vector>
 
+#include "algorithms/page_memory.hpp"
 #include "algorithms/rasterize.hpp"  // PositionsView, FacesView
 
 namespace sm::algo {
-
-// Bulk scratch and edge arrays come straight from the kernel: 2 MiB-aligned with transparent huge
-// pages advised (the first touch of fresh pages is what large passes pay for, DESIGN.md), and
-// unmapped when freed, so that a phase's temporaries leave the resident set before the next
-// phase (glibc keeps freed heap blocks mapped once its mmap threshold has grown). Small blocks
-// use malloc.
-void* page_allocate(std::size_t bytes);
-void page_deallocate(void* p, std::size_t bytes) noexcept;
-
-// Elements are default-initialised: a vector of n trivial elements is not zeroed.
-template <typename T>
-struct PageAllocator {
-  using value_type = T;
-  PageAllocator() = default;
-  template <typename U>
-  PageAllocator(const PageAllocator<U>&) noexcept {}
-  T* allocate(std::size_t n) {
-    if (n > static_cast<std::size_t>(-1) / sizeof(T)) throw std::bad_array_new_length();
-    return static_cast<T*>(page_allocate(n * sizeof(T)));
-  }
-  void deallocate(T* p, std::size_t n) noexcept { page_deallocate(p, n * sizeof(T)); }
-  template <typename U>
-  void construct(U* p) noexcept(std::is_nothrow_default_constructible_v<U>) {
-    ::new (static_cast<void*>(p)) U;
-  }
-  template <typename U, typename... Args>
-  void construct(U* p, Args&&... args) {
-    ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
-  }
-  template <typename U>
-  bool operator==(const PageAllocator<U>&) const noexcept { return true; }
-};
-template <typename T>
-using PageVector = std::vector<T, PageAllocator<T>>;
 
 using NormalsMatrix = Eigen::Matrix<float, Eigen::Dynamic, 3, Eigen::RowMajor>;  // #V by 3
 
