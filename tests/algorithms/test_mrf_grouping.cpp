@@ -11,6 +11,7 @@
 
 #include "algorithms/graph_segmentation.hpp"
 #include "algorithms/mrf_grouping.hpp"
+#include "tests/support/shared_data.hpp"
 #include "algorithms/scene_generator.hpp"
 #include "format/mesh_io.hpp"
 
@@ -66,13 +67,7 @@ Patchwork patchwork(int n, int block, Paint paint, float color_noise = 6.0f, std
 
 const Eigen::Vector3f kRed(200, 40, 40), kGreen(40, 180, 60), kBlue(50, 60, 210);
 
-std::filesystem::path data_root() {
-  if (const char* src = std::getenv("SM_SOURCE_DIR")) {
-    const auto p = std::filesystem::path(src) / ".." / "shared" / "data";
-    if (std::filesystem::exists(p)) return p;
-  }
-  return "/work/shared/data";
-}
+std::filesystem::path data_root() { return sm::testing::shared_data_dir(); }
 
 // Σ over singletons of the unaries, plus γ per adjacent pair (all labels different).
 double initial_energy(const SupervertexGraph& g, std::uint32_t count, const MrfGroupingOptions& o) {

@@ -28,6 +28,7 @@
 #include "algorithms/scene_generator.hpp"
 #include "format/mesh_io.hpp"
 #include "model/mesh.hpp"
+#include "tests/support/shared_data.hpp"
 #include "tests/bench/bench_report.hpp"
 #include "tests/support/temp_dir.hpp"
 
@@ -68,13 +69,7 @@ double median(std::vector<T> v) {
   return v[v.size() / 2];
 }
 
-std::filesystem::path data_root() {
-  if (const char* src = std::getenv("SM_SOURCE_DIR")) {
-    const auto p = std::filesystem::path(src) / ".." / "shared" / "data";
-    if (std::filesystem::exists(p)) return p;
-  }
-  return "/work/shared/data";
-}
+std::filesystem::path data_root() { return sm::testing::shared_data_dir(); }
 
 }  // namespace
 

@@ -12,6 +12,7 @@
 
 #include "format/mesh_io.hpp"
 #include "tests/support/scenes.hpp"
+#include "tests/support/shared_data.hpp"
 #include "tests/support/temp_dir.hpp"
 
 using namespace sm;
@@ -479,7 +480,7 @@ TEST_CASE("reading a mesh with an unknown extension is an error naming the file"
 }
 
 TEST_CASE("the ScanNet scene0000_00 mesh reads with 81,369 vertices, 153,587 faces and colours") {
-  const std::filesystem::path scan = "/work/shared/data/scannet/scene0000_00/scene0000_00_vh_clean_2.ply";
+  const std::filesystem::path scan = sm::testing::shared_data_dir() / "scannet/scene0000_00/scene0000_00_vh_clean_2.ply";
   if (!std::filesystem::exists(scan)) {
     MESSAGE("skipped: " << scan << " is absent");
     return;

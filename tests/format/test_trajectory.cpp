@@ -6,6 +6,7 @@
 
 #include "algorithms/camera_path.hpp"
 #include "format/trajectory.hpp"
+#include "tests/support/shared_data.hpp"
 #include "tests/support/temp_dir.hpp"
 
 using namespace sm;
@@ -38,7 +39,7 @@ TEST_CASE("TRAJ-2: a malformed trajectory.log names the line") {
 }
 
 TEST_CASE("TRAJ-3: the Redwood sample trajectory reads (when the shared data is present)") {
-  const std::filesystem::path path = "/work/shared/data/rgbd/livingroom1-synthetic/trajectory.log";
+  const std::filesystem::path path = sm::testing::shared_data_dir() / "rgbd/livingroom1-synthetic/trajectory.log";
   if (!std::filesystem::exists(path)) return;
   auto r = format::read_trajectory_log(path);
   REQUIRE(r);
