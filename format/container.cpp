@@ -1,4 +1,5 @@
 #include "format/container.hpp"
+#include "format/fixed_fields.hpp"
 
 #include <xxhash.h>
 #include <zstd.h>
@@ -22,17 +23,6 @@ struct Entry {
   std::uint32_t kind, compression;
   std::uint64_t offset, stored_size, raw_size, checksum, reserved;
 };
-
-template <typename T>
-void put(std::vector<std::byte>& out, std::size_t at, T value) {
-  std::memcpy(out.data() + at, &value, sizeof value);
-}
-template <typename T>
-T get(std::span<const std::byte> in, std::size_t at) {
-  T value;
-  std::memcpy(&value, in.data() + at, sizeof value);
-  return value;
-}
 
 Error damaged(const std::string& what, std::uint64_t offset, const std::string& section = "header") {
   return Error(ErrorCode::corrupt_data, what, "section " + section + " at offset " + std::to_string(offset));
@@ -70,47 +60,47 @@ Result<std::vector<std::byte>> write_container(std::span<const SectionInput> sec
     }
     out.resize(offset + stored);
     const std::size_t e = kHeaderSize + i * kEntrySize;
-    put<std::uint32_t>(out, e, static_cast<std::uint32_t>(s.kind));
-    put<std::uint32_t>(out, e + 4, kCompressionZstd);
-    put<std::uint64_t>(out, e + 8, offset);
-    put<std::uint64_t>(out, e + 16, stored);
-    put<std::uint64_t>(out, e + 24, s.bytes.size());
-    put<std::uint64_t>(out, e + 32, XXH3_64bits(out.data() + offset, stored));
-    put<std::uint64_t>(out, e + 40, 0);
+    put_field<std::uint32_t>(out, e, static_cast<std::uint32_t>(s.kind));
+    put_field<std::uint32_t>(out, e + 4, kCompressionZstd);
+    put_field<std::uint64_t>(out, e + 8, offset);
+    put_field<std::uint64_t>(out, e + 16, stored);
+    put_field<std::uint64_t>(out, e + 24, s.bytes.size());
+    put_field<std::uint64_t>(out, e + 32, XXH3_64bits(out.data() + offset, stored));
+    put_field<std::uint64_t>(out, e + 40, 0);
   }
   ZSTD_freeCCtx(cctx);
   std::memcpy(out.data(), kMagic, 8);
-  put<std::uint32_t>(out, 8, kFormatVersion);
-  put<std::uint32_t>(out, 12, 0);
-  put<std::uint32_t>(out, 16, static_cast<std::uint32_t>(sections.size()));
-  put<std::uint32_t>(out, 20, 0);
-  put<std::uint64_t>(out, 24, XXH3_64bits(out.data() + kHeaderSize, table_size));
-  put<std::uint64_t>(out, 32, XXH3_64bits(out.data(), 32));
+  put_field<std::uint32_t>(out, 8, kFormatVersion);
+  put_field<std::uint32_t>(out, 12, 0);
+  put_field<std::uint32_t>(out, 16, static_cast<std::uint32_t>(sections.size()));
+  put_field<std::uint32_t>(out, 20, 0);
+  put_field<std::uint64_t>(out, 24, XXH3_64bits(out.data() + kHeaderSize, table_size));
+  put_field<std::uint64_t>(out, 32, XXH3_64bits(out.data(), 32));
   return out;
 }
 
 Result<std::vector<Section>> read_container(std::span<const std::byte> file) {
   if (file.size() < kHeaderSize) return damaged("file is " + std::to_string(file.size()) + " bytes, shorter than the header", 0);
   if (std::memcmp(file.data(), kMagic, 8) != 0) return damaged("not a scenemark document (bad magic)", 0);
-  if (get<std::uint64_t>(file, 32) != XXH3_64bits(file.data(), 32)) return damaged("header checksum mismatch", 0);
-  const auto version = get<std::uint32_t>(file, 8);
+  if (get_field<std::uint64_t>(file, 32) != XXH3_64bits(file.data(), 32)) return damaged("header checksum mismatch", 0);
+  const auto version = get_field<std::uint32_t>(file, 8);
   if (version == 0 || version > kFormatVersion)
     return Error(ErrorCode::unsupported, "format version " + std::to_string(version) + " is newer than this reader (" +
                                              std::to_string(kFormatVersion) + ")", "header at offset 8");
-  const auto count = get<std::uint32_t>(file, 16);
+  const auto count = get_field<std::uint32_t>(file, 16);
   if (count > kMaxSections) return damaged(std::to_string(count) + " sections is more than " + std::to_string(kMaxSections), 16);
   const std::size_t table_end = kHeaderSize + std::size_t{count} * kEntrySize;
   if (file.size() < table_end) return damaged("section table runs past the end of the file", kHeaderSize);
-  if (get<std::uint64_t>(file, 24) != XXH3_64bits(file.data() + kHeaderSize, table_end - kHeaderSize))
+  if (get_field<std::uint64_t>(file, 24) != XXH3_64bits(file.data() + kHeaderSize, table_end - kHeaderSize))
     return damaged("section table checksum mismatch", kHeaderSize);
 
   std::vector<Section> sections;
   ZSTD_DCtx* dctx = ZSTD_createDCtx();
   for (std::uint32_t i = 0; i < count; ++i) {
     const std::size_t e = kHeaderSize + std::size_t{i} * kEntrySize;
-    Entry entry{get<std::uint32_t>(file, e),      get<std::uint32_t>(file, e + 4),  get<std::uint64_t>(file, e + 8),
-                get<std::uint64_t>(file, e + 16), get<std::uint64_t>(file, e + 24), get<std::uint64_t>(file, e + 32),
-                get<std::uint64_t>(file, e + 40)};
+    Entry entry{get_field<std::uint32_t>(file, e),      get_field<std::uint32_t>(file, e + 4),  get_field<std::uint64_t>(file, e + 8),
+                get_field<std::uint64_t>(file, e + 16), get_field<std::uint64_t>(file, e + 24), get_field<std::uint64_t>(file, e + 32),
+                get_field<std::uint64_t>(file, e + 40)};
     const std::string name = section_name(entry.kind);
     auto fail = [&](const std::string& what) {
       ZSTD_freeDCtx(dctx);

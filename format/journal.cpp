@@ -1,3 +1,4 @@
+#include "format/fixed_fields.hpp"
 #include "format/journal.hpp"
 
 #include <capnp/message.h>
@@ -25,17 +26,6 @@ constexpr std::uint32_t kVersion = 1;
 constexpr std::uint32_t kRecordMagic = 0x4345524A;  // "JREC"
 constexpr std::size_t kRecordHeader = 16;
 constexpr std::uint32_t kMaxRecord = std::uint32_t{1} << 31;
-
-template <typename T>
-void put(std::vector<std::byte>& out, std::size_t at, T v) {
-  std::memcpy(out.data() + at, &v, sizeof v);
-}
-template <typename T>
-T get(std::span<const std::byte> in, std::size_t at) {
-  T v;
-  std::memcpy(&v, in.data() + at, sizeof v);
-  return v;
-}
 
 Result<ops::Change> decode_record(std::span<const std::byte> payload) {
   const unsigned long long raw = ZSTD_getFrameContentSize(payload.data(), payload.size());
@@ -66,11 +56,11 @@ std::filesystem::path journal_path(const std::filesystem::path& document) {
 std::vector<std::byte> encode_journal_header(const model::Uuid& base_head) {
   std::vector<std::byte> h(kHeaderSize);
   std::memcpy(h.data(), kMagic, 8);
-  put<std::uint32_t>(h, 8, kVersion);
-  put<std::uint32_t>(h, 12, 0);
-  put<std::uint64_t>(h, 16, base_head.hi);
-  put<std::uint64_t>(h, 24, base_head.lo);
-  put<std::uint64_t>(h, 32, XXH3_64bits(h.data(), 32));
+  put_field<std::uint32_t>(h, 8, kVersion);
+  put_field<std::uint32_t>(h, 12, 0);
+  put_field<std::uint64_t>(h, 16, base_head.hi);
+  put_field<std::uint64_t>(h, 24, base_head.lo);
+  put_field<std::uint64_t>(h, 32, XXH3_64bits(h.data(), 32));
   return h;
 }
 
@@ -86,9 +76,9 @@ std::vector<std::byte> encode_journal_record(const ops::Change& change) {
   const std::size_t stored = ZSTD_compress(out.data() + kRecordHeader, out.size() - kRecordHeader, bytes.begin(), bytes.size(), 1);
   SM_ASSERT(!ZSTD_isError(stored), "zstd cannot compress a journal record");
   out.resize(kRecordHeader + stored);
-  put<std::uint32_t>(out, 0, kRecordMagic);
-  put<std::uint32_t>(out, 4, static_cast<std::uint32_t>(stored));
-  put<std::uint64_t>(out, 8, XXH3_64bits(out.data() + kRecordHeader, stored));
+  put_field<std::uint32_t>(out, 0, kRecordMagic);
+  put_field<std::uint32_t>(out, 4, static_cast<std::uint32_t>(stored));
+  put_field<std::uint64_t>(out, 8, XXH3_64bits(out.data() + kRecordHeader, stored));
   return out;
 }
 
@@ -102,13 +92,13 @@ Result<JournalContents> decode_journal(std::span<const std::byte> image) {
   }
   if (image.size() < kHeaderSize || std::memcmp(image.data(), kMagic, 8) != 0)
     return Error(ErrorCode::corrupt_data, "not a scenemark journal", "journal header at offset 0");
-  if (get<std::uint64_t>(image, 32) != XXH3_64bits(image.data(), 32))
+  if (get_field<std::uint64_t>(image, 32) != XXH3_64bits(image.data(), 32))
     return Error(ErrorCode::corrupt_data, "journal header checksum mismatch", "journal header at offset 0");
-  if (get<std::uint32_t>(image, 8) != kVersion)
-    return Error(ErrorCode::unsupported, "journal version " + std::to_string(get<std::uint32_t>(image, 8)),
+  if (get_field<std::uint32_t>(image, 8) != kVersion)
+    return Error(ErrorCode::unsupported, "journal version " + std::to_string(get_field<std::uint32_t>(image, 8)),
                  "journal header at offset 8");
   JournalContents out;
-  out.base_head = {get<std::uint64_t>(image, 16), get<std::uint64_t>(image, 24)};
+  out.base_head = {get_field<std::uint64_t>(image, 16), get_field<std::uint64_t>(image, 24)};
   std::size_t at = kHeaderSize;
   auto torn = [&](std::string reason) {
     out.torn_at = at;
@@ -119,8 +109,8 @@ Result<JournalContents> decode_journal(std::span<const std::byte> image) {
       torn("record header cut short");
       break;
     }
-    const auto magic = get<std::uint32_t>(image, at);
-    const auto length = get<std::uint32_t>(image, at + 4);
+    const auto magic = get_field<std::uint32_t>(image, at);
+    const auto length = get_field<std::uint32_t>(image, at + 4);
     if (magic != kRecordMagic || length > kMaxRecord) {
       torn("bad record frame");
       break;
@@ -130,7 +120,7 @@ Result<JournalContents> decode_journal(std::span<const std::byte> image) {
       break;
     }
     const auto payload = image.subspan(at + kRecordHeader, length);
-    if (XXH3_64bits(payload.data(), payload.size()) != get<std::uint64_t>(image, at + 8)) {
+    if (XXH3_64bits(payload.data(), payload.size()) != get_field<std::uint64_t>(image, at + 8)) {
       torn("record checksum mismatch");
       break;
     }
