@@ -52,7 +52,7 @@ Verb add_verify(CLI::App& app, const GlobalOptions&) {
               for (const auto& c : checks) std::printf("%-11s %s  %s\n", c.name.c_str(), c.ok ? "ok    " : "FAILED", c.detail.c_str());
             }
             if (all) return ok;
-            return checks.front().ok ? verification_failed : exit_code_for(Error(ErrorCode::corrupt_data, ""));
+            return checks.front().ok ? verification_failed : invalid_input;  // the file itself is unreadable
           }};
 }
 

@@ -42,14 +42,11 @@ Result<SegmentReport> segment(ChangeBuilder& b, const SegmentRequest& request) {
     start = std::chrono::steady_clock::now();
     // Meshes without colours group by normals alone (a uniform grey carries no information).
     Eigen::Matrix<std::uint8_t, Eigen::Dynamic, 3, Eigen::RowMajor> grey;
-    Eigen::Map<const Eigen::Matrix<std::uint8_t, Eigen::Dynamic, 3, Eigen::RowMajor>> colors(
-        mesh.has_colors() ? mesh.colors()[0].data() : nullptr, mesh.has_colors() ? Eigen::Index(mesh.vertex_count()) : 0, 3);
     if (!mesh.has_colors()) grey.setConstant(Eigen::Index(mesh.vertex_count()), 3, 128);
-    const auto grouping = mesh.has_colors()
-                              ? algo::mrf_grouping(mesh.face_matrix(), graph.normals, colors, graph.supervertex,
-                                                   graph.supervertex_count, request.mrf)
-                              : algo::mrf_grouping(mesh.face_matrix(), graph.normals, grey, graph.supervertex,
-                                                   graph.supervertex_count, request.mrf);
+    const Eigen::Map<const Eigen::Matrix<std::uint8_t, Eigen::Dynamic, 3, Eigen::RowMajor>> colors(
+        mesh.has_colors() ? mesh.colors()[0].data() : grey.data(), Eigen::Index(mesh.vertex_count()), 3);
+    const auto grouping = algo::mrf_grouping(mesh.face_matrix(), graph.normals, colors, graph.supervertex,
+                                             graph.supervertex_count, request.mrf);
     if (!grouping.error.empty()) return Error(ErrorCode::invalid_argument, grouping.error);
     report.mrf_seconds = seconds_since(start);
     region_of = grouping.region;
