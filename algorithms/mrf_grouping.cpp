@@ -21,14 +21,16 @@ constexpr double kSeparate = 1e9;  // ψ for equal labels of the two stroke ends
 struct Stats {
   std::array<double, 19> v{};  // n | colour: s0 s1 s2 q00 q01 q02 q11 q12 q22 | normal: the same
 
-  static Stats of(const Eigen::Vector3d& c, const Eigen::Vector3d& nn) {
+  // One node of weight w: w samples at (c, nn).
+  static Stats of(const Eigen::Vector3d& c, const Eigen::Vector3d& nn, double w) {
     Stats s;
-    s.v[0] = 1;
+    s.v[0] = w;
     for (int b = 0; b < 2; ++b) {
       const Eigen::Vector3d& x = b == 0 ? c : nn;
       double* f = s.v.data() + 1 + 9 * b;
-      f[0] = x(0), f[1] = x(1), f[2] = x(2);
-      f[3] = x(0) * x(0), f[4] = x(0) * x(1), f[5] = x(0) * x(2), f[6] = x(1) * x(1), f[7] = x(1) * x(2), f[8] = x(2) * x(2);
+      f[0] = w * x(0), f[1] = w * x(1), f[2] = w * x(2);
+      f[3] = w * x(0) * x(0), f[4] = w * x(0) * x(1), f[5] = w * x(0) * x(2), f[6] = w * x(1) * x(1),
+      f[7] = w * x(1) * x(2), f[8] = w * x(2) * x(2);
     }
     return s;
   }
@@ -521,11 +523,18 @@ MrfGroupingResult mrf_grouping(const SupervertexFeatures& features, const Superv
         }
     if (edges > 0 && total > 0) mean_boundary = total / static_cast<double>(edges);
   }
+  double mean_size = 1.0;
+  if (options.size_weighted) {
+    double total = 0;
+    for (std::size_t k = 0; k < n; ++k) total += features.size[sv_of[k]];
+    if (n > 0 && total > 0) mean_size = total / static_cast<double>(n);
+  }
   std::vector<std::vector<Edge>> adj(n);
   std::vector<Stats> node(n);
   for (std::size_t k = 0; k < n; ++k) {
     const std::uint32_t s = sv_of[k];
-    node[k] = Stats::of(features.color.row(s).transpose(), features.normal.row(s).transpose());
+    const double weight = options.size_weighted ? std::max(features.size[s], 1u) / mean_size : 1.0;
+    node[k] = Stats::of(features.color.row(s).transpose(), features.normal.row(s).transpose(), weight);
     for (std::uint32_t e = graph.offsets[s]; e < graph.offsets[s + 1]; ++e) {
       const std::uint32_t t = node_of[graph.neighbour[e]];
       if (t == kNone) continue;

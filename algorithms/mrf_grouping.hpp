@@ -51,10 +51,12 @@ struct SupervertexFeatures {
 
 struct MrfGroupingOptions {
   double gamma = 0.5;           // Potts weight γ (paper: 0.5; the §6 split uses a small one)
-  double color_sigma = 0.2;     // σ of the prior covariance for colour (RGB in [0, 1])
-  double normal_sigma = 0.4;    // σ of the prior covariance for normals (unit vectors)
+  double color_sigma = 0.3;     // σ of the prior covariance for colour (RGB in [0, 1])
+  double normal_sigma = 0.5;    // σ of the prior covariance for normals (unit vectors)
   double prior_strength = 3.0;  // κ: pseudo-observations of the prior covariance
-  bool boundary_weighted = false;  // wᵢⱼ ∝ shared boundary instead of 1
+  // Defaults measured in spec/segmentation.md SEG-19: both weightings on.
+  bool boundary_weighted = true;   // wᵢⱼ ∝ shared boundary (relative to the mean) instead of 1
+  bool size_weighted = true;       // a node's unary weighs its vertex count relative to the mean
   int max_rounds = 4;              // greedy + ICM rounds
   int icm_sweeps = 5;              // per round, at most
   // Group only these supervertices (empty: all); edges leaving the subset are ignored.

@@ -112,4 +112,25 @@ OceResult oce(std::span<const std::int32_t> ground_truth, std::span<const std::u
   return oce_impl(ground_truth, segmentation, weight);
 }
 
+std::vector<std::int32_t> without_label_boundaries(std::span<const std::int32_t> labels,
+                                                   std::span<const std::array<std::uint32_t, 3>> faces,
+                                                   unsigned rings) {
+  std::vector<std::int32_t> out(labels.begin(), labels.end());
+  if (rings == 0) return out;
+  const std::size_t n = labels.size();
+  auto in_range = [n](const std::array<std::uint32_t, 3>& f) { return f[0] < n && f[1] < n && f[2] < n; };
+  std::vector<std::uint8_t> band(n, 0), next;
+  for (const auto& f : faces)
+    if (in_range(f) && (labels[f[0]] != labels[f[1]] || labels[f[1]] != labels[f[2]])) band[f[0]] = band[f[1]] = band[f[2]] = 1;
+  for (unsigned r = 1; r < rings; ++r) {
+    next = band;
+    for (const auto& f : faces)
+      if (in_range(f) && (band[f[0]] | band[f[1]] | band[f[2]])) next[f[0]] = next[f[1]] = next[f[2]] = 1;
+    band.swap(next);
+  }
+  for (std::size_t v = 0; v < n; ++v)
+    if (band[v]) out[v] = -1;
+  return out;
+}
+
 }  // namespace sm::algo

@@ -14,8 +14,10 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <array>
 #include <span>
 #include <string>
+#include <vector>
 
 namespace sm::algo {
 
@@ -34,6 +36,14 @@ struct OceResult {
 // No counted element: OCE 0.
 OceResult oce(std::span<const std::int32_t> ground_truth, std::span<const std::int32_t> segmentation,
               std::span<const double> weight = {});
+// Boundary tolerance (SEG-34): the labels with every element within `rings` face rings of a
+// label boundary set to −1 (unlabelled), so that OCE ignores them. Ring 1 is every vertex of a
+// face whose vertices carry different labels; ring r + 1 adds the vertices of faces touching
+// ring r. Faces index `labels`; an index out of range is skipped (callers check meshes first).
+std::vector<std::int32_t> without_label_boundaries(std::span<const std::int32_t> labels,
+                                                   std::span<const std::array<std::uint32_t, 3>> faces,
+                                                   unsigned rings);
+
 // The same for unsigned segment ids (supervertex or region ids), which are never unlabelled.
 OceResult oce(std::span<const std::int32_t> ground_truth, std::span<const std::uint32_t> segmentation,
               std::span<const double> weight = {});

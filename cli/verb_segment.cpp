@@ -1,5 +1,5 @@
 // scenemark segment DOC [--mode …] [--k …] [--min-size …] [--smoothing …] [--gamma …]
-// scenemark eval oce DOC --truth TRUTH [--level …] [--json]
+// scenemark eval oce DOC --truth TRUTH [--level …] [--area] [--boundary-tolerance R] [--json]
 #include <cstdio>
 
 #include "cli/cli_support.hpp"
@@ -20,6 +20,7 @@ struct SegmentArgs {
 struct OceArgs {
   std::string document, truth, level = "region";
   bool area = false, json = false;
+  unsigned boundary_tolerance = 0;
 };
 }  // namespace
 
@@ -75,6 +76,9 @@ Verb add_eval(CLI::App& app, const GlobalOptions&) {
   oce->add_option("--truth", args->truth, "Ground-truth document over the same mesh")->required();
   oce->add_option("--level", args->level, "supervertex | region")->check(CLI::IsMember({"supervertex", "region"}));
   oce->add_flag("--area", args->area, "Weigh vertices by surface area instead of counting them");
+  oce->add_option("--boundary-tolerance", args->boundary_tolerance,
+                  "Leave out vertices within this many face rings of a ground-truth object boundary (default 0)")
+      ->check(CLI::Range(0u, 100u));
   oce->add_flag("--json", args->json, "Print one JSON object");
   return {cmd, [args]() -> VerbResult {
             auto doc = format::DocumentStore::open(args->document, format::OpenMode::read);
@@ -84,6 +88,7 @@ Verb add_eval(CLI::App& app, const GlobalOptions&) {
             ops::OceRequest request;
             request.level = args->level == "supervertex" ? ops::Level::supervertex : ops::Level::region;
             request.area_weighted = args->area;
+            request.boundary_tolerance = args->boundary_tolerance;
             auto r = ops::evaluate_oce(doc->history().current(), truth->history().current(), request);
             if (!r) return report(r.error());
             if (args->json)

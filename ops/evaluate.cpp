@@ -39,7 +39,8 @@ Result<algo::OceResult> evaluate_oce(const model::Document& doc, const model::Do
     return Error(ErrorCode::invalid_argument, "the document and the ground truth are not over the same mesh");
   if (!doc.is_segmented()) return Error(ErrorCode::precondition, "the document is not segmented (run segment first)");
   if (!truth.is_segmented()) return Error(ErrorCode::precondition, "the ground truth is not segmented");
-  const auto g = vertex_labels(truth, Level::region);
+  const auto g = algo::without_label_boundaries(vertex_labels(truth, Level::region), truth.mesh().faces(),
+                                                request.boundary_tolerance);
   const auto s = vertex_labels(doc, request.level);
   const auto weights = request.area_weighted ? vertex_areas(doc.mesh()) : std::vector<double>{};
   auto result = algo::oce(g, s, weights);

@@ -12,6 +12,7 @@ enum class Level { supervertex, region };
 struct OceRequest {
   Level level = Level::region;
   bool area_weighted = false;  // weigh vertices by a third of their faces' area
+  unsigned boundary_tolerance = 0;  // face rings around the truth's object boundaries left out (SEG-34)
 };
 
 // The ground truth's regions are its objects; unsegmented truth is an error. Both documents

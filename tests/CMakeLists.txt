@@ -50,7 +50,7 @@ target_compile_definitions(sm_format_tests PRIVATE SM_CRASH_WORKER="$<TARGET_FIL
 add_dependencies(sm_format_tests sm_crash_worker)
 
 sm_test_suite(sm_cli_tests cli/test_cli.cpp)
-target_link_libraries(sm_cli_tests PRIVATE sm_format)
+target_link_libraries(sm_cli_tests PRIVATE sm_format nlohmann_json::nlohmann_json)
 target_compile_definitions(sm_cli_tests PRIVATE SM_CLI_PATH="$<TARGET_FILE:scenemark>")
 add_dependencies(sm_cli_tests scenemark)
 

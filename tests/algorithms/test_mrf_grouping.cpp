@@ -11,6 +11,7 @@
 
 #include "algorithms/graph_segmentation.hpp"
 #include "algorithms/mrf_grouping.hpp"
+#include "algorithms/oce.hpp"
 #include "tests/support/shared_data.hpp"
 #include "algorithms/scene_generator.hpp"
 #include "format/mesh_io.hpp"
@@ -293,4 +294,40 @@ TEST_CASE("SEG-19: on scene0000_00 with scannet supervertices, regions are at mo
   REQUIRE(r.error.empty());
   MESSAGE(g.supervertex_count << " supervertices, " << r.region_count << " regions");
   CHECK(r.region_count * 3 <= g.supervertex_count);
+}
+
+// The pattern of the paper's Table 1 on generated rooms: regions score a lower OCE than the
+// supervertices they group. OCE with boundary tolerance 1 (SEG-34: the generator's truth is
+// geometric, and OCE charges a one-vertex contact at a crease with the whole region). Measured
+// (spec/segmentation.md SEG-19), 100k vertices: supervertex OCE 0.363–0.389, region OCE
+// 0.264–0.341, a gap of 0.037–0.120 per seed and 0.068 on average; the thresholds leave room for
+// noise in the generator but fail if grouping stops helping.
+TEST_CASE("SEG-19: on generated rooms, region OCE is below supervertex OCE with 3x fewer regions") {
+  double gap_sum = 0;
+  const int seeds = 4;
+  for (int seed = 1; seed <= seeds; ++seed) {
+    SceneOptions scene;
+    scene.seed = static_cast<std::uint64_t>(seed);
+    scene.target_vertices = 100'000;
+    scene.position_noise = 0.001;
+    const auto room = generate_scene(scene);
+    const auto g = graph_segmentation(room.positions, room.faces, GraphSegmentationOptions::paper());
+    const auto r = mrf_grouping(room.faces, g.normals, room.colors, g.supervertex, g.supervertex_count, MrfGroupingOptions{});
+    REQUIRE(r.error.empty());
+    std::vector<std::uint32_t> region_of_vertex(g.supervertex.size());
+    for (std::size_t v = 0; v < region_of_vertex.size(); ++v) region_of_vertex[v] = r.region[g.supervertex[v]];
+    const std::span<const std::array<std::uint32_t, 3>> faces(
+        reinterpret_cast<const std::array<std::uint32_t, 3>*>(room.faces.data()), static_cast<std::size_t>(room.faces.rows()));
+    const auto truth = without_label_boundaries(
+        std::span<const std::int32_t>(room.instance_of_vertex.data(), static_cast<std::size_t>(room.instance_of_vertex.size())),
+        faces, 1);
+    const double sv_oce = oce(truth, std::span<const std::uint32_t>(g.supervertex)).oce;
+    const double region_oce = oce(truth, std::span<const std::uint32_t>(region_of_vertex)).oce;
+    MESSAGE("seed " << seed << ": " << g.supervertex_count << " supervertices OCE " << sv_oce << ", " << r.region_count
+                    << " regions OCE " << region_oce);
+    CHECK(r.region_count * 3 <= g.supervertex_count);
+    CHECK(region_oce < sv_oce - 0.015);
+    gap_sum += sv_oce - region_oce;
+  }
+  CHECK(gap_sum / seeds > 0.04);
 }

@@ -108,3 +108,32 @@ TEST_CASE("SEG-33: OCE reports inputs of different sizes and bad weights as erro
   const std::vector<std::uint32_t> ids = {4, 4, 9};
   CHECK(oce(Labels{1, 1, 2}, ids).oce == 0.0);
 }
+
+TEST_CASE("SEG-34: boundary tolerance unlabels the vertices within R face rings of a label boundary") {
+  // A strip of 6 vertices, 0-1-2-3-4-5 along x, two rows (top row 6 … 11); faces between
+  // neighbouring columns. Labels: columns 0–2 object 0, columns 3–5 object 1.
+  std::vector<std::array<std::uint32_t, 3>> faces;
+  for (std::uint32_t c = 0; c + 1 < 6; ++c) {
+    faces.push_back({c, c + 1, c + 7});
+    faces.push_back({c, c + 7, c + 6});
+  }
+  std::vector<std::int32_t> labels(12);
+  for (int v = 0; v < 12; ++v) labels[static_cast<std::size_t>(v)] = (v % 6) < 3 ? 0 : 1;
+  CHECK(without_label_boundaries(labels, faces, 0) == labels);
+  const auto one = without_label_boundaries(labels, faces, 1);
+  for (int v = 0; v < 12; ++v) {
+    const int column = v % 6;
+    CHECK(one[static_cast<std::size_t>(v)] == ((column == 2 || column == 3) ? -1 : labels[static_cast<std::size_t>(v)]));
+  }
+  const auto two = without_label_boundaries(labels, faces, 2);
+  for (int v = 0; v < 12; ++v) {
+    const int column = v % 6;
+    CHECK(two[static_cast<std::size_t>(v)] == ((column >= 1 && column <= 4) ? -1 : labels[static_cast<std::size_t>(v)]));
+  }
+  // A one-vertex contact no longer costs the object its whole region: segment 0 takes the
+  // boundary column 3 too (a disagreement right at the boundary).
+  std::vector<std::int32_t> seg = labels;
+  seg[3] = seg[9] = 0;
+  CHECK(oce(labels, seg).oce > 0.0);
+  CHECK(oce(one, seg).oce == 0.0);
+}

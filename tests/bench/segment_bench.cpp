@@ -9,6 +9,8 @@
 //   mrf_1500k_wall                   supervertex graph + features + grouping target 0.5 s
 //   graph_1500k_peak_rss_ratio       peak RSS growth during graph segmentation / mesh bytes, target 1.5
 //   baseline_std_sort_edges          std::sort of as many 64-bit keys as the graph has edges
+//   oce_1500k_{supervertices,regions}_r{0,1}  OCE per stage, exact and boundary tolerance 1
+//   graph_3500k_*, mrf_3500k_*       a 3.5M-vertex room: growth per vertex against 1.5M, target 1.2
 // plus supervertex and region counts, the scannet mode on the same mesh, and, when
 // ../shared/data is present, both modes on scannet/scene0000_00. `--quick`: 200k vertices, 1 run.
 
@@ -25,6 +27,7 @@
 
 #include "algorithms/graph_segmentation.hpp"
 #include "algorithms/mrf_grouping.hpp"
+#include "algorithms/oce.hpp"
 #include "algorithms/scene_generator.hpp"
 #include "format/mesh_io.hpp"
 #include "model/mesh.hpp"
@@ -171,6 +174,22 @@ int main(int argc, char** argv) {
                 "count");
   report.figure("mrf_" + tag + "_evaluations", static_cast<double>(m.evaluations), "count");
 
+  // OCE per stage against the generator's truth, exact (R = 0) and with boundary tolerance 1
+  // (SEG-34).
+  {
+    std::vector<std::uint32_t> region_of_vertex(g.supervertex.size());
+    for (std::size_t v = 0; v < region_of_vertex.size(); ++v) region_of_vertex[v] = m.region[g.supervertex[v]];
+    const std::span<const std::array<std::uint32_t, 3>> faces(
+        reinterpret_cast<const std::array<std::uint32_t, 3>*>(room.faces.data()), static_cast<std::size_t>(nf));
+    const std::span<const std::int32_t> instances(room.instance_of_vertex.data(), static_cast<std::size_t>(nv));
+    for (unsigned rings : {0u, 1u}) {
+      const auto truth = algo::without_label_boundaries(instances, faces, rings);
+      const std::string r = "_r" + std::to_string(rings);
+      report.figure("oce_" + tag + "_supervertices" + r, algo::oce(truth, std::span<const std::uint32_t>(g.supervertex)).oce, "");
+      report.figure("oce_" + tag + "_regions" + r, algo::oce(truth, std::span<const std::uint32_t>(region_of_vertex)).oce, "");
+    }
+  }
+
   // Baseline: a plain comparison sort of as many 64-bit keys as the graph has edges.
   {
     std::vector<std::uint64_t> keys(g.stats.edges);
@@ -189,6 +208,26 @@ int main(int argc, char** argv) {
     const double t = bench::median_seconds(runs, [&] { s = algo::graph_segmentation(room.positions, room.faces, scannet); });
     report.figure("scannet_mode_" + tag + "_wall", t, "s");
     report.figure("scannet_mode_" + tag + "_supervertices", s.supervertex_count, "count");
+  }
+
+  // Linear growth: the same pipeline on a 3.5M-vertex room (Segmentator: 9.9 s, 2.8x its 1.5M time).
+  if (!quick) {
+    algo::SceneOptions big_scene = scene;
+    big_scene.target_vertices = 3'500'000;
+    const auto big = algo::generate_scene(big_scene);
+    algo::GraphSegmentationResult bg;
+    const double t = bench::median_seconds(3, [&] { bg = algo::graph_segmentation(big.positions, big.faces, paper); });
+    algo::MrfGroupingResult bm;
+    const double tm = bench::median_seconds(3, [&] {
+      bm = algo::mrf_grouping(big.faces, bg.normals, big.colors, bg.supervertex, bg.supervertex_count, {});
+    });
+    const double vertex_ratio = static_cast<double>(big.positions.rows()) / static_cast<double>(nv);
+    report.figure("graph_3500k_vertices", static_cast<double>(big.positions.rows()), "count");
+    report.figure("graph_3500k_wall", t, "s");
+    report.figure("graph_3500k_growth_per_vertex_ratio", t / median(whole_s) / vertex_ratio, "x", 1.2);
+    report.figure("graph_3500k_supervertices", bg.supervertex_count, "count");
+    report.figure("mrf_3500k_wall", tm, "s", 0.5);
+    report.figure("mrf_3500k_regions", bm.region_count, "count");
   }
 
   // The real scan, when present.

@@ -2,6 +2,8 @@
 // must leave every file as it was.
 #include <doctest/doctest.h>
 
+#include <nlohmann/json.hpp>
+
 #include <fstream>
 #include <map>
 
@@ -267,6 +269,19 @@ TEST_CASE("CLI-11: segment records one undoable change; eval oce compares it wit
   auto oce = scenemark({"eval", "oce", doc, "--truth", truth, "--json"});
   REQUIRE(oce.exit_code == 0);
   CHECK(oce.out.find("\"oce\": ") != std::string::npos);
+  // Boundary tolerance 1 (SEG-34) leaves out crease vertices: never a higher error here, and
+  // the regions beat the supervertices they group.
+  auto oce_value = [&](std::vector<std::string> extra) {
+    std::vector<std::string> command{"eval", "oce", doc, "--truth", truth, "--json"};
+    command.insert(command.end(), extra.begin(), extra.end());
+    const auto r = scenemark(command);
+    REQUIRE_MESSAGE(r.exit_code == 0, r.err);
+    return nlohmann::json::parse(r.out).at("oce").get<double>();
+  };
+  const double tolerant_regions = oce_value({"--boundary-tolerance", "1"});
+  CHECK(tolerant_regions <= oce_value({}));
+  CHECK(tolerant_regions < oce_value({"--boundary-tolerance", "1", "--level", "supervertex"}));
+  CHECK(scenemark({"eval", "oce", doc, "--truth", truth, "--boundary-tolerance", "-1"}).exit_code == 2);
   CHECK(scenemark({"eval", "oce", doc, "--truth", (dir.path() / "none.smk").string()}).exit_code == 3);
 
   REQUIRE(scenemark({"undo", doc}).exit_code == 0);
