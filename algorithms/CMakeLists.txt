@@ -19,6 +19,7 @@ add_library(sm_algorithms STATIC
   vertex_normals.cpp
   graph_segmentation.cpp
   mrf_grouping.cpp
+  nearest_vertex.cpp
   oce.cpp
 )
 target_include_directories(sm_algorithms PUBLIC ${PROJECT_SOURCE_DIR})

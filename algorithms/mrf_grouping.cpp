@@ -371,6 +371,34 @@ class Solver {
   std::vector<std::uint32_t> members_;   // per class id
 };
 
+// CSR from (min << 32 | max, boundary) pairs sorted by key, each pair once.
+SupervertexGraph graph_from_pairs(const std::vector<std::pair<std::uint64_t, std::uint32_t>>& pairs, std::uint32_t count) {
+  SupervertexGraph g;
+  g.offsets.assign(std::size_t{count} + 1, 0);
+  for (const auto& [key, c] : pairs) {
+    ++g.offsets[(key >> 32) + 1];
+    ++g.offsets[(key & 0xffffffffu) + 1];
+  }
+  for (std::size_t s = 0; s < count; ++s) g.offsets[s + 1] += g.offsets[s];
+  g.neighbour.resize(g.offsets[count]);
+  g.boundary.resize(g.offsets[count]);
+  std::vector<std::uint32_t> cursor(g.offsets.begin(), g.offsets.end() - 1);
+  // Ascending neighbours per supervertex: pairs are sorted by (min, max); for s the neighbours
+  // below s come from pairs (t, s) in ascending t, those above from (s, t) in ascending t. Fill
+  // in two passes so each list is ascending.
+  for (const auto& [key, c] : pairs) {
+    const auto a = static_cast<std::uint32_t>(key >> 32), b = static_cast<std::uint32_t>(key & 0xffffffffu);
+    g.neighbour[cursor[b]] = a;  // a < b: a is a lower neighbour of b
+    g.boundary[cursor[b]++] = c;
+  }
+  for (const auto& [key, c] : pairs) {
+    const auto a = static_cast<std::uint32_t>(key >> 32), b = static_cast<std::uint32_t>(key & 0xffffffffu);
+    g.neighbour[cursor[a]] = b;
+    g.boundary[cursor[a]++] = c;
+  }
+  return g;
+}
+
 }  // namespace
 
 std::string MrfGroupingOptions::validate() const {
@@ -430,30 +458,7 @@ SupervertexGraph supervertex_adjacency(const FacesView& faces, std::span<const s
     });
     for (auto& list : per) unique.insert(unique.end(), list.begin(), list.end());
   }
-  SupervertexGraph g;
-  g.offsets.assign(std::size_t{count} + 1, 0);
-  for (const auto& [key, c] : unique) {
-    ++g.offsets[(key >> 32) + 1];
-    ++g.offsets[(key & 0xffffffffu) + 1];
-  }
-  for (std::size_t s = 0; s < count; ++s) g.offsets[s + 1] += g.offsets[s];
-  g.neighbour.resize(g.offsets[count]);
-  g.boundary.resize(g.offsets[count]);
-  std::vector<std::uint32_t> cursor(g.offsets.begin(), g.offsets.end() - 1);
-  // Ascending neighbours per supervertex: pairs are sorted by (min, max); for s the neighbours
-  // below s come from pairs (t, s) in ascending t, those above from (s, t) in ascending t. Fill
-  // in two passes so each list is ascending.
-  for (const auto& [key, c] : unique) {
-    const auto a = static_cast<std::uint32_t>(key >> 32), b = static_cast<std::uint32_t>(key & 0xffffffffu);
-    g.neighbour[cursor[b]] = a;  // a < b: a is a lower neighbour of b
-    g.boundary[cursor[b]++] = c;
-  }
-  for (const auto& [key, c] : unique) {
-    const auto a = static_cast<std::uint32_t>(key >> 32), b = static_cast<std::uint32_t>(key & 0xffffffffu);
-    g.neighbour[cursor[a]] = b;
-    g.boundary[cursor[a]++] = c;
-  }
-  return g;
+  return graph_from_pairs(unique, count);
 }
 
 SupervertexFeatures supervertex_features(const NormalsView& normals, const ColorsView& colors,
@@ -474,6 +479,52 @@ SupervertexFeatures supervertex_features(const NormalsView& normals, const Color
     if (len > 1e-12) f.normal.row(s) /= len;
   }
   return f;
+}
+
+std::pair<SupervertexFeatures, SupervertexGraph> subset_supervertex_problem(
+    const PositionsView& positions, const FacesView& faces, const ColorsView& colors,
+    std::span<const std::uint32_t> supervertex, std::uint32_t count, std::span<const std::uint32_t> subset) {
+  std::vector<std::uint8_t> in(count, 0);
+  for (const std::uint32_t s : subset) in[s] = 1;
+  SupervertexFeatures f;
+  f.color.setZero(count, 3);
+  f.normal.setZero(count, 3);
+  f.size.assign(count, 0);
+  // Sides between two subset supervertices, as (min, max) keys, counted after a sort.
+  std::vector<std::uint64_t> sides;
+  for (Eigen::Index i = 0; i < faces.rows(); ++i) {
+    const std::uint32_t v[3] = {faces(i, 0), faces(i, 1), faces(i, 2)};
+    const std::uint32_t s[3] = {supervertex[v[0]], supervertex[v[1]], supervertex[v[2]]};
+    if (!(in[s[0]] | in[s[1]] | in[s[2]])) continue;
+    const Eigen::Vector3d a = positions.row(v[0]).cast<double>(), b = positions.row(v[1]).cast<double>(),
+                          c = positions.row(v[2]).cast<double>();
+    const Eigen::Vector3d area_normal = 0.5 * (b - a).cross(c - a);  // |·| = area
+    for (int k = 0; k < 3; ++k) {
+      if (in[s[k]]) f.normal.row(s[k]) += area_normal.transpose();
+      const std::uint32_t t = s[(k + 1) % 3];
+      if (s[k] != t && in[s[k]] && in[t]) sides.push_back(std::uint64_t{std::min(s[k], t)} << 32 | std::max(s[k], t));
+    }
+  }
+  for (std::size_t v = 0; v < supervertex.size(); ++v) {
+    const std::uint32_t s = supervertex[v];
+    if (!in[s]) continue;
+    f.color.row(s) += colors.row(static_cast<Eigen::Index>(v)).cast<double>();
+    ++f.size[s];
+  }
+  for (const std::uint32_t s : subset) {
+    if (f.size[s] > 0) f.color.row(s) /= 255.0 * f.size[s];
+    const double len = f.normal.row(s).norm();
+    if (len > 1e-300) f.normal.row(s) /= len;
+  }
+  std::sort(sides.begin(), sides.end());
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> unique;
+  for (std::size_t i = 0; i < sides.size();) {
+    std::size_t j = i;
+    while (j < sides.size() && sides[j] == sides[i]) ++j;
+    unique.emplace_back(sides[i], static_cast<std::uint32_t>(j - i));
+    i = j;
+  }
+  return {std::move(f), graph_from_pairs(unique, count)};
 }
 
 MrfGroupingResult mrf_grouping(const SupervertexFeatures& features, const SupervertexGraph& graph,

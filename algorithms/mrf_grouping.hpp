@@ -24,6 +24,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "algorithms/rasterize.hpp"  // PositionsView, FacesView
@@ -85,6 +86,16 @@ SupervertexGraph supervertex_adjacency(const FacesView& faces, std::span<const s
 // normals: #V by 3; colors: #V by 3; supervertex: #V, each < count.
 SupervertexFeatures supervertex_features(const NormalsView& normals, const ColorsView& colors,
                                          std::span<const std::uint32_t> supervertex, std::uint32_t count);
+
+// Features and adjacency of `subset` only, from one pass over the faces (the §6 split on a
+// large mesh, SEG-27): full-size arrays (S rows, S + 1 offsets) filled for the subset's
+// supervertices alone — the rest have size 0 and no neighbours. A subset supervertex's normal is
+// the normalised sum of the area-weighted normals of the faces around its vertices (no bilateral
+// smoothing: a split works on one region); its colour the mean of its vertices' colours.
+// positions: #V by 3; colors: #V by 3; supervertex: #V, each < count; subset ids < count.
+std::pair<SupervertexFeatures, SupervertexGraph> subset_supervertex_problem(
+    const PositionsView& positions, const FacesView& faces, const ColorsView& colors,
+    std::span<const std::uint32_t> supervertex, std::uint32_t count, std::span<const std::uint32_t> subset);
 
 // From precomputed features and graph (what the interactive split reuses).
 MrfGroupingResult mrf_grouping(const SupervertexFeatures& features, const SupervertexGraph& graph,

@@ -2,12 +2,15 @@
 add_executable(scenemark
   cli_support.cpp
   main.cpp
+  stroke_options.cpp
   verb_apply.cpp
   verb_export.cpp
   verb_generate.cpp
   verb_history.cpp
   verb_import.cpp
   verb_info.cpp
+  verb_labels.cpp
+  verb_refine.cpp
   verb_render.cpp
   verb_segment.cpp
   verb_verify.cpp

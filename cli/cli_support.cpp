@@ -3,6 +3,8 @@
 #include <cstdio>
 #include <cstdlib>
 
+#include "format/document_store.hpp"
+
 namespace sm::cli {
 
 int exit_code_for(const Error& error) {
@@ -52,6 +54,30 @@ void Progress::done(const std::string& detail) {
   if (quiet_) return;
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   std::fprintf(stderr, "%s: done in %.2f s%s%s\n", what_.c_str(), seconds, detail.empty() ? "" : ", ", detail.c_str());
+}
+
+VerbResult record_change(const std::string& document, const GlobalOptions& options, const std::string& title,
+                         const std::function<Result<std::string>(ops::ChangeBuilder&)>& edit) {
+  auto store = format::DocumentStore::open(document, format::OpenMode::write);
+  if (!store) return report(store.error());
+  std::string said;
+  bool unchanged = false;
+  auto done = store->edit(change_meta(options, title), [&](ops::ChangeBuilder& b) -> Status {
+    auto r = edit(b);
+    if (!r) return r.error();
+    said = *r;
+    unchanged = b.empty();
+    if (unchanged) return Error(ErrorCode::precondition, "nothing changed");  // aborts the edit: no empty change
+    return {};
+  });
+  if (unchanged) {
+    std::printf("%s: already so, nothing recorded\n", said.c_str());
+    return ok;
+  }
+  if (!done) return report(done.error());
+  std::printf("%s (change %zu: %zu ops)\n", said.c_str(), store->history().changes().size() - 1, (*done)->ops.size());
+  Status folded = store->save_if_journal_large();
+  return folded ? ok : report(folded.error());
 }
 
 }  // namespace sm::cli

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "ops/change.hpp"
+#include "ops/change_builder.hpp"
 
 namespace sm::cli {
 
@@ -51,6 +52,12 @@ class Progress {
   std::chrono::steady_clock::time_point start_;
 };
 
+// Opens `document` for writing and records what `edit` adds as one change titled `title`. `edit`
+// returns the line that tells the user what it did; it is printed with the change it made
+// ("… (change 12: 3 ops)"). Nothing is recorded when `edit` fails or adds nothing.
+VerbResult record_change(const std::string& document, const GlobalOptions& options, const std::string& title,
+                         const std::function<Result<std::string>(ops::ChangeBuilder&)>& edit);
+
 // Each verb registers its subcommand; `run` is set to what the verb does once parsed.
 struct Verb {
   CLI::App* command = nullptr;
@@ -71,5 +78,11 @@ Verb add_render(CLI::App& app, const GlobalOptions& options);
 Verb add_generate(CLI::App& app, const GlobalOptions& options);
 Verb add_segment(CLI::App& app, const GlobalOptions& options);
 Verb add_eval(CLI::App& app, const GlobalOptions& options);
+Verb add_regions(CLI::App& app, const GlobalOptions& options);
+Verb add_merge(CLI::App& app, const GlobalOptions& options);
+Verb add_extract(CLI::App& app, const GlobalOptions& options);
+Verb add_split(CLI::App& app, const GlobalOptions& options);
+Verb add_label(CLI::App& app, const GlobalOptions& options);
+Verb add_labels(CLI::App& app, const GlobalOptions& options);
 
 }  // namespace sm::cli

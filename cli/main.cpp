@@ -17,7 +17,9 @@ int main(int argc, char** argv) {
                           add_log(app, options),    add_undo(app, options),   add_redo(app, options),
                           add_apply(app, options),  add_replay(app, options), add_verify(app, options),
                           add_save(app, options),   add_render(app, options), add_generate(app, options),
-                          add_segment(app, options), add_eval(app, options)};
+                          add_segment(app, options), add_eval(app, options),   add_regions(app, options),
+                          add_merge(app, options),   add_extract(app, options), add_split(app, options),
+                          add_label(app, options),   add_labels(app, options)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

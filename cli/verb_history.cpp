@@ -1,9 +1,11 @@
 // scenemark log | undo | redo | save DOC: the history of a document.
 #include <cstdio>
 #include <ctime>
+#include <iostream>
 
 #include "cli/cli_support.hpp"
 #include "format/document_store.hpp"
+#include "format/oplog.hpp"
 #include "format/report_json.hpp"
 #include "ops/summary.hpp"
 
@@ -13,7 +15,7 @@ namespace {
 
 struct DocArgs {
   std::string document;
-  bool json = false;
+  bool json = false, oplog = false;
   std::size_t limit = 0;
 };
 
@@ -45,11 +47,16 @@ Verb add_log(CLI::App& app, const GlobalOptions&) {
   cmd->add_option("document", args->document, "Document (.smk)")->required();
   cmd->add_option("-n,--limit", args->limit, "Show only the last N changes");
   cmd->add_flag("--json", args->json, "Print a JSON array");
+  cmd->add_flag("--oplog", args->oplog, "Print the changes themselves as a JSON-lines op log (spec/oplog.md), for apply");
   return {cmd, [args]() -> VerbResult {
             auto store = format::DocumentStore::open(args->document, format::OpenMode::read);
             if (!store) return report(store.error());
             const auto& changes = store->history().changes();
             const std::size_t first = args->limit && args->limit < changes.size() ? changes.size() - args->limit : 0;
+            if (args->oplog) {
+              format::write_oplog(std::cout, std::span(changes).subspan(first));
+              return std::cout.flush() ? ok : report(Error(ErrorCode::io, "cannot write the op log to standard output"));
+            }
             std::vector<ops::ChangeSummary> list;
             for (std::size_t i = first; i < changes.size(); ++i) list.push_back(ops::summarize(changes[i], i));
             if (args->json) {

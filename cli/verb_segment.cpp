@@ -4,6 +4,7 @@
 
 #include "cli/cli_support.hpp"
 #include "format/document_store.hpp"
+#include "ops/effort.hpp"
 #include "ops/evaluate.hpp"
 #include "ops/segment.hpp"
 
@@ -22,6 +23,32 @@ struct OceArgs {
   bool area = false, json = false;
   unsigned boundary_tolerance = 0;
 };
+VerbResult run_effort(const OceArgs& args) {
+  auto doc = format::DocumentStore::open(args.document, format::OpenMode::read);
+  if (!doc) return report(doc.error());
+  auto truth = format::DocumentStore::open(args.truth, format::OpenMode::read);
+  if (!truth) return report(truth.error());
+  auto r = ops::simulate_annotation(doc->history().current(), truth->history().current());
+  if (!r) return report(r.error());
+  if (args.json) {
+    std::printf(
+        "{\"commands\": %zu, \"splits\": %zu, \"split_attempts\": %zu, \"extracts\": %zu, \"merges\": %zu, "
+        "\"label_creations\": %zu, \"labellings\": %zu, \"objects\": %zu, \"regions_before\": %zu, "
+        "\"regions_after\": %zu, \"oce_before\": %.6f, \"oce_after\": %.6f, \"oce_reachable\": %.6f, "
+        "\"impure_vertex_fraction\": %.6f}\n",
+        r->commands(), r->splits, r->split_attempts, r->extracts, r->merges, r->label_creations, r->labellings, r->objects,
+        r->regions_before, r->regions_after, r->oce_before, r->oce_after, r->oce_reachable, r->impure_vertex_fraction);
+    return ok;
+  }
+  std::printf("%zu commands: %zu splits (of %zu tried), %zu extracts, %zu merges, %zu labels created, %zu regions labelled\n",
+              r->commands(), r->splits, r->split_attempts, r->extracts, r->merges, r->label_creations, r->labellings);
+  std::printf("%zu regions → %zu (%zu objects); OCE %.4f → %.4f (best the supervertices allow: %.4f; %.2f %% of the "
+              "vertices lie outside their supervertex's object)\n",
+              r->regions_before, r->regions_after, r->objects, r->oce_before, r->oce_after, r->oce_reachable,
+              100.0 * r->impure_vertex_fraction);
+  return ok;
+}
+
 }  // namespace
 
 Verb add_segment(CLI::App& app, const GlobalOptions& options) {
@@ -80,7 +107,14 @@ Verb add_eval(CLI::App& app, const GlobalOptions&) {
                   "Leave out vertices within this many face rings of a ground-truth object boundary (default 0)")
       ->check(CLI::Range(0u, 100u));
   oce->add_flag("--json", args->json, "Print one JSON object");
-  return {cmd, [args]() -> VerbResult {
+  auto effort_args = std::make_shared<OceArgs>();
+  CLI::App* effort = cmd->add_subcommand(
+      "effort", "Commands a simulated annotator needs to turn the segmentation into the ground truth");
+  effort->add_option("document", effort_args->document, "Segmented document (.smk); not changed")->required();
+  effort->add_option("--truth", effort_args->truth, "Ground-truth document over the same mesh")->required();
+  effort->add_flag("--json", effort_args->json, "Print one JSON object");
+  return {cmd, [args, effort, effort_args]() -> VerbResult {
+            if (effort->parsed()) return run_effort(*effort_args);
             auto doc = format::DocumentStore::open(args->document, format::OpenMode::read);
             if (!doc) return report(doc.error());
             auto truth = format::DocumentStore::open(args->truth, format::OpenMode::read);

@@ -2,6 +2,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cstdio>
+#include <map>
+
 namespace sm::format {
 
 using nlohmann::json;
@@ -45,6 +48,37 @@ std::string to_json(const std::vector<VerifyCheck>& checks) {
     ok = ok && c.ok;
   }
   return json{{"ok", ok}, {"checks", list}}.dump();
+}
+
+std::string to_json(const std::vector<ops::RegionRow>& regions) {
+  json list = json::array();
+  for (const auto& r : regions) {
+    json row{{"id", model::id_to_hex(raw(r.id))}, {"supervertices", r.supervertices}, {"vertices", r.vertices},
+             {"label", r.label.empty() ? json(nullptr) : json(r.label)}, {"note", r.note}};
+    if (!r.members.empty()) row["members"] = r.members;
+    if (!r.bounds.isEmpty())
+      row["bounds"] = {{"min", {r.bounds.min().x(), r.bounds.min().y(), r.bounds.min().z()}},
+                       {"max", {r.bounds.max().x(), r.bounds.max().y(), r.bounds.max().z()}}};
+    list.push_back(std::move(row));
+  }
+  return list.dump();
+}
+
+std::string labels_to_json(const model::Document& doc) {
+  json list = json::array();
+  std::map<model::LabelId, std::size_t> regions;
+  for (const auto& [id, r] : doc.regions()) ++regions[r.annotation.label];
+  for (const auto& [id, label] : doc.labels()) {
+    char color[8];
+    std::snprintf(color, sizeof color, "#%02x%02x%02x", label.color[0], label.color[1], label.color[2]);
+    list.push_back({{"id", model::id_to_hex(raw(id))},
+                    {"name", label.name},
+                    {"color", color},
+                    {"nyu40", label.nyu40_id ? json(*label.nyu40_id) : json(nullptr)},
+                    {"scannet", label.scannet_id ? json(*label.scannet_id) : json(nullptr)},
+                    {"regions", regions.contains(id) ? regions.at(id) : 0}});
+  }
+  return list.dump();
 }
 
 }  // namespace sm::format

@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "ops/region_table.hpp"
 #include "ops/summary.hpp"
 
 namespace sm::format {
@@ -26,5 +27,7 @@ struct VerifyCheck {
 std::string to_json(const ops::DocumentSummary& summary, const FileState& file);
 std::string to_json(const std::vector<ops::ChangeSummary>& changes);
 std::string to_json(const std::vector<VerifyCheck>& checks);
+std::string to_json(const std::vector<ops::RegionRow>& regions);
+std::string labels_to_json(const model::Document& doc);
 
 }  // namespace sm::format

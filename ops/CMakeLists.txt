@@ -5,17 +5,22 @@ add_library(sm_ops STATIC
   change.cpp
   change_builder.cpp
   generate.cpp
+  effort.cpp
   evaluate.cpp
   history.cpp
+  label_set.cpp
   inverse.cpp
   op.cpp
+  refine.cpp
+  region_table.cpp
   render.cpp
   scannet_categories.cpp
   segment.cpp
+  stroke.cpp
   summary.cpp
   uuid_generator.cpp
   validate.cpp
   vertex_colors.cpp
 )
-target_link_libraries(sm_ops PUBLIC sm_model sm_algorithms)
+target_link_libraries(sm_ops PUBLIC sm_model sm_algorithms PRIVATE PkgConfig::XXHASH)
 sm_target_warnings(sm_ops)

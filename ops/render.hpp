@@ -5,6 +5,7 @@
 #include <string>
 
 #include "algorithms/image.hpp"
+#include "algorithms/rasterize.hpp"
 #include "model/document.hpp"
 #include "ops/vertex_colors.hpp"
 
@@ -24,6 +25,16 @@ struct RenderRequest {
   int width = 1280, height = 960;  // for frame views: the frame's own size unless set (> 0)
   bool legend = true;              // a label legend when colouring by label
 };
+
+// The camera of a view, and whether it culls back faces (overviews look into a room through the
+// backs of its near walls; a frame's camera is inside and sees fronts). For frame views a size
+// ≤ 0 keeps the frame's own. Shared by render and by stroke picking, so a pick sees exactly what
+// a render shows.
+struct ViewCamera {
+  algo::Camera camera;
+  bool cull_back_faces = true;
+};
+Result<ViewCamera> view_camera(const model::Document& doc, const RenderView& view, int width, int height);
 
 Result<algo::RgbImage> render(const model::Document& doc, const RenderRequest& request);
 

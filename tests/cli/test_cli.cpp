@@ -290,3 +290,105 @@ TEST_CASE("CLI-11: segment records one undoable change; eval oce compares it wit
   REQUIRE(scenemark({"redo", doc}).exit_code == 0);
   CHECK(scenemark({"verify", doc}).exit_code == 0);
 }
+
+namespace {
+std::string content_hash(const std::string& doc) {
+  const auto r = scenemark({"info", doc, "--json"});
+  REQUIRE_MESSAGE(r.exit_code == 0, r.err);
+  return nlohmann::json::parse(r.out).at("content_hash").get<std::string>();
+}
+// The sessions beside the sources (ctest sets SM_SOURCE_DIR; the source tree otherwise).
+std::filesystem::path session_dir() {
+  const char* src = std::getenv("SM_SOURCE_DIR");
+  return std::filesystem::path(src ? src : ".") / "tests" / "cli" / "sessions";
+}
+}  // namespace
+
+TEST_CASE("CLI-47: a scripted annotation session, kept as an op log, gives its recorded hash and undoes to the start") {
+  testing::TempDir dir;
+  const auto room = dir.path() / "room";
+  REQUIRE(scenemark({"--quiet", "generate", "--seed", "5", "--vertices", "10000", "--frames", "0", "-o", room.string()})
+              .exit_code == 0);
+  const std::string doc = (room / "scene.smk").string();
+  const std::string start = content_hash(doc);
+  auto applied = scenemark({"apply", doc, (session_dir() / "annotate_seed5.jsonl").string()});
+  REQUIRE_MESSAGE(applied.exit_code == 0, applied.err);
+  std::string expected = *format::read_file(session_dir() / "annotate_seed5.hash");
+  expected.erase(expected.find_last_not_of("\n") + 1);
+  CHECK(content_hash(doc) == expected);
+  CHECK(scenemark({"verify", doc}).exit_code == 0);
+  const auto session = nlohmann::json::parse(scenemark({"regions", doc, "--json"}).out);
+  bool labelled_wall = false;
+  for (const auto& r : session) labelled_wall = labelled_wall || (r["label"] == "wall (painted)" && r["note"] == "north wall");
+  CHECK(labelled_wall);
+  for (int i = 0; i < 11; ++i) REQUIRE(scenemark({"undo", doc}).exit_code == 0);
+  CHECK(content_hash(doc) == start);
+}
+
+TEST_CASE("CLI-40: refinement verbs refuse bad input with a clear error and leave the document as it was") {
+  testing::TempDir dir;
+  const auto room = dir.path() / "room";
+  REQUIRE(scenemark({"--quiet", "generate", "--seed", "2", "--vertices", "20000", "--frames", "0", "-o", room.string()})
+              .exit_code == 0);
+  const std::string doc = (room / "scene.smk").string(), truth = (room / "ground_truth.smk").string();
+  // Unsegmented: nothing to merge.
+  CHECK(scenemark({"merge", doc, "--vertices", "1,2"}).err.find("not segmented") != std::string::npos);
+  REQUIRE(scenemark({"--quiet", "segment", doc}).exit_code == 0);
+  const std::string before = content_hash(doc);
+  const auto bytes = *format::read_file(doc);
+  const auto regions = nlohmann::json::parse(scenemark({"regions", doc, "--json", "--members"}).out);
+  REQUIRE(regions.size() >= 2);
+  std::string single;  // a region of one supervertex
+  for (const auto& r : regions)
+    if (r["members"].size() == 1) single = r["id"];
+  REQUIRE_FALSE(single.empty());
+  struct Case {
+    std::vector<std::string> args;
+    int exit;
+    std::string fragment;
+  };
+  const std::vector<Case> cases{
+      {{"merge", doc, "0123456789abcdef", regions[0]["id"]}, 4, "unknown region 0123456789abcdef"},
+      {{"merge", doc, "nothex", regions[0]["id"]}, 4, "not a region id"},
+      {{"merge", doc, regions[0]["id"]}, 4, "at least two"},
+      {{"merge", doc}, 4, "no stroke"},
+      {{"merge", doc, "--vertices", "1,99999999"}, 4, "vertex 99999999 is out of range"},
+      {{"merge", doc, "--points", "1,2"}, 4, "needs 3 numbers"},
+      {{"merge", doc, "--screen", "0,0", "--size", "320x240"}, 4, "hits no surface"},
+      {{"merge", doc, "--screen", "5000,10"}, 4, "outside"},
+      {{"merge", doc, "--vertices", "1", "--points", "1,2,3"}, 2, "excludes"},
+      {{"split", doc, "--supervertices", std::to_string(regions[0]["members"][0].get<int>()) + "," +
+                                             std::to_string(regions[0]["members"][0].get<int>())}, 4, "one supervertex"},
+      {{"label", doc, "sofa", "--region", single}, 4, "unknown label \"sofa\""},
+      {{"label", doc, "--region", single}, 4, "give a label"},
+      {{"labels", "rename", doc, "nothing", "x"}, 4, "unknown label"},
+      {{"labels", "create", doc, "x", "--color", "zz0000"}, 4, "not RRGGBB"},
+      {{"extract", doc, "--supervertices", "99999"}, 4, "out of range"},
+      {{"eval", "effort", doc, "--truth", (dir.path() / "none.smk").string()}, 3, "none.smk"},
+  };
+  for (const auto& c : cases) {
+    CAPTURE(c.fragment);
+    const auto r = scenemark(c.args);
+    CHECK(r.exit_code == c.exit);
+    CHECK_MESSAGE(r.err.find(c.fragment) != std::string::npos, r.err);
+  }
+  CHECK(*format::read_file(doc) == bytes);
+  CHECK(content_hash(doc) == before);
+
+  // And the happy path: create, label, split, extract, effort.
+  CHECK(scenemark({"labels", "create", doc, "chair", "--nyu40", "5"}).exit_code == 0);
+  auto labelled = scenemark({"label", doc, "chair", "--region", single, "--note", "chair 1"});
+  CHECK(labelled.exit_code == 0);
+  CHECK(labelled.out.find("(change 3: ") != std::string::npos);
+  CHECK(scenemark({"label", doc, "chair", "--region", single}).out.find("nothing recorded") != std::string::npos);
+  const auto list = nlohmann::json::parse(scenemark({"labels", "list", doc, "--json"}).out);
+  REQUIRE(list.size() == 1);
+  CHECK(list[0]["regions"] == 1);
+  CHECK(list[0]["nyu40"] == 5);
+  auto effort = scenemark({"eval", "effort", doc, "--truth", truth, "--json"});
+  REQUIRE_MESSAGE(effort.exit_code == 0, effort.err);
+  const auto e = nlohmann::json::parse(effort.out);
+  CHECK(e["oce_after"].get<double>() == doctest::Approx(e["oce_reachable"].get<double>()));
+  CHECK(e["commands"].get<int>() > 0);
+  CHECK(scenemark({"labels", "delete", doc, "chair"}).exit_code == 4);  // still in use
+}
