@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <queue>
 #include <tuple>
 #include <unordered_map>
@@ -148,9 +149,10 @@ class ClassHeap {
 class Solver {
  public:
   Solver(const Model& model, std::vector<Stats> node, std::vector<std::vector<Edge>> adj, double gamma,
-         std::optional<std::array<std::uint32_t, 2>> apart)
-      : model_(model), node_(std::move(node)), adj_(std::move(adj)), gamma_(gamma), apart_(apart) {
+         std::optional<std::array<std::uint32_t, 2>> apart, std::size_t max_classes)
+      : max_classes_(max_classes), model_(model), node_(std::move(node)), adj_(std::move(adj)), gamma_(gamma), apart_(apart) {
     const std::size_t n = node_.size();
+    classes_ = n;
     label_.resize(n);
     for (std::size_t i = 0; i < n; ++i) label_[i] = static_cast<std::uint32_t>(i);
     stats_ = node_;
@@ -201,13 +203,13 @@ class Solver {
     ClassHeap heap(n);
     auto delta_of = [&](std::uint32_t a, std::uint32_t b, double w) {
       ++evaluations_;
-      if (forbidden(a, b)) return 0.0;  // never merged
+      if (forbidden(a, b)) return std::numeric_limits<double>::infinity();  // never merged
       Stats s = stats_[a];
       s += stats_[b];
       return model_.cost(s) - cost_[a] - cost_[b] - 2.0 * gamma_ * w;
     };
     auto better = [](double d, std::uint32_t p, const Best& b) {
-      return d < b.delta || (d == b.delta && b.partner != kNone && p < b.partner);
+      return b.partner == kNone || d < b.delta || (d == b.delta && p < b.partner);
     };
     auto publish = [&](std::uint32_t c) {
       if (best[c].partner != kNone)
@@ -219,7 +221,7 @@ class Solver {
       best[c] = Best{};
       for (const auto& [x, w] : cadj[c]) {
         const double d = delta_of(c, x, w);
-        if (d < 0 && better(d, x, best[c])) best[c] = {d, x};
+        if ((d < 0 || (forcing() && std::isfinite(d))) && better(d, x, best[c])) best[c] = {d, x};
       }
       publish(c);
     };
@@ -237,6 +239,15 @@ class Solver {
     for (;;) {
       while (!heap.empty()) {
         auto [delta, a, b] = heap.top();
+        if (delta >= 0 && !forcing()) {  // the forced merges are done: only those that lower E
+          if (dirty[a]) {
+            dirty[a] = 0;
+            rescan(a);
+          } else {
+            heap.erase(a);
+          }
+          continue;
+        }
         if (dirty[a]) {
           dirty[a] = 0;
           rescan(a);
@@ -256,6 +267,7 @@ class Solver {
         heap.erase(b);
         dirty[b] = 0;
         ++merges;
+        --classes_;
         cadj[a].erase(b);
         for (const auto& [x, w] : cadj[b]) {
           if (x == a) continue;
@@ -331,7 +343,7 @@ class Solver {
             target = s.to;
           }
         }
-        if (members_[from] > 1 && !free_ids.empty()) {
+        if (members_[from] > 1 && !free_ids.empty() && max_classes_ == 0) {  // a limit admits no new class
           const double delta = base + model_.cost(node_[i]) + 2.0 * gamma_ * w_from;
           if (delta < best) {
             best = delta;
@@ -339,12 +351,16 @@ class Solver {
           }
         }
         if (target == kNone) continue;
-        if (members_[target] == 0) free_ids.pop_back();
+        if (members_[target] == 0) {
+          free_ids.pop_back();
+          ++classes_;
+        }
         stats_[from] = rest;
         cost_[from] = rest_cost;
         if (--members_[from] == 0) {
           stats_[from] = Stats{};
           free_ids.push_back(from);
+          --classes_;
         }
         stats_[target] += node_[i];
         cost_[target] = model_.cost(stats_[target]);
@@ -358,7 +374,12 @@ class Solver {
     return moves;
   }
 
+  // SEG-28: with a class limit, merges continue past ΔE ≥ 0 (best first) while more classes
+  // than the limit remain.
+  bool forcing() const { return max_classes_ > 0 && classes_ > max_classes_; }
+
   std::size_t evaluations_ = 0;
+  std::size_t classes_ = 0, max_classes_ = 0;
   std::array<std::uint32_t, 2> end_class_{kNone, kNone};
   const Model& model_;
   std::vector<Stats> node_;
@@ -408,6 +429,7 @@ std::string MrfGroupingOptions::validate() const {
   if (!(prior_strength > 0.0) || !std::isfinite(prior_strength)) return "prior_strength must be finite and > 0";
   if (max_rounds < 1) return "max_rounds must be at least 1";
   if (icm_sweeps < 0) return "icm_sweeps must be >= 0";
+  if (must_separate && max_classes == 1) return "max_classes must be 0 or at least 2 when two supervertices must separate";
   {
     std::vector<std::uint32_t> sorted = subset;
     std::sort(sorted.begin(), sorted.end());
@@ -596,7 +618,7 @@ MrfGroupingResult mrf_grouping(const SupervertexFeatures& features, const Superv
   const double kappa = options.prior_strength;
   const Model model{kappa * options.color_sigma * options.color_sigma,
                     kappa * options.normal_sigma * options.normal_sigma, kappa};
-  Solver solver(model, node, adj, options.gamma, apart);
+  Solver solver(model, node, adj, options.gamma, apart, options.max_classes);
   solver.run(options.max_rounds, options.icm_sweeps, out);
   const auto& label = solver.labels();
 

@@ -65,6 +65,10 @@ struct MrfGroupingOptions {
   // §6 split: these two supervertices (in the subset) end in different regions (ψ = 10⁹ for
   // equal labels, −1 otherwise, SEG-24).
   std::optional<std::array<std::uint32_t, 2>> must_separate;
+  // SEG-28: at most this many classes (0: no limit). Greedy merging goes on, best ΔE first even
+  // when it raises E, until the limit is reached, and ICM opens no new class. The split sets 2:
+  // the region divides in two along the cheapest cut between the stroke's ends.
+  std::size_t max_classes = 0;
 
   std::string validate() const;  // empty when valid
 };

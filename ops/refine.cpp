@@ -93,6 +93,7 @@ Result<SplitReport> split_region(ChangeBuilder& b, const SplitRequest& request) 
   options.gamma = request.gamma;
   options.subset = subset;
   options.must_separate = std::array<std::uint32_t, 2>{request.first, request.last};
+  options.max_classes = 2;  // REF-12: two sides of the stroke's cut (SEG-28)
   const auto grouping = algo::mrf_grouping(features, graph, options);
   if (!grouping.error.empty()) return Error(ErrorCode::invalid_argument, grouping.error);
 

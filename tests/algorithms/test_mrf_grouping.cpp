@@ -331,3 +331,22 @@ TEST_CASE("SEG-19: on generated rooms, region OCE is below supervertex OCE with 
   }
   CHECK(gap_sum / seeds > 0.04);
 }
+
+TEST_CASE("SEG-28: a class limit merges on past ΔE ≥ 0 to two classes, never joining the stroke ends") {
+  // A patchwork of many colours: unconstrained grouping keeps them apart.
+  const auto w = patchwork(48, 6, [](int bx, int by) { return (bx + by) % 3 == 0 ? kRed : (bx + by) % 3 == 1 ? kGreen : kBlue; });
+  MrfGroupingOptions o;
+  o.gamma = 0.05;
+  o.must_separate = std::array<std::uint32_t, 2>{0, w.count - 1};
+  const auto free = mrf_grouping(w.f, w.n, w.c, w.sv, w.count, o);
+  REQUIRE(free.error.empty());
+  CHECK(free.region_count > 2);
+  o.max_classes = 2;
+  const auto two = mrf_grouping(w.f, w.n, w.c, w.sv, w.count, o);
+  REQUIRE(two.error.empty());
+  CHECK(two.region[0] != two.region[w.count - 1]);
+  CHECK(two.region_count >= 2);
+  CHECK(two.region_count <= 3);  // two classes; ICM may leave one piece apart at most here
+  o.max_classes = 1;
+  CHECK_FALSE(o.validate().empty());
+}
