@@ -1,7 +1,8 @@
 // Interactive refinement (issue "Interactive refinement and annotation") on a generated
 // 1.5M-vertex document, segmented by the real pipeline. Median of 9 runs each, every edit undone
 // before the next:
-//   merge_1500k            merge two regions (History::edit: build, apply, record)    target 5 ms
+//   merge_1500k            merge two regions of median size (History::edit: build, apply, record) target 5 ms
+//   merge_two_largest_1500k  the same for the two regions of most supervertices        target 5 ms
 //   extract_1500k          extract 10 supervertices of the largest region              target 5 ms
 //   split_500sv_1500k      split a region of 500 supervertices between two far ends    target 50 ms
 //   pick_screen_100_1500k  the vertices under a 100-point screen stroke (iso, 1280×960) target 30 ms
@@ -83,17 +84,20 @@ int main(int argc, char** argv) {
     std::vector<model::RegionId> by_size = ids;
     std::sort(by_size.begin(), by_size.end(),
               [&](auto a, auto b) { return doc.region(a)->supervertices.size() < doc.region(b)->supervertices.size(); });
-    const model::RegionId a = by_size[by_size.size() / 2], b = by_size[by_size.size() / 2 + 1];
-    std::vector<double> t;
-    for (int i = 0; i < runs; ++i) {
-      t.push_back(edit_seconds(h, 1, [&](ops::ChangeBuilder& builder) -> Status {
-        auto r = ops::merge_regions(builder, std::vector{a, b});
-        return r ? Status{} : Status{r.error()};
-      }));
-      SM_ASSERT(h.undo(testing::meta("undo")).has_value(), "undo");
-    }
-    std::sort(t.begin(), t.end());
-    report.figure("merge_" + tag, t[t.size() / 2] * 1e3, "ms", 5.0);
+    auto merge_figure = [&](const std::string& name, model::RegionId a, model::RegionId b) {
+      std::vector<double> t;
+      for (int i = 0; i < runs; ++i) {
+        t.push_back(edit_seconds(h, 1, [&](ops::ChangeBuilder& builder) -> Status {
+          auto r = ops::merge_regions(builder, std::vector{a, b});
+          return r ? Status{} : Status{r.error()};
+        }));
+        SM_ASSERT(h.undo(testing::meta("undo")).has_value(), "undo");
+      }
+      std::sort(t.begin(), t.end());
+      report.figure(name, t[t.size() / 2] * 1e3, "ms", 5.0);
+    };
+    merge_figure("merge_" + tag, by_size[by_size.size() / 2], by_size[by_size.size() / 2 + 1]);
+    merge_figure("merge_two_largest_" + tag, by_size[by_size.size() - 1], by_size[by_size.size() - 2]);
   }
   // Extract: 10 supervertices of the largest region.
   {
