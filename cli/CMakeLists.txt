@@ -4,6 +4,7 @@ add_executable(scenemark
   main.cpp
   stroke_options.cpp
   verb_apply.cpp
+  verb_diff.cpp
   verb_export.cpp
   verb_generate.cpp
   verb_history.cpp

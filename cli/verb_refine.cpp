@@ -28,7 +28,8 @@ struct RefineArgs {
   std::vector<std::uint32_t> supervertices;
   StrokeOptions stroke;
   double gamma = 0.05;
-  std::string label, note;
+  std::string label, note, output, prefer;
+  bool force = false;
   bool has_note = false, clear = false, json = false, members = false;
 };
 
@@ -79,11 +80,22 @@ Verb add_regions(CLI::App& app, const GlobalOptions&) {
 
 Verb add_merge(CLI::App& app, const GlobalOptions& options) {
   auto args = std::make_shared<RefineArgs>();
-  CLI::App* cmd = app.add_subcommand("merge", "Merge the regions under a stroke (or listed) into one");
+  CLI::App* cmd = app.add_subcommand(
+      "merge", "Merge the regions under a stroke (or listed) into one; with -o, merge documents: [BASE] OURS THEIRS -o OUT");
   cmd->add_option("document", args->document, "Document (.smk)")->required();
-  cmd->add_option("regions", args->regions, "Region ids (instead of a stroke)");
+  cmd->add_option("regions", args->regions, "Region ids (instead of a stroke); with -o, the other documents");
+  cmd->add_option("-o,--output", args->output, "Merge documents into this file (spec/merge.md)");
+  cmd->add_option("--prefer", args->prefer, "With -o: resolve conflicts towards ours or theirs")
+      ->check(CLI::IsMember({"ours", "theirs"}));
+  cmd->add_flag("--force", args->force, "With -o: replace OUT if it exists");
+  cmd->add_flag("--json", args->json, "With -o: print the outcome and the conflicts as JSON");
   args->stroke.add_to(*cmd);
   return {cmd, [args, &options]() -> VerbResult {
+            if (!args->output.empty()) {
+              std::vector<std::string> documents{args->document};
+              documents.insert(documents.end(), args->regions.begin(), args->regions.end());
+              return merge_documents(documents, args->output, args->prefer, args->force, args->json, options);
+            }
             return record_change(args->document, options, "Merge regions", [&](ops::ChangeBuilder& b) -> Result<std::string> {
               auto regions = chosen_regions(b.document(), *args);
               if (!regions) return regions.error();

@@ -483,6 +483,11 @@ void encode_change(schema::Change::Builder out, const ops::Change& c, Segmentati
   for (std::size_t i = 0; i < c.undoes.size(); ++i) encode_uuid(undoes[static_cast<unsigned>(i)], c.undoes[i]);
   auto ops_list = out.initOps(static_cast<unsigned>(c.ops.size()));
   for (std::size_t i = 0; i < c.ops.size(); ++i) std::visit(OpEncoder{ops_list[static_cast<unsigned>(i)], table}, c.ops[i]);
+  if (!c.merge_parent.is_nil()) encode_uuid(out.initMergeParent(), c.merge_parent);
+  if (!c.merged.empty()) {
+    auto merged = out.initMerged(static_cast<unsigned>(c.merged.size()));
+    for (std::size_t i = 0; i < c.merged.size(); ++i) encode_change(merged[static_cast<unsigned>(i)], c.merged[i], table);
+  }
 }
 
 Result<ops::Change> decode_change(schema::Change::Reader in, const Segmentations& segmentations) {
@@ -500,6 +505,14 @@ Result<ops::Change> decode_change(schema::Change::Reader in, const Segmentations
     if (!decoded) return decoded.error().within("op " + std::to_string(i));
     c.ops.push_back(std::move(*decoded));
     ++i;
+  }
+  if (in.hasMergeParent()) c.merge_parent = decode_uuid(in.getMergeParent());
+  unsigned k = 0;
+  for (auto m : in.getMerged()) {
+    auto decoded = decode_change(m, segmentations);
+    if (!decoded) return decoded.error().within("merged change " + std::to_string(k));
+    c.merged.push_back(std::move(*decoded));
+    ++k;
   }
   return c;
 }

@@ -768,7 +768,7 @@ class Reader {
 
  public:
   ops::Change change(const json& j) {
-    object(j, {"id", "parent", "author", "time_ms", "title", "gesture", "undoes", "ops"});
+    object(j, {"id", "parent", "author", "time_ms", "title", "gesture", "undoes", "ops", "merge_parent", "merged"});
     ops::Change c;
     c.id = field(j, "id", [&](const json& v) { return uuid(v); });
     c.parent = field(j, "parent", [&](const json& v) { return uuid(v); });
@@ -781,6 +781,10 @@ class Reader {
     c.gesture = field(j, "gesture", [&](const json& v) { return str(v); });
     c.undoes = field(j, "undoes", [&](const json& v) { return list(v, [&](const json& e) { return uuid(e); }); });
     c.ops = field(j, "ops", [&](const json& v) { return list(v, [&](const json& e) { return op(e); }); });
+    // Only merge changes carry these (OPLOG-8).
+    if (j.contains("merge_parent")) c.merge_parent = field(j, "merge_parent", [&](const json& v) { return uuid(v); });
+    if (j.contains("merged"))
+      c.merged = field(j, "merged", [&](const json& v) { return list(v, [&](const json& e) { return change(e); }); });
     return c;
   }
 
@@ -791,7 +795,17 @@ class Reader {
 
 }  // namespace
 
+namespace {
+ordered_json change_object(const ops::Change& c);
+}
+
 std::string change_to_json(const ops::Change& c) {
+  // Strings that are not UTF-8 cannot be JSON; they are written with U+FFFD (OPLOG-3).
+  return change_object(c).dump(-1, ' ', false, ordered_json::error_handler_t::replace);
+}
+
+namespace {
+ordered_json change_object(const ops::Change& c) {
   ordered_json o = ordered_json::object();
   o["id"] = c.id.to_string();
   o["parent"] = c.parent.to_string();
@@ -810,9 +824,15 @@ std::string change_to_json(const ops::Change& c) {
     list.push_back(std::move(j));
   }
   o["ops"] = std::move(list);
-  // Strings that are not UTF-8 cannot be JSON; they are written with U+FFFD (OPLOG-3).
-  return o.dump(-1, ' ', false, ordered_json::error_handler_t::replace);
+  if (!c.merge_parent.is_nil()) o["merge_parent"] = c.merge_parent.to_string();
+  if (!c.merged.empty()) {
+    ordered_json merged = ordered_json::array();
+    for (const auto& m : c.merged) merged.push_back(change_object(m));
+    o["merged"] = std::move(merged);
+  }
+  return o;
 }
+}  // namespace
 
 Result<ops::Change> change_from_json(std::string_view line) {
   try {

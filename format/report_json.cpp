@@ -81,4 +81,82 @@ std::string labels_to_json(const model::Document& doc) {
   return list.dump();
 }
 
+namespace {
+std::string hex(model::RegionId id) { return model::id_to_hex(raw(id)); }
+json change_list(const std::vector<ops::ChangeSummary>& changes) {
+  json list = json::array();
+  for (const auto& c : changes) list.push_back({{"index", c.index}, {"id", c.id}, {"author", c.author}, {"title", c.title}});
+  return list;
+}
+}  // namespace
+
+std::string to_json(const ops::DocumentDiff& d, bool verbose) {
+  json regions_added = json::array(), regions_removed = json::array(), relabelled = json::array(), moved = json::array();
+  for (const auto id : d.added) regions_added.push_back(hex(id));
+  for (const auto id : d.removed) regions_removed.push_back(hex(id));
+  for (const auto& r : d.relabelled)
+    relabelled.push_back({{"a", hex(r.a)}, {"b", hex(r.b)}, {"label_a", r.label_a}, {"label_b", r.label_b},
+                          {"note_a", r.note_a}, {"note_b", r.note_b}});
+  for (const auto& m : d.moved) {
+    json row{{"from", hex(m.from)}, {"to", hex(m.to)}, {"supervertices", m.supervertices.size()}, {"vertices", m.vertices}};
+    if (verbose) row["supervertex_list"] = m.supervertices;
+    moved.push_back(std::move(row));
+  }
+  json labels = json::array();
+  for (const auto& l : d.labels) labels.push_back({{"change", l.what}, {"name_a", l.name_a}, {"name_b", l.name_b}});
+  json masks = json::array();
+  for (const auto& [frame, tiles] : d.mask_tiles_changed) masks.push_back({{"frame", frame}, {"tiles", tiles}});
+  json matched = json::array();
+  for (const auto& [a, b] : d.matched) matched.push_back({hex(a), hex(b)});
+  return json{{"empty", d.empty()},
+              {"shared_history", d.shared_history},
+              {"shared_changes", d.shared_changes},
+              {"only_a", change_list(d.only_a)},
+              {"only_b", change_list(d.only_b)},
+              {"same_segmentation", d.same_segmentation},
+              {"regions_added", regions_added},
+              {"regions_removed", regions_removed},
+              {"regions_matched", matched},
+              {"relabelled", relabelled},
+              {"moved", moved},
+              {"labels", labels},
+              {"frames_added", d.frames_added},
+              {"frames_removed", d.frames_removed},
+              {"mask_tiles_changed", masks},
+              {"metadata_changed", d.metadata_changed}}
+      .dump();
+}
+
+std::string to_json(const ops::HistoryMerge& m, const std::string& output) {
+  json conflicts = json::array();
+  for (const auto& c : m.merge.conflicts) {
+    json row{{"kind", c.kind}, {"entity", c.entity}, {"base", c.base}, {"ours", c.ours}, {"theirs", c.theirs}};
+    if (!c.elements.empty()) row["supervertices"] = c.elements;
+    conflicts.push_back(std::move(row));
+  }
+  return json{{"merged", m.merge.merged.has_value()},
+              {"output", m.merge.merged ? json(output) : json(nullptr)},
+              {"up_to_date", m.up_to_date},
+              {"resolved", m.merge.resolved},
+              {"conflicts", conflicts},
+              {"from_ours", m.merge.from_ours},
+              {"from_theirs", m.merge.from_theirs},
+              {"ours_changes", m.ours_changes},
+              {"theirs_changes", m.theirs_changes}}
+      .dump();
+}
+
+std::string to_json(const std::vector<ops::BlameLine>& lines) {
+  json list = json::array();
+  for (const auto& b : lines)
+    list.push_back({{"entity", b.entity},
+                    {"change", b.change_id},
+                    {"index", b.change_index},
+                    {"author", b.author},
+                    {"time_ms", b.time_ms},
+                    {"title", b.title},
+                    {"via_merge", b.via_merge}});
+  return list.dump();
+}
+
 }  // namespace sm::format

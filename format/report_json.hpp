@@ -4,6 +4,9 @@
 #include <string>
 #include <vector>
 
+#include "ops/blame.hpp"
+#include "ops/diff.hpp"
+#include "ops/merge_history.hpp"
 #include "ops/region_table.hpp"
 #include "ops/summary.hpp"
 
@@ -29,5 +32,8 @@ std::string to_json(const std::vector<ops::ChangeSummary>& changes);
 std::string to_json(const std::vector<VerifyCheck>& checks);
 std::string to_json(const std::vector<ops::RegionRow>& regions);
 std::string labels_to_json(const model::Document& doc);
+std::string to_json(const ops::DocumentDiff& diff, bool verbose);
+std::string to_json(const ops::HistoryMerge& merge, const std::string& output);
+std::string to_json(const std::vector<ops::BlameLine>& lines);
 
 }  // namespace sm::format

@@ -2,13 +2,17 @@
 # algorithm's result into a change.
 add_library(sm_ops STATIC
   apply.cpp
+  blame.cpp
   change.cpp
   change_builder.cpp
   generate.cpp
+  diff.cpp
   effort.cpp
   evaluate.cpp
   history.cpp
   label_set.cpp
+  merge.cpp
+  merge_history.cpp
   inverse.cpp
   op.cpp
   refine.cpp
@@ -18,6 +22,7 @@ add_library(sm_ops STATIC
   segment.cpp
   stroke.cpp
   summary.cpp
+  transition.cpp
   uuid_generator.cpp
   validate.cpp
   vertex_colors.cpp

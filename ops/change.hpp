@@ -30,6 +30,11 @@ struct Change {
   std::string gesture;
   std::vector<Uuid> undoes;  // non-empty: this change is the undo of these changes (a gesture)
   std::vector<Op> ops;
+  // A merge (spec/merge.md MRG-30): the head of the other side (its second parent) and the other
+  // side's changes since the common ancestor, kept whole for blame. `ops` take the first parent's
+  // state to the merged one; the merged changes are history, never re-applied.
+  Uuid merge_parent;
+  std::vector<Change> merged;
 
   bool operator==(const Change&) const = default;
 };

@@ -200,6 +200,10 @@ struct Change {
   gesture @5 :Text;
   undoes @6 :List(Uuid);
   ops @7 :List(Op);
+  # A merge change (spec/merge.md MRG-30): the other side's head and its changes since the
+  # common ancestor. Nil / empty for every other change.
+  mergeParent @8 :Uuid;
+  merged @9 :List(Change);
 }
 
 # The base state the history starts from, and every change since.

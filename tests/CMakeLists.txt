@@ -29,6 +29,7 @@ sm_test_suite(sm_ops_tests
   ops/test_history_property.cpp
   ops/test_generate.cpp
   ops/test_refine.cpp
+  ops/test_merge.cpp
 )
 
 sm_test_suite(sm_format_tests
