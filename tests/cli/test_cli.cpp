@@ -392,3 +392,76 @@ TEST_CASE("CLI-40: refinement verbs refuse bad input with a clear error and leav
   CHECK(e["commands"].get<int>() > 0);
   CHECK(scenemark({"labels", "delete", doc, "chair"}).exit_code == 4);  // still in use
 }
+
+TEST_CASE("CLI-50: diff, merge -o and blame: two annotators' work side by side, combined, and attributed") {
+  testing::TempDir dir;
+  const auto room = dir.path() / "room";
+  REQUIRE(scenemark({"--quiet", "generate", "--seed", "4", "--vertices", "20000", "--frames", "0", "-o", room.string()})
+              .exit_code == 0);
+  const std::string start = (room / "scene.smk").string();
+  REQUIRE(scenemark({"--quiet", "segment", start}).exit_code == 0);
+  REQUIRE(scenemark({"--quiet", "save", start}).exit_code == 0);  // the journal folded: the file alone holds it all
+  const std::string a = (dir.path() / "alice.smk").string(), b = (dir.path() / "bob.smk").string();
+  std::filesystem::copy_file(start, a);
+  std::filesystem::copy_file(start, b);
+  const auto regions = nlohmann::json::parse(scenemark({"regions", a, "--json"}).out);
+  REQUIRE(regions.size() >= 4);
+  const std::string r0 = regions[0]["id"], r1 = regions[1]["id"], r2 = regions[2]["id"], r3 = regions[3]["id"];
+  REQUIRE(scenemark({"--author", "alice", "labels", "create", a, "chair"}).exit_code == 0);
+  REQUIRE(scenemark({"--author", "alice", "label", a, "chair", "--region", r0}).exit_code == 0);
+  REQUIRE(scenemark({"--author", "alice", "merge", a, r2, r3}).exit_code == 0);
+  REQUIRE(scenemark({"--author", "bob", "labels", "create", b, "table"}).exit_code == 0);
+  REQUIRE(scenemark({"--author", "bob", "label", b, "table", "--region", r1}).exit_code == 0);
+
+  CHECK(nlohmann::json::parse(scenemark({"diff", a, a, "--json"}).out)["empty"] == true);
+  const auto d = nlohmann::json::parse(scenemark({"diff", a, b, "--json"}).out);
+  CHECK(d["shared_history"] == true);
+  CHECK(d["only_a"].size() == 3);
+  CHECK(d["only_b"].size() == 2);
+
+  // Disjoint work merges cleanly.
+  const std::string merged = (dir.path() / "merged.smk").string();
+  auto m = scenemark({"merge", a, b, "-o", merged, "--json"});
+  REQUIRE_MESSAGE(m.exit_code == 0, m.err);
+  CHECK(nlohmann::json::parse(m.out)["conflicts"].empty());
+  CHECK(scenemark({"verify", merged}).exit_code == 0);
+  std::map<std::string, std::string> label_of;
+  for (const auto& r : nlohmann::json::parse(scenemark({"regions", merged, "--json"}).out))
+    label_of[r["id"]] = r["label"].is_null() ? "" : r["label"].get<std::string>();
+  CHECK(label_of[r0] == "chair");
+  CHECK(label_of[r1] == "table");
+  CHECK_FALSE(label_of.contains(r3));  // alice's merge
+  // Blame: bob's label through the merge, alice's directly.
+  const auto blame = nlohmann::json::parse(scenemark({"blame", merged, "--region", r1, "--json"}).out);
+  REQUIRE(blame.size() == 1);
+  CHECK(blame[0]["author"] == "bob");
+  CHECK(blame[0]["via_merge"] == true);
+  CHECK(scenemark({"blame", merged, "--region", "0123456789abcdef"}).exit_code == 4);
+  // Undo takes the merge back to alice's state.
+  REQUIRE(scenemark({"undo", merged}).exit_code == 0);
+  CHECK(content_hash(merged) == content_hash(a));
+
+  // The same region labelled two ways: a conflict, exit 5, nothing written; --prefer resolves.
+  REQUIRE(scenemark({"--author", "bob", "labels", "create", b, "stool"}).exit_code == 0);
+  REQUIRE(scenemark({"--author", "bob", "label", b, "stool", "--region", r0}).exit_code == 0);
+  const std::string conflicted = (dir.path() / "conflicted.smk").string();
+  auto c = scenemark({"merge", a, b, "-o", conflicted});
+  CHECK(c.exit_code == 5);
+  CHECK(c.out.find("CONFLICT (region) region " + r0) != std::string::npos);
+  CHECK_FALSE(std::filesystem::exists(conflicted));
+  auto resolved = scenemark({"merge", start, a, b, "-o", conflicted, "--prefer", "theirs", "--json"});
+  REQUIRE_MESSAGE(resolved.exit_code == 0, resolved.err);
+  CHECK(nlohmann::json::parse(resolved.out)["resolved"] == true);
+  for (const auto& r : nlohmann::json::parse(scenemark({"regions", conflicted, "--json"}).out))
+    if (r["id"] == r0) CHECK(r["label"] == "stool");
+  // Bad input: a document over another mesh, a wrong count of documents, a bad --prefer.
+  const auto other = dir.path() / "other";
+  REQUIRE(scenemark({"--quiet", "generate", "--seed", "5", "--vertices", "10000", "--frames", "0", "-o", other.string()})
+              .exit_code == 0);
+  auto wrong = scenemark({"merge", a, (other / "scene.smk").string(), "-o", (dir.path() / "x.smk").string()});
+  CHECK(wrong.exit_code == 4);
+  CHECK(wrong.err.find("share no history") != std::string::npos);
+  CHECK(scenemark({"diff", a, (other / "scene.smk").string()}).err.find("not over the same mesh") != std::string::npos);
+  CHECK(scenemark({"merge", a, "-o", (dir.path() / "y.smk").string()}).exit_code == 4);
+  CHECK(scenemark({"merge", a, b, "-o", (dir.path() / "z.smk").string(), "--prefer", "mine"}).exit_code == 2);
+}
