@@ -14,3 +14,11 @@ $sm -q import "$work/room/scene.ply" -o "$work/scene.smk"
 $sm -q segment "$work/scene.smk"
 $sm -q render "$work/scene.smk" --view iso --color-by supervertex --width 800 --height 600 -o docs/images/supervertices.png
 $sm -q render "$work/scene.smk" --view iso --color-by region --width 800 --height 600 -o docs/images/regions.png
+# Refinement: label the floor by a 3D point and two walls by pixels of the iso view, then render by label.
+$sm -q labels create "$work/scene.smk" floor --nyu40 2
+$sm -q labels create "$work/scene.smk" wall --nyu40 1
+$sm -q label "$work/scene.smk" floor --points "2.0,2.0,0.0"
+$sm -q label "$work/scene.smk" wall --screen "300,150" --view iso --size 800x600
+$sm -q label "$work/scene.smk" wall --screen "700,200" --view iso --size 800x600
+$sm -q render "$work/scene.smk" --view iso --color-by label --width 800 --height 600 -o docs/images/refined_labels.png
+
