@@ -1,14 +1,18 @@
 # cli: the scenemark command — parse, call ops and format, show.
 add_executable(scenemark
   cli_support.cpp
+  interop_support.cpp
   main.cpp
   verb_apply.cpp
   verb_export.cpp
+  verb_frames.cpp
   verb_generate.cpp
   verb_history.cpp
   verb_import.cpp
   verb_info.cpp
   verb_render.cpp
+  verb_scannet.cpp
+  verb_scenenn.cpp
   verb_segment.cpp
   verb_verify.cpp
 )

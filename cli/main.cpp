@@ -2,7 +2,7 @@
 #include <cstdio>
 #include <vector>
 
-#include "cli/cli_support.hpp"
+#include "cli/interop_verbs.hpp"
 
 int main(int argc, char** argv) {
   using namespace sm::cli;
@@ -17,7 +17,7 @@ int main(int argc, char** argv) {
                           add_log(app, options),    add_undo(app, options),   add_redo(app, options),
                           add_apply(app, options),  add_replay(app, options), add_verify(app, options),
                           add_save(app, options),   add_render(app, options), add_generate(app, options),
-                          add_segment(app, options), add_eval(app, options)};
+                          add_segment(app, options), add_eval(app, options), add_frames(app, options)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

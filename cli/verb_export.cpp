@@ -1,5 +1,6 @@
-// scenemark export ply DOC --color-by … -o OUT: the mesh with colours showing one level.
-#include "cli/cli_support.hpp"
+// scenemark export ply DOC --color-by … -o OUT: the mesh with colours showing one level;
+// `export scannet` and `export scenenn` write annotated scans (verb_scannet.cpp, verb_scenenn.cpp).
+#include "cli/interop_verbs.hpp"
 #include "format/document_store.hpp"
 #include "format/mesh_io.hpp"
 #include "ops/vertex_colors.hpp"
@@ -21,7 +22,10 @@ Verb add_export(CLI::App& app, const GlobalOptions& options) {
   ply->add_option("--color-by", args->color_by, "rgb | supervertex | region | label")
       ->check(CLI::IsMember({"rgb", "supervertex", "region", "label"}));
   ply->add_option("-o,--output", args->output, "PLY file to write")->required();
-  return {cmd, [args, &options]() -> VerbResult {
+  const std::vector<Verb> forms{add_export_scannet(*cmd, options), add_export_scenenn(*cmd, options)};
+  return {cmd, [forms, args, &options]() -> VerbResult {
+            for (const auto& form : forms)
+              if (form.command->parsed()) return form.run();
             auto store = format::DocumentStore::open(args->document, format::OpenMode::read);
             if (!store) return report(store.error());
             const auto& doc = store->history().current();

@@ -25,10 +25,25 @@ add_library(sm_format STATIC
   ply_binary.cpp
   # -- text op log (JSON lines) --
   oplog.cpp
+  # -- ScanNet and SceneNN interchange, camera trajectories (spec/interop.md) --
+  annotation_import.cpp
+  camera_poses.cpp
+  json_dom.cpp
+  label_png.cpp
+  label_table.cpp
+  labelled_ply.cpp
+  scannet_files.cpp
+  nyu40_classes.cpp
+  scannet_interop.cpp
+  scenenn_interop.cpp
+  staged_folder.cpp
 )
 target_link_libraries(sm_format
   PUBLIC sm_model sm_ops
   PRIVATE CapnProto::capnp PkgConfig::ZSTD PkgConfig::XXHASH OpenMeshCore nlohmann_json::nlohmann_json Threads::Threads
           opencv_core opencv_imgproc opencv_imgcodecs)
 target_include_directories(sm_format PRIVATE ${CAPNPC_OUTPUT_DIR})
+# SceneNN's XML (spec/interop.md); Debian 12's libpugixml-dev (scripts/install-deps.sh).
+find_package(pugixml REQUIRED)
+target_link_libraries(sm_format PRIVATE pugixml::pugixml)
 sm_target_warnings(sm_format)

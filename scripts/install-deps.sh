@@ -5,7 +5,7 @@ packages=(
   build-essential cmake ninja-build pkg-config ccache mold clang
   libeigen3-dev libopenmesh-dev libopencv-dev libceres-dev libtbb-dev
   capnproto libcapnp-dev libzstd-dev libxxhash-dev
-  nlohmann-json3-dev libcli11-dev doctest-dev
+  nlohmann-json3-dev libpugixml-dev libcli11-dev doctest-dev
 )
 sudo_if_needed() { if [ "$(id -u)" -eq 0 ]; then "$@"; else sudo "$@"; fi; }
 missing=()
