@@ -42,8 +42,10 @@ sm_test_suite(sm_format_tests
   # -- text op log (JSON lines) --
   format/test_oplog.cpp
   # -- ScanNet and SceneNN interchange, camera trajectories --
+  format/test_camera_poses.cpp
   format/test_label_table.cpp
   format/test_scannet_interop.cpp
+  format/test_scenenn_interop.cpp
 )
 target_link_libraries(sm_format_tests PRIVATE sm_format)
 add_executable(sm_crash_worker format/crash_worker.cpp)
