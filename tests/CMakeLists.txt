@@ -54,7 +54,7 @@ sm_target_warnings(sm_crash_worker)
 target_compile_definitions(sm_format_tests PRIVATE SM_CRASH_WORKER="$<TARGET_FILE:sm_crash_worker>")
 add_dependencies(sm_format_tests sm_crash_worker)
 
-sm_test_suite(sm_cli_tests cli/test_cli.cpp)
+sm_test_suite(sm_cli_tests cli/test_cli.cpp cli/test_cli_interop.cpp)
 target_link_libraries(sm_cli_tests PRIVATE sm_format nlohmann_json::nlohmann_json)
 target_compile_definitions(sm_cli_tests PRIVATE SM_CLI_PATH="$<TARGET_FILE:scenemark>")
 add_dependencies(sm_cli_tests scenemark)
