@@ -9,7 +9,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds="${1:-30}"
 build=build-fuzz
-targets=(fuzz_document fuzz_journal fuzz_oplog fuzz_ply)
+targets=(fuzz_document fuzz_journal fuzz_oplog fuzz_ply fuzz_interop)
 
 start=$SECONDS
 CC=clang CXX=clang++ cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release \
@@ -34,6 +34,7 @@ run_target() {
   case "$target" in
     fuzz_oplog) args+=(-dict=tests/fuzz/oplog.dict) ;;
     fuzz_ply) args+=(-dict=tests/fuzz/ply.dict) ;;
+    fuzz_interop) args+=(-dict=tests/fuzz/interop.dict) ;;
   esac
   local rc=0
   "$build/tests/fuzz/$target" "${args[@]}" "$corpus/$target" >"$log" 2>&1 || rc=$?

@@ -2,7 +2,7 @@
 // files, small enough that the fuzzers run fast on them and varied enough that every op kind,
 // section and PLY encoding is present.
 //
-//   sm_fuzz_make_corpus <dir>   →   <dir>/fuzz_document/, fuzz_journal/, fuzz_oplog/, fuzz_ply/
+//   sm_fuzz_make_corpus <dir>   →   <dir>/fuzz_document/, fuzz_journal/, fuzz_oplog/, fuzz_ply/, fuzz_interop/
 #include <algorithm>
 #include <cstdint>
 #include <cstdio>
@@ -227,6 +227,21 @@ void plys(const fs::path& dir) {
     die("write_ply: " + s.error().what());
 }
 
+// ScanNet's JSON (both params styles, the traps of real files), SceneNN's XML, label tables.
+void interop(const fs::path& dir) {
+  write(dir / "segs_strings.json", R"({"params":{"kThresh":"0.0001","segMinVerts":"20"},"sceneId":"scene0000_00","segIndices":[5,5,5,12,12,"7",7]})");
+  write(dir / "segs_numbers.json", R"({"params":{"kThresh":0.01,"segMinVerts":20},"sceneId":"/scannet_scene0000_00_vh_clean_2","segIndices":[0,0,1,1]})");
+  write(dir / "aggregation.json",
+        R"({"sceneId":"scannet.scene0000_00","appId":"Aggregator.v1","segGroups":[{"id":0,"objectId":1,"segments":[5,12],"label":"chair"},)"
+        R"({"id":0,"objectId":1,"segments":[12,5],"label":"chair"},{"id":1,"objectId":2,"segments":["7"],"label":"back\\slash"}],)"
+        R"("segmentsFile":"scene0000_00_vh_clean_2.0.010000.segs.json"})");
+  write(dir / "scenenn.xml", "<?xml version=\"1.0\"?>\n<annotation>\n  <label id=\"3\" nyu_class=\"prop\" text=\"mug\" "
+                             "aabbox=\"0 0 0 1 1 1\" obbox=\"0.5 0.5 0.5 1 1 1 0 0 0 1\" />\n  <label id=\"3\" text=\"\"/>\n</annotation>\n");
+  write(dir / "labels_v2.tsv", "id\traw_category\tcategory\tcount\tnyu40id\n1\twall\twall\t8277\t1\n203\tstorage\tstorage\t8\t\n");
+  write(dir / "labels_v1.tsv", "id\tcategory\tcount\tnyuId\tnyu40id\r\n1\twall\t7274\t21\t1\r\n");
+  write(dir / "labels.txt", "wall\nchair\n\nlamp\n");
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -235,11 +250,12 @@ int main(int argc, char** argv) {
     return 2;
   }
   const fs::path root = argv[1];
-  for (const char* target : {"fuzz_document", "fuzz_journal", "fuzz_oplog", "fuzz_ply"})
+  for (const char* target : {"fuzz_document", "fuzz_journal", "fuzz_oplog", "fuzz_ply", "fuzz_interop"})
     fs::create_directories(root / target);
   documents(root / "fuzz_document");
   journals(root / "fuzz_journal");
   oplogs(root / "fuzz_oplog");
   plys(root / "fuzz_ply");
+  interop(root / "fuzz_interop");
   return 0;
 }
