@@ -1,5 +1,6 @@
 #include "format/labelled_ply.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cstring>
 #include <limits>
@@ -44,10 +45,9 @@ Result<std::uint32_t> as_label(std::int64_t v, std::uint64_t vertex, const std::
 Result<std::vector<std::uint32_t>> read_binary(const PlyHeader& header, std::size_t vertex_element, std::size_t label,
                                                std::span<const std::byte> file, const std::filesystem::path& path) {
   std::size_t pos = header.body_offset;
-  const auto need = [&](std::size_t bytes, const std::string& what) -> Status {
-    if (file.size() - pos < bytes)
-      return corrupt(path, "the body ends early, in " + what + " (byte offset " + std::to_string(pos) + ")");
-    return {};
+  const auto ends_early = [&](const PlyElement& e, std::uint64_t row, const PlyProperty& p) {
+    return corrupt(path, "the body ends early, in " + e.name + " " + std::to_string(row) + ", property '" + p.name +
+                             "' (byte offset " + std::to_string(pos) + ")");
   };
   std::vector<std::uint32_t> labels;
   for (std::size_t e = 0; e <= vertex_element; ++e) {
@@ -58,25 +58,42 @@ Result<std::vector<std::uint32_t>> read_binary(const PlyHeader& header, std::siz
     if (element.count > (file.size() - pos) / min_row)
       return corrupt(path, "element '" + element.name + "' declares " + std::to_string(element.count) +
                                " rows, more than the rest of the file can hold (byte offset " + std::to_string(pos) + ")");
-    if (is_vertex) labels.resize(static_cast<std::size_t>(element.count));
+    const auto n = static_cast<std::size_t>(element.count);
+    if (is_vertex) labels.resize(n);
+    const bool fixed = std::none_of(element.properties.begin(), element.properties.end(), [](const PlyProperty& p) { return p.is_list(); });
+    if (fixed) {  // every row has min_row bytes, and the check above showed they are all there
+      if (is_vertex) {
+        std::size_t offset = 0;
+        for (std::size_t p = 0; p < label; ++p) offset += ply_type_size(element.properties[p].type);
+        const PlyType type = element.properties[label].type;
+        for (std::size_t row = 0; row < n; ++row) {
+          const std::int64_t v = load_integer(file.data() + pos + row * min_row + offset, type);
+          if (v < 0 || v > std::numeric_limits<std::uint32_t>::max()) {
+            auto bad = as_label(v, row, "byte offset " + std::to_string(pos + row * min_row + offset), path);
+            return bad.error();
+          }
+          labels[row] = static_cast<std::uint32_t>(v);
+        }
+      }
+      pos += n * min_row;
+      continue;
+    }
     for (std::uint64_t row = 0; row < element.count; ++row)
       for (std::size_t p = 0; p < element.properties.size(); ++p) {
         const PlyProperty& prop = element.properties[p];
-        const std::string what = element.name + " " + std::to_string(row) + ", property '" + prop.name + "'";
         if (prop.is_list()) {
           const std::size_t count_size = ply_type_size(*prop.count_type);
-          SM_TRY(need(count_size, what));
-          const std::int64_t n = load_integer(file.data() + pos, *prop.count_type);
+          if (file.size() - pos < count_size) return ends_early(element, row, prop);
+          const std::int64_t entries = load_integer(file.data() + pos, *prop.count_type);
           pos += count_size;
-          if (n < 0) return corrupt(path, what + " has a negative list length (byte offset " + std::to_string(pos) + ")");
+          if (entries < 0) return corrupt(path, "a negative list length (byte offset " + std::to_string(pos) + ")");
           const std::size_t entry = ply_type_size(prop.type);
-          if (static_cast<std::uint64_t>(n) > (file.size() - pos) / entry)
-            return corrupt(path, "the body ends early, in " + what + " (byte offset " + std::to_string(pos) + ")");
-          pos += static_cast<std::size_t>(n) * entry;
+          if (static_cast<std::uint64_t>(entries) > (file.size() - pos) / entry) return ends_early(element, row, prop);
+          pos += static_cast<std::size_t>(entries) * entry;
           continue;
         }
         const std::size_t size = ply_type_size(prop.type);
-        SM_TRY(need(size, what));
+        if (file.size() - pos < size) return ends_early(element, row, prop);
         if (is_vertex && p == label) {
           auto v = as_label(load_integer(file.data() + pos, prop.type), row, "byte offset " + std::to_string(pos), path);
           if (!v) return v.error();
