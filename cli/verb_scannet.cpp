@@ -80,7 +80,8 @@ Verb add_export_scannet(CLI::App& exporter, const GlobalOptions& options) {
             auto written = format::write_scannet_scene(args->output, store->history().current(), o);
             if (!written) return report(written.error());
             writing.done(written->scene + ": " + std::to_string(written->segments) + " segments, " +
-                         std::to_string(written->groups) + " segGroups, " + std::to_string(written->frames) + " frames of 2D labels");
+                         std::to_string(written->groups) + " segGroups, " + std::to_string(written->poses) + " poses, " +
+                         std::to_string(written->frames) + " frames of 2D labels");
             return report_warnings(written->warnings, false);
           }};
 }

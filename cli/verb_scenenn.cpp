@@ -40,28 +40,16 @@ Verb add_import_scenenn(CLI::App& import, const GlobalOptions& options) {
               intrinsics = *k;
             }
             Progress reading(options, "reading " + args->folder);
-            auto scene = format::read_scenenn_scene(args->folder, *table ? &**table : nullptr);
+            auto scene = format::read_scenenn_scene(args->folder, *table ? &**table : nullptr, intrinsics);
             if (!scene) return report(scene.error());
             reading.done(std::to_string(scene->mesh->vertex_count()) + " vertices, " +
                          std::to_string(scene->annotation.regions.size()) + " regions, " +
-                         std::to_string(scene->trajectory.size()) + " poses");
-            if (!scene->trajectory.empty() && !intrinsics)
-              scene->warnings.push_back(args->folder + "/trajectory.log: not read into frames: give the camera with "
-                                                       "--intrinsics or --fx --fy --cx --cy --width --height");
+                         std::to_string(scene->annotation.frames.size()) + " frames");
             if (int stop = report_warnings(scene->warnings, args->strict); stop != ok) return stop;
 
             ops::History history{model::Document(scene->mesh)};
-            auto recorded = history.edit(change_meta(options, "Import SceneNN " + scene->scene), [&](ops::ChangeBuilder& b) -> Status {
-              SM_TRY(format::record_annotation(b, std::move(scene->annotation)));
-              if (!intrinsics) return {};
-              for (std::size_t i = 0; i < scene->trajectory.size(); ++i) {
-                model::Frame frame;
-                frame.intrinsics = *intrinsics;
-                frame.camera_to_world = scene->trajectory[i];
-                auto id = b.add_frame(std::move(frame));
-                if (!id) return id.error().within("trajectory.log frame " + std::to_string(i));
-              }
-              return {};
+            auto recorded = history.edit(change_meta(options, "Import SceneNN " + scene->scene), [&](ops::ChangeBuilder& b) {
+              return format::record_annotation(b, std::move(scene->annotation));
             });
             if (!recorded) return report(recorded.error());
             Progress writing(options, "writing " + args->output);

@@ -54,6 +54,26 @@ Status record_annotation(ops::ChangeBuilder& b, ImportedAnnotation annotation) {
   for (std::size_t s = 0; s < supervertices; ++s)
     SM_ASSERT(region_of[s] != kUnassigned, "supervertex " + std::to_string(s) + " in no region");
   SM_TRY(b.replace_segmentation(*segmentation, region_of, regions));
+  std::vector<model::FrameId> frame_ids;
+  for (auto& frame : annotation.frames) {
+    auto id = b.add_frame(std::move(frame));
+    if (!id) return id.error().within("frame " + std::to_string(frame_ids.size()));
+    frame_ids.push_back(*id);
+  }
+  if (!annotation.masks.empty()) {
+    // The regions' fresh ids, found through a member supervertex.
+    std::vector<model::RegionId> region_ids;
+    for (const auto& region : annotation.regions) region_ids.push_back(b.document().region_of(region.supervertices.front()));
+    for (const auto& mask : annotation.masks) {
+      const model::Frame& frame = *b.document().frame(frame_ids.at(mask.frame));
+      std::vector<model::RegionId> pixels(mask.region.size(), model::RegionId::none);
+      for (std::size_t p = 0; p < pixels.size(); ++p)
+        if (mask.region[p] != ImportedMask::kVoid) pixels[p] = region_ids.at(mask.region[p]);
+      auto m = model::Mask::from_pixels(frame.intrinsics.width, frame.intrinsics.height, pixels);
+      if (!m) return m.error().within("mask of frame " + std::to_string(mask.frame));
+      SM_TRY(b.set_mask(frame.id, std::move(*m)));
+    }
+  }
   for (auto& [key, value] : annotation.metadata) SM_TRY(b.set_metadata(key, std::move(value)));
   if (!annotation.source_ids_key.empty()) {
     SM_ASSERT(annotation.source_ids.size() == supervertices, "one source id per supervertex");

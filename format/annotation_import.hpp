@@ -25,10 +25,19 @@ struct ImportedRegion {
   std::vector<model::SupervertexIndex> supervertices;  // non-empty, each in exactly one region
 };
 
+// A 2D instance mask of one imported frame, in terms of the imported regions.
+struct ImportedMask {
+  static constexpr std::uint32_t kVoid = 0xFFFFFFFFu;
+  std::size_t frame = 0;  // index into frames
+  std::vector<std::uint32_t> region;  // per pixel, row-major: index into regions, or kVoid
+};
+
 struct ImportedAnnotation {
   model::HugeVector<model::SupervertexIndex> supervertex_of_vertex;  // dense supervertex indices
   std::vector<ImportedLabel> labels;
   std::vector<ImportedRegion> regions;
+  std::vector<model::Frame> frames;  // ids are assigned on recording
+  std::vector<ImportedMask> masks;   // each the size of its frame
   std::vector<std::pair<std::string, std::string>> metadata;
   // The id each supervertex had in the source file, kept under this metadata key (IO-3).
   std::string source_ids_key;
@@ -36,7 +45,8 @@ struct ImportedAnnotation {
 };
 
 // Adds the labels (coloured with ScanNet's NYU40 palette, grey without a class), the
-// segmentation and regions (one ReplaceSegmentation) and the metadata to `b`.
+// segmentation and regions (one ReplaceSegmentation), the frames and their masks, and the
+// metadata to `b`.
 Status record_annotation(ops::ChangeBuilder& b, ImportedAnnotation annotation);
 
 // The source ids kept under `key`, if they still describe the document's segmentation: the key

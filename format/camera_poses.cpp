@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <sstream>
 
@@ -216,7 +217,30 @@ Status read_intrinsics_file(const std::filesystem::path& path, IntrinsicsOverrid
                  "Open3D's camera JSON (" + std::to_string(v.size()) + " numbers found)");
 }
 
+Status write_text(const std::filesystem::path& path, const std::string& text) {
+  return write_atomically(path, [&](int fd) { return write_all(fd, std::as_bytes(std::span(text.data(), text.size())), path.string()); });
+}
+
 }  // namespace
+
+Status write_scannet_pose(const std::filesystem::path& path, const Eigen::Matrix4d& m) {
+  std::string text;
+  char buf[128];
+  for (int r = 0; r < 4; ++r) {
+    std::snprintf(buf, sizeof buf, "%.17g %.17g %.17g %.17g\n", m(r, 0), m(r, 1), m(r, 2), m(r, 3));
+    text += buf;
+  }
+  return write_text(path, text);
+}
+
+Status write_scannet_scan_info(const std::filesystem::path& path, const model::Intrinsics& k, std::size_t frames) {
+  char buf[512];
+  std::snprintf(buf, sizeof buf,
+                "colorHeight = %u\ncolorWidth = %u\nfx_color = %.17g\nfy_color = %.17g\nmx_color = %.17g\nmy_color = %.17g\n"
+                "numColorFrames = %zu\n",
+                k.height, k.width, k.fx, k.fy, k.cx, k.cy, frames);
+  return write_text(path, buf);
+}
 
 std::optional<TrajectoryFormat> parse_trajectory_format(const std::string& name) {
   if (name == "redwood" || name == "scenenn") return TrajectoryFormat::redwood;

@@ -50,6 +50,12 @@ struct IntrinsicsOverrides {
 // From a file (optional) and the overrides; every value must be known in the end.
 Result<model::Intrinsics> read_intrinsics(const std::optional<std::filesystem::path>& path, const IntrinsicsOverrides& overrides);
 
+// ScanNet's exported forms: pose/<frame>.txt (the 4×4 camera-to-world matrix, row by row) and
+// the scan metadata `<scene>.txt` with the colour camera (colorWidth, colorHeight, fx_color,
+// fy_color, mx_color, my_color, numColorFrames). Atomic.
+Status write_scannet_pose(const std::filesystem::path& path, const Eigen::Matrix4d& camera_to_world);
+Status write_scannet_scan_info(const std::filesystem::path& path, const model::Intrinsics& colour, std::size_t frames);
+
 // A rotation and translation from a quaternion (x y z w, normalised here) and a position.
 std::optional<Eigen::Matrix4d> pose_from_quaternion(const Eigen::Vector3d& t, double qx, double qy, double qz, double qw);
 

@@ -4,6 +4,7 @@
 #include <map>
 #include <set>
 
+#include "format/camera_poses.hpp"
 #include "format/image_io.hpp"
 #include "format/label_png.hpp"
 #include "format/labelled_ply.hpp"
@@ -254,6 +255,54 @@ Result<std::optional<LabelsPlyIds>> cross_check_labels_ply(const std::filesystem
   return std::optional(nyu ? LabelsPlyIds::nyu40 : LabelsPlyIds::scannet_id);
 }
 
+// Frames from ScanNet's SensReader export: pose/<n>.txt with the colour camera of <scene>.txt,
+// and instance/<n>.png (objectId + 1) as their masks (IO-13).
+Status read_scannet_frames(const std::filesystem::path& dir, const std::string& scene,
+                           const std::map<std::int64_t, std::uint32_t>& region_of_object, ImportedAnnotation& a,
+                           WarningList& warnings) {
+  std::error_code ec;
+  const auto info = dir / (scene + ".txt");
+  if (!std::filesystem::is_directory(dir / "pose", ec)) return {};
+  if (!std::filesystem::exists(info, ec)) {
+    warnings.add("frames", shown(dir / "pose") + ": not read: there is no " + scene + ".txt with the colour camera");
+    return {};
+  }
+  auto trajectory = read_trajectory(dir, TrajectoryFormat::scannet);
+  if (!trajectory) return trajectory.error();
+  warnings.add_all(trajectory->warnings);
+  auto intrinsics = read_intrinsics(info, {});
+  if (!intrinsics) return intrinsics.error();
+  for (const auto& pose : trajectory->frames) {
+    model::Frame frame;
+    frame.intrinsics = *intrinsics;
+    frame.camera_to_world = pose.camera_to_world;
+    a.frames.push_back(std::move(frame));
+    const auto png = dir / "instance" / (std::to_string(pose.index) + ".png");
+    if (!std::filesystem::exists(png, ec)) continue;
+    auto image = read_png8(png);
+    if (!image) return image.error();
+    if (image->width != static_cast<int>(intrinsics->width) || image->height != static_cast<int>(intrinsics->height)) {
+      warnings.add("instance size", shown(png) + ": is " + std::to_string(image->width) + " × " + std::to_string(image->height) +
+                                        ", the colour camera " + std::to_string(intrinsics->width) + " × " +
+                                        std::to_string(intrinsics->height) + "; not read");
+      continue;
+    }
+    ImportedMask mask{a.frames.size() - 1, std::vector<std::uint32_t>(image->pixels.size(), ImportedMask::kVoid)};
+    std::size_t unknown = 0;
+    for (std::size_t p = 0; p < image->pixels.size(); ++p) {
+      if (image->pixels[p] == 0) continue;
+      const auto region = region_of_object.find(static_cast<std::int64_t>(image->pixels[p]) - 1);
+      if (region == region_of_object.end()) ++unknown;
+      else mask.region[p] = region->second;
+    }
+    if (unknown > 0)
+      warnings.add("instance without object", shown(png) + ": " + std::to_string(unknown) +
+                                                  " pixels name an objectId no segGroup has; read as void");
+    a.masks.push_back(std::move(mask));
+  }
+  return {};
+}
+
 const char* to_string(LabelsPlyIds ids) { return ids == LabelsPlyIds::nyu40 ? "nyu40" : "scannet_id"; }
 
 // ---- export ----
@@ -345,6 +394,7 @@ Result<ScannetImport> read_scannet_scene(const std::filesystem::path& dir, const
   std::vector<std::optional<std::size_t>> label_of_sv(dense.ids.size());
   std::vector<bool> grouped(dense.ids.size(), false);
   std::string app_id;
+  std::map<std::int64_t, std::uint32_t> region_of_object;  // objectId → region, for instance PNGs
   if (files->aggregation) {
     auto aggregation = read_scannet_aggregation(*files->aggregation);
     if (!aggregation) return aggregation.error();
@@ -383,6 +433,7 @@ Result<ScannetImport> read_scannet_scene(const std::filesystem::path& dir, const
         label_of_sv[s] = region.label;
         grouped[s] = true;
       }
+      region_of_object.emplace(group.object_id.value_or(static_cast<std::int64_t>(g)), static_cast<std::uint32_t>(a.regions.size()));
       region.supervertices = std::move(members[g]);
       a.regions.push_back(std::move(region));
     }
@@ -393,6 +444,8 @@ Result<ScannetImport> read_scannet_scene(const std::filesystem::path& dir, const
   // Segments in no group: one unlabelled region each (IO-5).
   for (std::size_t s = 0; s < grouped.size(); ++s)
     if (!grouped[s]) a.regions.push_back({std::nullopt, {static_cast<model::SupervertexIndex>(s)}});
+
+  SM_TRY(read_scannet_frames(dir, files->scene, region_of_object, a, warnings));
 
   a.supervertex_of_vertex = std::move(dense.supervertex_of_vertex);
   std::optional<LabelsPlyIds> labels_ply;
@@ -515,6 +568,19 @@ Result<ScannetExportReport> write_scannet_scene(const std::filesystem::path& dir
     SM_TRY(write_scannet_segs(out / (report.scene + kSegsSuffix), kept ? meta(kScannetParamsKey) : "", report.scene, seg_indices));
     SM_TRY(write_scannet_aggregation(out / (report.scene + kAggregationSuffix), aggregation));
     SM_TRY(write_labelled_ply(out / (report.scene + kLabelsSuffix), doc.mesh(), colors, vertex_labels));
+    if (!doc.frames().empty()) {
+      // Frames as SensReader exports them: pose/<i>.txt and the colour camera in <scene>.txt (IO-26).
+      std::filesystem::create_directories(out / "pose");
+      const auto& frames = doc.frames();
+      for (std::size_t i = 0; i < frames.size(); ++i) {
+        SM_TRY(write_scannet_pose(out / "pose" / (std::to_string(i) + ".txt"), frames[i].camera_to_world));
+        if (!(frames[i].intrinsics == frames[0].intrinsics))
+          warnings.add("intrinsics", "frame " + std::to_string(i) + " has another camera than frame 0; " + report.scene +
+                                         ".txt holds frame 0's");
+      }
+      SM_TRY(write_scannet_scan_info(out / (report.scene + ".txt"), frames[0].intrinsics, frames.size()));
+      report.poses = frames.size();
+    }
     if (doc.masks().empty()) return {};
     // 2D: label/<i>.png 16-bit ScanNet label id, instance/<i>.png 8-bit objectId + 1, 0 = none,
     // i = the frame's position in capture order (IO-24).

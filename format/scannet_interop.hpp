@@ -55,7 +55,7 @@ struct ScannetExportOptions {
 
 struct ScannetExportReport {
   std::string scene;
-  std::size_t segments = 0, groups = 0, frames = 0;
+  std::size_t segments = 0, groups = 0, poses = 0, frames = 0;  // frames: with 2D label images
   std::vector<std::string> warnings;
 };
 

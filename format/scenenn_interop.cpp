@@ -60,6 +60,52 @@ Result<std::string> find_scene(const std::filesystem::path& dir) {
   return ids.front();
 }
 
+// trajectory.log as frames with `camera`, and label/<i>.png (packed object ids) as masks (IO-47).
+Status read_scenenn_frames(const std::filesystem::path& dir, const std::optional<model::Intrinsics>& camera,
+                           const std::map<std::uint32_t, std::uint32_t>& region_of_object, ImportedAnnotation& a,
+                           WarningList& warnings) {
+  std::error_code ec;
+  const auto log = dir / "trajectory.log";
+  if (!std::filesystem::exists(log, ec)) return {};
+  if (!camera) {
+    warnings.add("frames", log.string() + ": not read into frames: give the camera with --intrinsics or --fx --fy --cx --cy "
+                                          "--width --height");
+    return {};
+  }
+  auto poses = read_trajectory_log(log);
+  if (!poses) return poses.error();
+  for (std::size_t i = 0; i < poses->size(); ++i) {
+    if (!model::is_rigid((*poses)[i]))
+      return Error(ErrorCode::corrupt_data, "the pose of frame " + std::to_string(i) + " is not a rigid transform", log.string());
+    model::Frame frame;
+    frame.intrinsics = *camera;
+    frame.camera_to_world = (*poses)[i];
+    a.frames.push_back(std::move(frame));
+    const auto png = dir / "label" / (std::to_string(i) + ".png");
+    if (!std::filesystem::exists(png, ec)) continue;
+    auto image = read_packed_label_png(png);
+    if (!image) return image.error();
+    if (image->width != static_cast<int>(camera->width) || image->height != static_cast<int>(camera->height)) {
+      warnings.add("label size", png.string() + ": is " + std::to_string(image->width) + " × " + std::to_string(image->height) +
+                                     ", the camera " + std::to_string(camera->width) + " × " + std::to_string(camera->height) +
+                                     "; not read");
+      continue;
+    }
+    ImportedMask mask{i, std::vector<std::uint32_t>(image->pixels.size(), ImportedMask::kVoid)};
+    std::size_t unknown = 0;
+    for (std::size_t p = 0; p < image->pixels.size(); ++p) {
+      if (image->pixels[p] == 0) continue;
+      const auto region = region_of_object.find(image->pixels[p]);
+      if (region == region_of_object.end()) ++unknown;
+      else mask.region[p] = region->second;
+    }
+    if (unknown > 0)
+      warnings.add("label without object", png.string() + ": " + std::to_string(unknown) + " pixels name an id no vertex has; read as void");
+    a.masks.push_back(std::move(mask));
+  }
+  return {};
+}
+
 }  // namespace
 
 Result<ScenennXml> parse_scenenn_xml(std::string_view text, const std::string& source) {
@@ -93,7 +139,8 @@ Result<ScenennXml> parse_scenenn_xml(std::string_view text, const std::string& s
   return out;
 }
 
-Result<ScenennImport> read_scenenn_scene(const std::filesystem::path& dir, const LabelTable* table) {
+Result<ScenennImport> read_scenenn_scene(const std::filesystem::path& dir, const LabelTable* table,
+                                         const std::optional<model::Intrinsics>& camera) {
   auto scene = find_scene(dir);
   if (!scene) return scene.error();
   WarningList warnings;
@@ -138,7 +185,9 @@ Result<ScenennImport> read_scenenn_scene(const std::filesystem::path& dir, const
                                                   ply.filename().string() + "; dropped");
   }
   std::map<std::string, std::size_t> label_index;
+  std::map<std::uint32_t, std::uint32_t> region_of_object;  // for the 2D labels
   for (const auto& [id, sv] : sv_of_id) {
+    if (id != 0) region_of_object[id] = static_cast<std::uint32_t>(a.regions.size());
     ImportedRegion region;
     region.supervertices = {sv};
     const auto it = object_of.find(id);
@@ -185,12 +234,7 @@ Result<ScenennImport> read_scenenn_scene(const std::filesystem::path& dir, const
   a.metadata.emplace_back("source", "SceneNN " + *scene);
   a.metadata.emplace_back(kSceneIdKey, *scene);
 
-  std::error_code ec;
-  if (std::filesystem::exists(dir / "trajectory.log", ec)) {
-    auto poses = read_trajectory_log(dir / "trajectory.log");
-    if (!poses) return poses.error();
-    out.trajectory = std::move(*poses);
-  }
+  SM_TRY(read_scenenn_frames(dir, camera, region_of_object, a, warnings));
   out.warnings = warnings.take();
   return out;
 }

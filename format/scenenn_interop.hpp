@@ -38,12 +38,14 @@ struct ScenennImport {
   std::string scene;
   std::shared_ptr<const model::Mesh> mesh;
   ImportedAnnotation annotation;
-  std::vector<Eigen::Matrix4d> trajectory;  // camera-to-world per frame, when trajectory.log is there
   std::vector<std::string> warnings;
 };
 
 // Reads `dir`; ScanNet ids of labels come from `table` when given, else the built-in table.
-Result<ScenennImport> read_scenenn_scene(const std::filesystem::path& dir, const LabelTable* table);
+// With `camera`, trajectory.log becomes frames and label/<i>.png their masks; without, a
+// trajectory.log is reported as not read (SceneNN keeps its camera outside the scene folder).
+Result<ScenennImport> read_scenenn_scene(const std::filesystem::path& dir, const LabelTable* table,
+                                         const std::optional<model::Intrinsics>& camera = {});
 
 struct ScenennExportOptions {
   std::string scene;  // the file names' id; empty: metadata scene_id, else "scene"

@@ -2,6 +2,7 @@
 // the real scene0000_00 when ../shared/data has it, each trap of real files, malformed input.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <fstream>
 #include <set>
 
@@ -84,8 +85,11 @@ std::string group_json(int id, const std::string& label, const std::string& segm
 
 }  // namespace
 
-TEST_CASE("IO-20: a generated ground truth exported to ScanNet and imported again keeps its partition and labels") {
-  const auto request = small_scene(11);
+TEST_CASE("IO-20: a generated ground truth exported to ScanNet and imported again keeps its partition, labels and cameras") {
+  auto request = small_scene(11);
+  request.frames.count = 3;
+  request.frames.width = 64;
+  request.frames.height = 48;
   auto scene = ops::generate(request);
   REQUIRE(scene);
   const auto truth = ops::ground_truth_document(*scene, request).current();
@@ -351,7 +355,7 @@ TEST_CASE("IO-25: export refuses a non-empty folder without overwrite, and leave
   CHECK_FALSE(std::filesystem::exists(dir.path() / "x" / "keep.txt"));
 }
 
-TEST_CASE("IO-24: frames with masks export 16-bit label and 8-bit instance PNGs (objectId + 1, 0 = none)") {
+TEST_CASE("IO-24: frames with masks export 16-bit label and 8-bit instance PNGs (objectId + 1, 0 = none), and import back") {
   auto history = testing::segmented_grid(16, 12, 4, 2, 1);
   const auto& doc0 = history.current();
   const auto frame = doc0.frames().front();
@@ -373,6 +377,17 @@ TEST_CASE("IO-24: frames with masks export 16-bit label and 8-bit instance PNGs 
   REQUIRE(instance);
   CHECK(label->pixels.front() == 2);     // the label's ScanNet id
   CHECK(instance->pixels.front() == 1);  // objectId 0 + 1
+  CHECK(r->poses == 1);
+  // Poses, camera and masks come back (IO-13); unlabelled regions are one per supervertex after
+  // the round trip, so compare with a document whose regions are labelled.
+  auto back = format::read_scannet_scene(dir.path() / "x", {});
+  REQUIRE_MESSAGE(back, testing::error_text(back));
+  const auto shape = testing::shape_of(document_of(std::move(*back)));
+  const auto original = testing::shape_of(history.current());
+  CHECK(shape.cameras == original.cameras);
+  REQUIRE(shape.masks.size() == 1);
+  const auto& pixels = shape.masks.at(0);
+  CHECK(std::all_of(pixels.begin(), pixels.end(), [&](std::int64_t r) { return r >= 0 && shape.label_of_region[static_cast<std::size_t>(r)] == "office chair"; }));
 }
 
 TEST_CASE("IO-12: the real scene0000_00 exports back its segments, segGroups (as sets) and per-vertex labels") {

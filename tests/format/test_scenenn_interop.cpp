@@ -47,7 +47,7 @@ void write_scene(const std::filesystem::path& dir, const std::array<std::uint32_
 
 }  // namespace
 
-TEST_CASE("IO-40: a generated ground truth exported to SceneNN and imported again keeps its partition and labels") {
+TEST_CASE("IO-40: a generated ground truth exported to SceneNN and imported again keeps partition, labels, cameras and masks") {
   ops::GenerateRequest request;
   request.scene.seed = 21;
   request.scene.target_vertices = 15000;
@@ -56,17 +56,27 @@ TEST_CASE("IO-40: a generated ground truth exported to SceneNN and imported agai
   request.frames.height = 48;
   auto scene = ops::generate(request);
   REQUIRE(scene);
-  const auto truth = ops::ground_truth_document(*scene, request).current();
+  auto history = ops::ground_truth_document(*scene, request);
+  // A mask on the second frame: left half one object, right half void.
+  const auto& frame = history.current().frames()[1];
+  const auto object = history.current().region_ids_sorted().front();
+  std::vector<model::RegionId> pixels(64 * 48, model::RegionId::none);
+  for (std::size_t p = 0; p < pixels.size(); ++p)
+    if (p % 64 < 32) pixels[p] = object;
+  REQUIRE(history.edit(testing::meta("mask"), [&](ops::ChangeBuilder& b) { return b.set_mask(frame.id, *model::Mask::from_pixels(64, 48, pixels)); }));
+  const auto truth = history.current();
   testing::TempDir dir;
   auto exported = format::write_scenenn_scene(dir.path() / "nn", truth, {"061", false});
   REQUIRE_MESSAGE(exported, testing::error_text(exported));
   CHECK(exported->objects == truth.region_count());
   CHECK(exported->frames == 2);
-  auto back = format::read_scenenn_scene(dir.path() / "nn", nullptr);
+  CHECK(exported->masks == 1);
+  auto without_camera = format::read_scenenn_scene(dir.path() / "nn", nullptr);
+  REQUIRE(without_camera);
+  CHECK(any_contains(without_camera->warnings, "trajectory.log: not read into frames"));
+  auto back = format::read_scenenn_scene(dir.path() / "nn", nullptr, truth.frames().front().intrinsics);
   REQUIRE_MESSAGE(back, testing::error_text(back));
   CHECK(back->warnings.empty());
-  REQUIRE(back->trajectory.size() == 2);
-  CHECK(back->trajectory[1].isApprox(truth.frames()[1].camera_to_world, 1e-12));
   // SceneNN has one supervertex per object (IO-41): the ground truth has exactly that.
   CHECK(testing::shape_of(document_of(std::move(*back))) == testing::shape_of(truth));
 }
