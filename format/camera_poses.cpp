@@ -57,12 +57,6 @@ Status for_each_line(const std::string& text, Fn&& fn) {
   return {};
 }
 
-Status check_rigid(const Eigen::Matrix4d& m, const std::filesystem::path& path, std::size_t line) {
-  if (!model::is_rigid(m))
-    return bad_line(path, line, "the pose is not a rigid transform (finite, orthonormal rotation, last row 0 0 0 1)");
-  return {};
-}
-
 Result<Trajectory> read_quaternion_list(const std::filesystem::path& path, bool timestamps) {
   auto text = read_file(path, std::size_t{1} << 30);
   if (!text) return text.error();
@@ -272,8 +266,9 @@ Result<Trajectory> read_trajectory(const std::filesystem::path& path, Trajectory
   if (!poses) return poses.error();
   Trajectory out;
   for (std::size_t i = 0; i < poses->size(); ++i) {
-    // trajectory.log has five lines a frame: the header, then the matrix.
-    SM_TRY(check_rigid((*poses)[i], path, 5 * i + 2));
+    if (!model::is_rigid((*poses)[i]))
+      return Error(ErrorCode::corrupt_data, "the pose of frame " + std::to_string(i) + " is not a rigid transform (finite, "
+                                            "orthonormal rotation, last row 0 0 0 1)", path.string());
     out.frames.push_back({(*poses)[i], 0.0, i});
   }
   return out;

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "format/atomic_file.hpp"
+#include "format/camera_poses.hpp"
 #include "format/label_png.hpp"
 #include "format/labelled_ply.hpp"
 #include "format/mesh_io.hpp"
@@ -72,14 +73,12 @@ Status read_scenenn_frames(const std::filesystem::path& dir, const std::optional
                                           "--width --height");
     return {};
   }
-  auto poses = read_trajectory_log(log);
-  if (!poses) return poses.error();
-  for (std::size_t i = 0; i < poses->size(); ++i) {
-    if (!model::is_rigid((*poses)[i]))
-      return Error(ErrorCode::corrupt_data, "the pose of frame " + std::to_string(i) + " is not a rigid transform", log.string());
+  auto trajectory = read_trajectory(log, TrajectoryFormat::redwood);
+  if (!trajectory) return trajectory.error();
+  for (std::size_t i = 0; i < trajectory->frames.size(); ++i) {
     model::Frame frame;
     frame.intrinsics = *camera;
-    frame.camera_to_world = (*poses)[i];
+    frame.camera_to_world = trajectory->frames[i].camera_to_world;
     a.frames.push_back(std::move(frame));
     const auto png = dir / "label" / (std::to_string(i) + ".png");
     if (!std::filesystem::exists(png, ec)) continue;

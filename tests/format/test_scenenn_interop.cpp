@@ -162,3 +162,22 @@ TEST_CASE("IO-45: 2D labels pack the id into B G R A as OpenCV orders the channe
   CHECK(rgb->at(0, 0)[1] == 0x02);
   CHECK(rgb->at(0, 0)[2] == 0x01);
 }
+
+TEST_CASE("IO-40: vertex labels are read from ASCII PLY too; a bad value names the vertex and the line") {
+  testing::TempDir dir;
+  const std::string header =
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\nproperty int label\n"
+      "element face 1\nproperty list uchar int vertex_indices\nend_header\n";
+  std::ofstream(dir.path() / "a.ply") << header << "0 0 0 5\n1 0 0 5\n0 1 0 7\n3 0 1 2\n";
+  auto labels = format::read_ply_vertex_labels(dir.path() / "a.ply");
+  REQUIRE_MESSAGE(labels, testing::error_text(labels));
+  CHECK(*labels == std::vector<std::uint32_t>{5, 5, 7});
+  std::ofstream(dir.path() / "b.ply") << header << "0 0 0 5\n1 0 0 -1\n0 1 0 7\n3 0 1 2\n";
+  auto bad = format::read_ply_vertex_labels(dir.path() / "b.ply");
+  REQUIRE_FALSE(bad);
+  CHECK_MESSAGE(bad.error().what().find("vertex 1 has the label -1") != std::string::npos, bad.error().what());
+  CHECK(bad.error().what().find("body line 2") != std::string::npos);
+  std::ofstream(dir.path() / "c.ply") << header << "0 0 0 5\n1 0 0\n";
+  CHECK_FALSE(format::read_ply_vertex_labels(dir.path() / "c.ply"));
+  CHECK_FALSE(format::read_ply_vertex_labels(dir.path() / "a.ply", "instance"));
+}
