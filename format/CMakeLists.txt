@@ -34,7 +34,8 @@ add_library(sm_format STATIC
   labelled_ply.cpp
   scannet_files.cpp
   nyu40_classes.cpp
-  scannet_interop.cpp
+  scannet_export.cpp
+  scannet_import.cpp
   scenenn_interop.cpp
   staged_folder.cpp
 )

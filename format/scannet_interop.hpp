@@ -45,6 +45,8 @@ struct ScannetImportOptions {
 Result<ScannetImport> read_scannet_scene(const std::filesystem::path& dir, const ScannetImportOptions& options);
 
 enum class LabelsPlyIds { nyu40, scannet_id };
+// "nyu40" | "scannet_id": how metadata scannet.labels_ply_ids spells it.
+const char* to_string(LabelsPlyIds ids);
 
 struct ScannetExportOptions {
   std::string scene;                       // empty: metadata scene_id, else "scene"

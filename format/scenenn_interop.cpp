@@ -31,8 +31,6 @@ std::size_t line_at(std::string_view text, std::ptrdiff_t offset) {
   return static_cast<std::size_t>(std::count(text.begin(), end, '\n')) + 1;
 }
 
-std::string in_quotes(const std::string& s) { return "'" + s + "'"; }
-
 std::string numbers_text(std::initializer_list<double> values) {
   std::string out;
   char buf[32];

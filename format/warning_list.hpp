@@ -1,13 +1,19 @@
 #pragma once
 // Warnings of an importer or exporter, each naming the file and the entry. A broken file can
 // repeat one finding thousands of times: each kind is listed for its first kMaxPerKind
-// occurrences, then counted ("… and 812 more like it").
+// occurrences, then counted ("… and 812 more like it"). Also how the interchange messages
+// quote names and files.
 
+#include <filesystem>
 #include <map>
 #include <string>
 #include <vector>
 
 namespace sm::format {
+
+inline std::string in_quotes(const std::string& s) { return "'" + s + "'"; }
+// How messages name a file: as the user gave its folder.
+inline std::string shown(const std::filesystem::path& p) { return p.string(); }
 
 class WarningList {
  public:
