@@ -1,11 +1,13 @@
 # cli: the scenemark command — parse, call ops and format, show.
 add_executable(scenemark
   cli_support.cpp
+  interop_support.cpp
   main.cpp
   stroke_options.cpp
   verb_apply.cpp
   verb_diff.cpp
   verb_export.cpp
+  verb_frames.cpp
   verb_generate.cpp
   verb_history.cpp
   verb_import.cpp
@@ -13,6 +15,8 @@ add_executable(scenemark
   verb_labels.cpp
   verb_refine.cpp
   verb_render.cpp
+  verb_scannet.cpp
+  verb_scenenn.cpp
   verb_segment.cpp
   verb_verify.cpp
 )

@@ -43,6 +43,11 @@ sm_test_suite(sm_format_tests
   format/test_mesh_io.cpp
   # -- text op log (JSON lines) --
   format/test_oplog.cpp
+  # -- ScanNet and SceneNN interchange, camera trajectories --
+  format/test_camera_poses.cpp
+  format/test_label_table.cpp
+  format/test_scannet_interop.cpp
+  format/test_scenenn_interop.cpp
 )
 target_link_libraries(sm_format_tests PRIVATE sm_format)
 add_executable(sm_crash_worker format/crash_worker.cpp)
@@ -51,7 +56,7 @@ sm_target_warnings(sm_crash_worker)
 target_compile_definitions(sm_format_tests PRIVATE SM_CRASH_WORKER="$<TARGET_FILE:sm_crash_worker>")
 add_dependencies(sm_format_tests sm_crash_worker)
 
-sm_test_suite(sm_cli_tests cli/test_cli.cpp)
+sm_test_suite(sm_cli_tests cli/test_cli.cpp cli/test_cli_interop.cpp)
 target_link_libraries(sm_cli_tests PRIVATE sm_format nlohmann_json::nlohmann_json)
 target_compile_definitions(sm_cli_tests PRIVATE SM_CLI_PATH="$<TARGET_FILE:scenemark>")
 add_dependencies(sm_cli_tests scenemark)
