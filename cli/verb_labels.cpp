@@ -1,9 +1,10 @@
-// scenemark labels list | create | rename | recolor | delete: the document's label vocabulary
+// scenemark labels list | create | rename | recolor | delete | load: the document's label vocabulary
 // (spec/cli.md CLI-46).
 #include <cstdio>
 
 #include "cli/cli_support.hpp"
 #include "format/document_store.hpp"
+#include "format/label_table.hpp"
 #include "format/report_json.hpp"
 #include "ops/label_set.hpp"
 
@@ -12,7 +13,7 @@ namespace sm::cli {
 namespace {
 
 struct LabelsArgs {
-  std::string document, name, new_name, color;
+  std::string document, name, new_name, color, table;
   std::optional<int> nyu40, scannet;
   bool json = false;
 };
@@ -51,6 +52,9 @@ Verb add_labels(CLI::App& app, const GlobalOptions& options) {
   add_document(recolor, *args);
   recolor->add_option("name", args->name, "Label name or id")->required();
   recolor->add_option("color", args->color, "RRGGBB")->required();
+  CLI::App* load = cmd->add_subcommand("load", "Create or update labels from a ScanNet label TSV (v1 or v2) or a plain list");
+  add_document(load, *args);
+  load->add_option("table", args->table, "scannet(v2)-labels.combined.tsv, or one label name per line")->required();
   CLI::App* remove = cmd->add_subcommand("delete", "Delete a label (no region may carry it)");
   add_document(remove, *args);
   remove->add_option("name", args->name, "Label name or id")->required();
@@ -83,6 +87,24 @@ Verb add_labels(CLI::App& app, const GlobalOptions& options) {
                                      if (!id) return id.error();
                                      return "created label " + args->name + " (" + model::id_to_hex(raw(*id)) + ")";
                                    });
+            if (load->parsed()) {
+              auto table = format::read_label_table(args->table);
+              if (!table) return report(table.error());
+              // REF-33: the table's classes; a plain list names labels only.
+              std::vector<ops::LabelSpec> specs;
+              const bool classes = table->kind() != format::LabelTableKind::plain_list;
+              for (const auto& row : table->rows())
+                specs.push_back({row.name, std::nullopt, classes ? row.nyu40_id : std::nullopt,
+                                 classes ? std::optional(row.scannet_id) : std::nullopt, classes});
+              return record_change(args->document, options, "Load labels from " + args->table,
+                                   [&](ops::ChangeBuilder& b) -> Result<std::string> {
+                                     auto r = ops::import_labels(b, specs);
+                                     if (!r) return r.error();
+                                     return "labels from " + args->table + " (" + format::to_string(table->kind()) +
+                                            "): " + std::to_string(r->created) + " created, " + std::to_string(r->updated) +
+                                            " updated, " + std::to_string(r->unchanged) + " unchanged";
+                                   });
+            }
             const std::string title = rename->parsed() ? "Rename label " : recolor->parsed() ? "Recolour label " : "Delete label ";
             return record_change(args->document, options, title + args->name, [&](ops::ChangeBuilder& b) -> Result<std::string> {
               auto id = ops::find_label(b.document(), args->name);

@@ -44,7 +44,7 @@ Result<LabelImport> import_labels(ChangeBuilder& b, std::span<const LabelSpec> s
     }
     const LabelId id = existing->id;
     bool changed = false;
-    if (existing->nyu40_id != spec.nyu40_id || existing->scannet_id != spec.scannet_id) {
+    if (spec.has_classes && (existing->nyu40_id != spec.nyu40_id || existing->scannet_id != spec.scannet_id)) {
       SM_TRY(b.set_label_classes(id, spec.nyu40_id, spec.scannet_id));
       changed = true;
     }

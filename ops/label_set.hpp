@@ -15,6 +15,7 @@ struct LabelSpec {
   std::string name;
   std::optional<model::Rgb8> color;  // unset: default_label_color
   std::optional<int> nyu40_id, scannet_id;
+  bool has_classes = true;  // false: the spec says nothing of classes (an existing label keeps its own)
 };
 
 // REF-31: ScanNet's NYU40 palette colour for a label with an NYU40 class, else a colour of the
@@ -27,7 +28,7 @@ Result<LabelId> find_label(const model::Document& doc, std::string_view name_or_
 Result<LabelId> create_label(ChangeBuilder& b, const LabelSpec& spec);
 
 // REF-32: every spec's label exists afterwards. Missing names are created; an existing name gets
-// the spec's classes (and colour, when the spec sets one) where they differ; the rest of the
+// the spec's classes (when it has them) and colour (when it sets one) where they differ; the rest of the
 // document's labels are left alone. Two specs of one name: the first counts, the rest are
 // reported in `duplicates`.
 struct LabelImport {

@@ -465,3 +465,43 @@ TEST_CASE("CLI-50: diff, merge -o and blame: two annotators' work side by side, 
   CHECK(scenemark({"merge", a, "-o", (dir.path() / "y.smk").string()}).exit_code == 4);
   CHECK(scenemark({"merge", a, b, "-o", (dir.path() / "z.smk").string(), "--prefer", "mine"}).exit_code == 2);
 }
+
+TEST_CASE("CLI-46: labels load reads a ScanNet label TSV or a plain list as one change, and a bad table changes nothing") {
+  testing::TempDir dir;
+  const auto room = dir.path() / "room";
+  REQUIRE(scenemark({"--quiet", "generate", "--seed", "3", "--vertices", "10000", "--frames", "0", "-o", room.string()})
+              .exit_code == 0);
+  const std::string doc = (room / "scene.smk").string();
+  const auto tsv = dir.path() / "labels.tsv";
+  {
+    std::ofstream out(tsv);
+    out << "id\traw_category\tcategory\tcount\tnyu40id\teigen13id\tnyuClass\tnyu40class\n"
+        << "2\tchair\tchair\t4000\t5\t4\tchair\tchair\n"
+        << "7\ttable\ttable\t1000\t7\t8\ttable\ttable\n";
+  }
+  auto loaded = scenemark({"labels", "load", doc, tsv.string()});
+  REQUIRE_MESSAGE(loaded.exit_code == 0, loaded.err);
+  CHECK(loaded.out.find("2 created") != std::string::npos);
+  const auto list = dir.path() / "list.txt";
+  {
+    std::ofstream out(list);
+    out << "chair\nlamp\n";
+  }
+  REQUIRE(scenemark({"labels", "load", doc, list.string()}).exit_code == 0);
+  std::map<std::string, nlohmann::json> by_name;
+  for (const auto& l : nlohmann::json::parse(scenemark({"labels", "list", doc, "--json"}).out)) by_name[l["name"]] = l;
+  CHECK(by_name.size() == 3);
+  CHECK(by_name["chair"]["nyu40"] == 5);  // the plain list left the classes alone
+  CHECK(by_name["chair"]["scannet"] == 2);
+  CHECK(by_name["lamp"]["nyu40"].is_null());
+  const std::string before = content_hash(doc);
+  {
+    std::ofstream out(list);
+    out << "chair\nlamp\nchair\n";
+  }
+  auto bad = scenemark({"labels", "load", doc, list.string()});
+  CHECK(bad.exit_code == 4);
+  CHECK(bad.err.find("line 3") != std::string::npos);
+  CHECK(scenemark({"labels", "load", doc, (dir.path() / "none.tsv").string()}).exit_code == 3);
+  CHECK(content_hash(doc) == before);
+}
