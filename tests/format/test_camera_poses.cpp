@@ -35,7 +35,7 @@ TEST_CASE("IO-50: TUM lines are timestamp tx ty tz qx qy qz qw, the quaternion i
   CHECK(t->frames[1].index == 1);
 }
 
-TEST_CASE("IO-51: plain lists are tx ty tz qx qy qz qw; a malformed line is an error naming it") {
+TEST_CASE("IO-51: plain lists are tx ty tz qx qy qz qw, a malformed line is an error naming it") {
   testing::TempDir dir;
   write(dir.path() / "pose.txt", "0 0 0 0 0 0 1\n1 0 0 0 0 0 1\n1 0 0 0 0 0\n");
   auto t = format::read_trajectory(dir.path() / "pose.txt", format::TrajectoryFormat::plain);

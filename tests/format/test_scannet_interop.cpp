@@ -143,7 +143,7 @@ TEST_CASE("IO-3: segment ids are remapped densely in ascending order and written
   CHECK(aggregation->groups[0].label == "chair");
 }
 
-TEST_CASE("IO-3: ids of a segmentation replaced since import are not written back; members' vertex indices are") {
+TEST_CASE("IO-3: ids of a segmentation replaced since import are not written back, members' vertex indices are") {
   HandmadeScan scan(group_json(0, "chair", "[900]", 0), "{}", "scene0001_00", "[7,7,7,7,7,7,7,7,900,900,900,900,900,900,900,900]");
   auto imported = scan.import();
   REQUIRE(imported);
@@ -168,7 +168,7 @@ TEST_CASE("IO-3: ids of a segmentation replaced since import are not written bac
   CHECK(segs->seg_indices[15] == 10);
 }
 
-TEST_CASE("IO-7: params may be strings or numbers; both import, are reported and kept as written") {
+TEST_CASE("IO-7: params may be strings or numbers, both import, are reported and kept as written") {
   const std::pair<std::string, std::string> cases[] = {
       {R"({"kThresh":"0.0001","segMinVerts":"20","minPoints":"750"})", R"("kThresh":"0.0001")"},
       {R"({"kThresh":0.01,"segMinVerts":20})", R"("kThresh":0.01)"},
@@ -238,7 +238,7 @@ TEST_CASE("IO-7: segment ids given as strings of digits are read, and reported")
   CHECK(any_contains(imported->warnings, "segGroups[0].segments", "2 segment ids are strings"));
 }
 
-TEST_CASE("IO-6: labels take their classes from the label table; one missing from it is an error naming the group") {
+TEST_CASE("IO-6: labels take their classes from the label table, one missing from it is an error naming the group") {
   auto table = format::parse_label_table("id\traw_category\tcategory\tcount\tnyu40id\n5\tchair\tchair\t1\t5\n", "labels.tsv");
   REQUIRE(table);
   HandmadeScan scan(group_json(0, "chair", "[0]", 0) + "," + group_json(1, "spaceship", "[4]", 1));
@@ -257,7 +257,7 @@ TEST_CASE("IO-6: labels take their classes from the label table; one missing fro
   CHECK_FALSE(doc.label_by_name("spaceship")->nyu40_id);
 }
 
-TEST_CASE("IO-10: labels.ply is cross-checked; NYU40 ids that disagree (label 50 for 39) are reported with the vertex") {
+TEST_CASE("IO-10: labels.ply is cross-checked, NYU40 ids that disagree (label 50 for 39) are reported with the vertex") {
   HandmadeScan scan(group_json(0, "trash can", "[0]", 0));
   std::vector<std::uint32_t> labels(16, 0);
   for (int v = 0; v < 4; ++v) labels[v] = 39;

@@ -81,7 +81,7 @@ TEST_CASE("IO-40: a generated ground truth exported to SceneNN and imported agai
   CHECK(testing::shape_of(document_of(std::move(*back))) == testing::shape_of(truth));
 }
 
-TEST_CASE("IO-42: <label> elements give the label (text, else nyu_class) and its NYU40 class; SceneNN's variants are read and reported") {
+TEST_CASE("IO-42: <label> elements give the label (text, else nyu_class) and its NYU40 class, SceneNN's variants are read and reported") {
   testing::TempDir dir;
   write_scene(dir.path(), {0, 3, 7, 9}, R"(<annotation>
   <label id="3" nyu_class="chair" text="desk chair" aabbox="0 0 0 1 1 1" obbox="0 0 0 1 1 1 0 0 0 1"/>
@@ -110,7 +110,7 @@ TEST_CASE("IO-42: <label> elements give the label (text, else nyu_class) and its
   CHECK(name_at(12).empty());
 }
 
-TEST_CASE("IO-42: a vertex label without a <label> element is unlabelled and reported; a repeated id is reported") {
+TEST_CASE("IO-42: a vertex label without a <label> element is unlabelled and reported, a repeated id is reported") {
   testing::TempDir dir;
   write_scene(dir.path(), {1, 1, 2, 5}, R"(<annotation><label id="1" text="bed"/><label id="1" text="sofa"/></annotation>)");
   auto imported = format::read_scenenn_scene(dir.path(), nullptr);
@@ -163,7 +163,7 @@ TEST_CASE("IO-45: 2D labels pack the id into B G R A as OpenCV orders the channe
   CHECK(rgb->at(0, 0)[2] == 0x01);
 }
 
-TEST_CASE("IO-40: vertex labels are read from ASCII PLY too; a bad value names the vertex and the line") {
+TEST_CASE("IO-40: vertex labels are read from ASCII PLY too, a bad value names the vertex and the line") {
   testing::TempDir dir;
   const std::string header =
       "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\nproperty int label\n"
