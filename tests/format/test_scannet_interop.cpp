@@ -434,3 +434,25 @@ TEST_CASE("IO-12: the real scene0000_00 exports back its segments, segGroups (as
   REQUIRE(labels_out);
   CHECK(*labels_in == *labels_out);
 }
+
+TEST_CASE("IO-9: the public Segmentator's real output (numbers, sceneId with '/') imports over the real mesh") {
+  const auto data = testing::shared_data_dir() / "scannet";
+  const auto mesh = data / "scene0000_00" / "scene0000_00_vh_clean_2.ply";
+  const auto segs = data / "segmentator-reference" / "scene0000_00_vh_clean_2.0.010000.segs.json";
+  if (!std::filesystem::exists(mesh) || !std::filesystem::exists(segs)) {
+    MESSAGE("skipped: ../shared/data/scannet is absent");
+    return;
+  }
+  testing::TempDir dir;
+  const auto scan = dir.path() / "scene0000_00";
+  std::filesystem::create_directories(scan);
+  std::filesystem::create_symlink(mesh, scan / mesh.filename());
+  std::filesystem::create_symlink(segs, scan / segs.filename());
+  auto imported = format::read_scannet_scene(scan, {});
+  REQUIRE_MESSAGE(imported, testing::error_text(imported));
+  CHECK(imported->annotation.source_ids.size() == 667);
+  CHECK(any_contains(imported->warnings, "params: values are numbers"));
+  CHECK(any_contains(imported->warnings, "sceneId: '/scannet_scene0000_00_vh_clean_2'", "read as 'scene0000_00'"));
+  CHECK(any_contains(imported->warnings, "no scene0000_00.aggregation.json", "unlabelled region"));
+  CHECK(document_of(std::move(*imported)).region_count() == 667);
+}
