@@ -143,7 +143,7 @@ TEST_CASE("IO-3: segment ids are remapped densely in ascending order and written
   CHECK(aggregation->groups[0].label == "chair");
 }
 
-TEST_CASE("IO-3: ids of a segmentation replaced since import are not written back; members' vertex indices are") {
+TEST_CASE("IO-3: ids of a segmentation replaced since import are not written back, members' vertex indices are") {
   HandmadeScan scan(group_json(0, "chair", "[900]", 0), "{}", "scene0001_00", "[7,7,7,7,7,7,7,7,900,900,900,900,900,900,900,900]");
   auto imported = scan.import();
   REQUIRE(imported);
@@ -168,7 +168,7 @@ TEST_CASE("IO-3: ids of a segmentation replaced since import are not written bac
   CHECK(segs->seg_indices[15] == 10);
 }
 
-TEST_CASE("IO-7: params may be strings or numbers; both import, are reported and kept as written") {
+TEST_CASE("IO-7: params may be strings or numbers, both import, are reported and kept as written") {
   const std::pair<std::string, std::string> cases[] = {
       {R"({"kThresh":"0.0001","segMinVerts":"20","minPoints":"750"})", R"("kThresh":"0.0001")"},
       {R"({"kThresh":0.01,"segMinVerts":20})", R"("kThresh":0.01)"},
@@ -238,7 +238,7 @@ TEST_CASE("IO-7: segment ids given as strings of digits are read, and reported")
   CHECK(any_contains(imported->warnings, "segGroups[0].segments", "2 segment ids are strings"));
 }
 
-TEST_CASE("IO-6: labels take their classes from the label table; one missing from it is an error naming the group") {
+TEST_CASE("IO-6: labels take their classes from the label table, one missing from it is an error naming the group") {
   auto table = format::parse_label_table("id\traw_category\tcategory\tcount\tnyu40id\n5\tchair\tchair\t1\t5\n", "labels.tsv");
   REQUIRE(table);
   HandmadeScan scan(group_json(0, "chair", "[0]", 0) + "," + group_json(1, "spaceship", "[4]", 1));
@@ -257,7 +257,7 @@ TEST_CASE("IO-6: labels take their classes from the label table; one missing fro
   CHECK_FALSE(doc.label_by_name("spaceship")->nyu40_id);
 }
 
-TEST_CASE("IO-10: labels.ply is cross-checked; NYU40 ids that disagree (label 50 for 39) are reported with the vertex") {
+TEST_CASE("IO-10: labels.ply is cross-checked, NYU40 ids that disagree (label 50 for 39) are reported with the vertex") {
   HandmadeScan scan(group_json(0, "trash can", "[0]", 0));
   std::vector<std::uint32_t> labels(16, 0);
   for (int v = 0; v < 4; ++v) labels[v] = 39;
@@ -433,4 +433,26 @@ TEST_CASE("IO-12: the real scene0000_00 exports back its segments, segGroups (as
   REQUIRE(labels_in);
   REQUIRE(labels_out);
   CHECK(*labels_in == *labels_out);
+}
+
+TEST_CASE("IO-9: the public Segmentator's real output (numbers, sceneId with '/') imports over the real mesh") {
+  const auto data = testing::shared_data_dir() / "scannet";
+  const auto mesh = data / "scene0000_00" / "scene0000_00_vh_clean_2.ply";
+  const auto segs = data / "segmentator-reference" / "scene0000_00_vh_clean_2.0.010000.segs.json";
+  if (!std::filesystem::exists(mesh) || !std::filesystem::exists(segs)) {
+    MESSAGE("skipped: ../shared/data/scannet is absent");
+    return;
+  }
+  testing::TempDir dir;
+  const auto scan = dir.path() / "scene0000_00";
+  std::filesystem::create_directories(scan);
+  std::filesystem::create_symlink(mesh, scan / mesh.filename());
+  std::filesystem::create_symlink(segs, scan / segs.filename());
+  auto imported = format::read_scannet_scene(scan, {});
+  REQUIRE_MESSAGE(imported, testing::error_text(imported));
+  CHECK(imported->annotation.source_ids.size() == 667);
+  CHECK(any_contains(imported->warnings, "params: values are numbers"));
+  CHECK(any_contains(imported->warnings, "sceneId: '/scannet_scene0000_00_vh_clean_2'", "read as 'scene0000_00'"));
+  CHECK(any_contains(imported->warnings, "no scene0000_00.aggregation.json", "unlabelled region"));
+  CHECK(document_of(std::move(*imported)).region_count() == 667);
 }
