@@ -103,7 +103,7 @@ TEST_CASE("RAST-4: the picture does not depend on the number of threads") {
   CHECK(a.depth == b.depth);
 }
 
-TEST_CASE("RAST-5: geometry behind the camera or beyond far is not drawn; back faces can be culled") {
+TEST_CASE("RAST-5: geometry behind the camera or beyond far is not drawn, back faces can be culled") {
   Positions p(0, 3);
   Faces f(0, 3);
   plane(p, f, 4, 2.0f, -1.0f);

@@ -94,7 +94,7 @@ TEST_CASE("CLI-4: a damaged document exits 4 naming the section, and is left as 
   CHECK_FALSE(std::filesystem::exists(format::journal_path(s.doc)));
 }
 
-TEST_CASE("CLI-5: undo and redo are journaled; save folds the journal; verify stays green") {
+TEST_CASE("CLI-5: undo and redo are journaled, save folds the journal, verify stays green") {
   Scene s;
   auto undo = scenemark({"undo", s.doc});
   REQUIRE(undo.exit_code == 0);
@@ -190,7 +190,7 @@ std::map<std::string, std::string> folder_contents(const std::filesystem::path& 
 }
 }  // namespace
 
-TEST_CASE("CLI-9: generate writes the scene folder; the same seed gives identical files, another seed others") {
+TEST_CASE("CLI-9: generate writes the scene folder, the same seed gives identical files, another seed others") {
   testing::TempDir dir;
   const auto a = dir.path() / "a", b = dir.path() / "b", c = dir.path() / "c";
   const std::vector<std::string> common{"--vertices", "20000", "--frames", "3", "--width", "128", "--height", "96"};
@@ -221,7 +221,7 @@ TEST_CASE("CLI-9: generate writes the scene folder; the same seed gives identica
   CHECK_FALSE(std::filesystem::exists(dir.path() / "d"));
 }
 
-TEST_CASE("CLI-10: render writes a PNG of any view and colouring; a frame that does not exist is an error") {
+TEST_CASE("CLI-10: render writes a PNG of any view and colouring, a frame that does not exist is an error") {
   testing::TempDir dir;
   const auto scene = dir.path() / "s";
   REQUIRE(scenemark({"--quiet", "generate", "--seed", "2", "--vertices", "20000", "--frames", "2", "--width", "96",
@@ -246,7 +246,7 @@ TEST_CASE("CLI-10: render writes a PNG of any view and colouring; a frame that d
   CHECK(scenemark({"render", gt, "--view", "sideways", "-o", (dir.path() / "y.png").string()}).exit_code == 4);
 }
 
-TEST_CASE("CLI-11: segment records one undoable change; eval oce compares it with the ground truth") {
+TEST_CASE("CLI-11: segment records one undoable change, eval oce compares it with the ground truth") {
   testing::TempDir dir;
   const auto room = dir.path() / "room";
   REQUIRE(scenemark({"--quiet", "generate", "--seed", "3", "--vertices", "60000", "--frames", "0", "-o", room.string()})

@@ -79,7 +79,7 @@ TEST_CASE("FMT-1: a document without history or segmentation round-trips") {
   check_same(h, *back);
 }
 
-TEST_CASE("FMT-20: save and load by path; a failed save leaves the old file") {
+TEST_CASE("FMT-20: save and load by path, a failed save leaves the old file") {
   testing::TempDir dir;
   const auto path = dir.path() / "scene.smk";
   auto h = random_history(9, 50);

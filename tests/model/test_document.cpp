@@ -81,7 +81,7 @@ TEST_CASE("INV-10: a mask must have its frame's size") {
   CHECK(doc.error().context == "INV-10");
 }
 
-TEST_CASE("the content hash is canonical: same state, same hash; any change, another hash") {
+TEST_CASE("the content hash is canonical: same state, same hash, any change, another hash") {
   auto a = Document::assemble(valid_parts());
   auto p = valid_parts();
   std::swap(p.regions[0], p.regions[1]);  // order of regions is not part of the state

@@ -126,7 +126,7 @@ TEST_CASE("GEN-4: depth agrees with geometry: every depth pixel back-projects on
   }
 }
 
-TEST_CASE("GEN-5: the same seed gives the same scene and frames; another seed another scene") {
+TEST_CASE("GEN-5: the same seed gives the same scene and frames, another seed another scene") {
   const auto a = ops::generate(small_request(9, 2)), b = ops::generate(small_request(9, 2)), c = ops::generate(small_request(10, 2));
   REQUIRE(a);
   REQUIRE(b);

@@ -29,7 +29,7 @@ TEST_CASE("HIST-1: undo appends the inverse change, marked as undoing its target
   CHECK(first_note(h) == "");
 }
 
-TEST_CASE("HIST-2: redo undoes the undo; a new change clears redo") {
+TEST_CASE("HIST-2: redo undoes the undo, a new change clears redo") {
   auto h = testing::ops_fixture();
   REQUIRE(note(h, "a"));
   REQUIRE(note(h, "b"));

@@ -177,7 +177,7 @@ void label(History& h, RegionId region, const std::string& name) {
 
 }  // namespace
 
-TEST_CASE("MRG-20: two annotators labelling disjoint objects merge cleanly; the same label made twice is one label") {
+TEST_CASE("MRG-20: two annotators labelling disjoint objects merge cleanly, the same label made twice is one label") {
   auto t = generated_pair();
   History alice = loaded(t.base, 101), bob = loaded(t.base, 202);
   label(alice, t.regions[0], "floor");
@@ -253,7 +253,7 @@ TEST_CASE("MRG-22: one annotator splits a region while the other labels it: both
   CHECK(doc.label(doc.region(region)->annotation.label)->name == "floor");  // bob's label on the kept part
 }
 
-TEST_CASE("MRG-23: a region deleted on one side and labelled on the other conflicts; resolved, the label is kept") {
+TEST_CASE("MRG-23: a region deleted on one side and labelled on the other conflicts, resolved, the label is kept") {
   auto t = generated_pair();
   History alice = loaded(t.base, 101), bob = loaded(t.base, 202);
   REQUIRE(alice.edit(meta("Merge"), [&](ChangeBuilder& b) -> Status {
