@@ -1,7 +1,8 @@
 #include "format/scene_folder.hpp"
 
+#include "format/staged_folder.hpp"
+
 #include <cstdio>
-#include <random>
 
 #include "format/atomic_file.hpp"
 #include "format/document_file.hpp"
@@ -57,34 +58,13 @@ Status write_contents(const std::filesystem::path& dir, const ops::GeneratedScen
 Result<SceneFolderReport> write_scene_folder(const std::filesystem::path& dir, const ops::GeneratedScene& scene,
                                              const ops::GenerateRequest& request, bool overwrite,
                                              const std::function<void(std::size_t, std::size_t)>& progress) {
+  // The folder appears complete or not at all (the generator's parent folders are made first).
   std::error_code ec;
-  if (std::filesystem::exists(dir, ec) && !overwrite && !std::filesystem::is_empty(dir, ec))
-    return Error(ErrorCode::already_exists, dir.string() + " exists and is not empty (pass --force to replace it)");
-  const auto parent = dir.has_parent_path() ? dir.parent_path() : std::filesystem::path(".");
-  std::filesystem::create_directories(parent, ec);
-  std::random_device entropy;
-  const auto staging = parent / ("." + dir.filename().string() + ".partial" + std::to_string(entropy() % 1000000));
-  if (!std::filesystem::create_directory(staging, ec)) return Error(ErrorCode::io, "cannot create " + staging.string() + ": " + ec.message());
+  std::filesystem::create_directories(dir.has_parent_path() ? dir.parent_path() : std::filesystem::path("."), ec);
   SceneFolderReport report;
-  Status written = write_contents(staging, scene, request, report, progress);
-  if (!written) {
-    std::filesystem::remove_all(staging, ec);
-    return written.error();
-  }
-  // Swap the complete folder in; the old one (with --force) goes only after the new is there.
-  const auto old = parent / ("." + dir.filename().string() + ".old" + std::to_string(entropy() % 1000000));
-  const bool had_old = std::filesystem::exists(dir, ec);
-  if (had_old) std::filesystem::rename(dir, old, ec);
-  if (ec) {
-    std::filesystem::remove_all(staging, ec);
-    return Error(ErrorCode::io, "cannot move " + dir.string() + " aside: " + ec.message());
-  }
-  std::filesystem::rename(staging, dir, ec);
-  if (ec) {
-    if (had_old) std::filesystem::rename(old, dir, ec);
-    return Error(ErrorCode::io, "cannot create " + dir.string() + ": " + ec.message());
-  }
-  if (had_old) std::filesystem::remove_all(old, ec);
+  SM_TRY(write_folder_atomically(dir, overwrite, [&](const std::filesystem::path& staging) {
+    return write_contents(staging, scene, request, report, progress);
+  }));
   return report;
 }
 
