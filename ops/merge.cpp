@@ -221,7 +221,7 @@ class Merger {
     std::map<std::string, std::vector<std::size_t>> by_name;
     for (std::size_t i = 0; i < parts.labels.size(); ++i) by_name[parts.labels[i].name].push_back(i);
     std::set<std::size_t> drop;
-    std::map<LabelId, LabelId> repoint;
+    auto& repoint = repoint_;
     std::set<std::string> names;
     for (const auto& l : parts.labels) names.insert(l.name);
     for (const auto& [name, idx] : by_name) {
@@ -365,7 +365,11 @@ class Merger {
       conflict("region", region_text(r), b_.has_region(r) ? "present" : "absent", o_.has_region(r) ? "present" : "deleted",
                t_.has_region(r) ? "present" : "deleted");
       result_.conflicts.back().base += "; supervertices still assigned to it";
-      if (from) parts.regions.push_back({r, from->region(r)->annotation});
+      if (from) {
+        RegionAnnotation a = from->region(r)->annotation;
+        if (repoint_.contains(a.label)) a.label = repoint_.at(a.label);  // a label MRG-15 unified
+        parts.regions.push_back({r, a});
+      }
     }
     std::set<LabelId> labels;
     for (const auto& l : parts.labels) labels.insert(l.id);
@@ -395,6 +399,7 @@ class Merger {
   const Document &b_, &o_, &t_;
   const MergeOptions& options_;
   MergeResult result_;
+  std::map<LabelId, LabelId> repoint_;  // labels unified by name (MRG-15): dropped → kept
 };
 
 }  // namespace

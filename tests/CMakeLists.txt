@@ -1,6 +1,7 @@
 include(/usr/lib/cmake/doctest/doctest.cmake OPTIONAL RESULT_VARIABLE SM_DOCTEST_CMAKE)
 
-add_library(sm_test_support STATIC support/scenes.cpp support/random_edits.cpp support/run_command.cpp)
+add_library(sm_test_support STATIC support/scenes.cpp support/random_edits.cpp support/random_annotator.cpp
+            support/run_command.cpp)
 target_include_directories(sm_test_support PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sm_test_support PUBLIC sm_ops)
 sm_target_warnings(sm_test_support)

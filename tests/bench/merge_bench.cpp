@@ -8,63 +8,16 @@
 // `--quick`: 200k vertices, 200 changes, 3 runs.
 
 #include <cstdio>
-#include <random>
 
 #include "ops/diff.hpp"
 #include "ops/generate.hpp"
-#include "ops/label_set.hpp"
 #include "ops/merge_history.hpp"
-#include "ops/refine.hpp"
 #include "ops/segment.hpp"
 #include "tests/bench/bench_report.hpp"
+#include "tests/support/random_annotator.hpp"
 #include "tests/support/scenes.hpp"
 
 using namespace sm;
-using model::LabelId;
-using model::RegionId;
-
-namespace {
-
-// `count` random refinement changes by one annotator.
-ops::History annotate(const ops::History& base, std::uint64_t seed, int count) {
-  auto h = *ops::History::restored(base.base(), base.changes(), base.current(), ops::UuidGenerator(seed));
-  std::mt19937_64 rng(seed);
-  auto pick = [&](std::size_t n) { return std::uniform_int_distribution<std::size_t>(0, n - 1)(rng); };
-  int made = 0;
-  while (made < count) {
-    const auto ids = h.current().region_ids_sorted();
-    const int kind = static_cast<int>(rng() % 4);
-    auto done = h.edit(testing::meta("bench"), [&](ops::ChangeBuilder& b) -> Status {
-      const auto& doc = b.document();
-      const RegionId r = ids[pick(ids.size())];
-      if (kind == 0) {
-        const std::string name = "label " + std::to_string(pick(40));
-        const auto* existing = doc.label_by_name(name);
-        LabelId id = existing ? existing->id : LabelId::none;
-        if (!existing) {
-          auto created = ops::create_label(b, {name, std::nullopt, std::nullopt, std::nullopt});
-          if (!created) return created.error();
-          id = *created;
-        }
-        return ops::label_region(b, r, id);
-      }
-      if (kind == 1 && ids.size() > 50) {
-        auto m = ops::merge_regions(b, std::vector{r, ids[pick(ids.size())]});
-        return m ? Status{} : Status{m.error()};
-      }
-      if (kind == 2 && doc.region(r)->supervertices.size() > 2) {
-        const auto& members = doc.region(r)->supervertices;
-        auto e = ops::extract_supervertices(b, std::vector{members[pick(members.size())]});
-        return e ? Status{} : Status{e.error()};
-      }
-      return b.set_region_note(r, "note " + std::to_string(rng() % 1000));
-    });
-    if (done && *done) ++made;
-  }
-  return h;
-}
-
-}  // namespace
 
 int main(int argc, char** argv) {
   const bool quick = bench::quick_mode(argc, argv);
@@ -87,7 +40,7 @@ int main(int argc, char** argv) {
                   return s ? Status{} : Status{s.error()};
                 }).has_value(),
             "segment");
-  const auto alice = annotate(base, 11, changes), bob = annotate(base, 22, changes);
+  const auto alice = testing::annotate_randomly(base, 11, changes), bob = testing::annotate_randomly(base, 22, changes);
   bench::Report report("merge");
   std::printf("%zu supervertices; %zu and %zu changes\n", base.current().supervertex_count(), alice.changes().size(),
               bob.changes().size());
@@ -100,6 +53,7 @@ int main(int argc, char** argv) {
   std::size_t conflicts = 0;
   const double merge3_s = bench::median_seconds(runs, [&] {
     auto m = ops::merge3(base.current(), alice.current(), bob.current(), {ops::Side::ours});
+    if (!m) std::fprintf(stderr, "merge3: %s\n", m.error().what().c_str());
     SM_ASSERT(m.has_value() && m->merged.has_value(), "merge3");
     conflicts = m->conflicts.size();
   });

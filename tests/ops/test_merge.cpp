@@ -13,6 +13,7 @@
 #include "ops/refine.hpp"
 #include "ops/segment.hpp"
 #include "ops/transition.hpp"
+#include "tests/support/random_annotator.hpp"
 #include "tests/support/random_edits.hpp"
 #include "tests/support/result_text.hpp"
 #include "tests/support/scenes.hpp"
@@ -272,3 +273,30 @@ TEST_CASE("MRG-23: a region deleted on one side and labelled on the other confli
   REQUIRE(resolved->merged);
   CHECK(resolved->merged->check_invariants().ok());
 }
+
+TEST_CASE("MRG-19: two random annotators on a generated scene always merge, resolved, into a valid document either way round") {
+  auto t = generated_pair();
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    CAPTURE(seed);
+    const History alice = testing::annotate_randomly(t.base, 100 + seed, 150);
+    const History bob = testing::annotate_randomly(t.base, 200 + seed, 150);
+    auto plain = merge3(t.base.current(), alice.current(), bob.current());
+    REQUIRE(plain);
+    CHECK(plain->merged.has_value() == plain->conflicts.empty());
+    auto ours = merge3(t.base.current(), alice.current(), bob.current(), {Side::ours});
+    auto mirrored = merge3(t.base.current(), bob.current(), alice.current(), {Side::theirs});
+    REQUIRE_MESSAGE(ours, testing::error_text(ours));
+    REQUIRE_MESSAGE(mirrored, testing::error_text(mirrored));
+    REQUIRE(ours->merged);
+    REQUIRE(mirrored->merged);
+    CHECK(ours->merged->check_invariants().ok());
+    CHECK(ours->merged->content_hash() == mirrored->merged->content_hash());
+    auto merged = merge_histories(alice, bob, nullptr, {Side::theirs}, meta("Merge"));
+    REQUIRE_MESSAGE(merged, testing::error_text(merged));
+    REQUIRE(merged->history);
+    auto replayed = merged->history->replay();
+    REQUIRE(replayed);
+    CHECK(replayed->content_hash() == merged->history->current().content_hash());
+  }
+}
+
