@@ -14,6 +14,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(SM_WARNINGS_AS_ERRORS "Treat compiler warnings as errors (CI turns this on)" OFF)
 option(SM_BUILD_TESTS "Build the doctest suite" ON)
 option(SM_BUILD_BENCH "Build the benchmark programs under tests/bench" ON)
+option(SM_BUILD_APP "Build the desktop app scenemark-app (wxWidgets 3.2, OpenGL 3.3)" ON)
 option(SM_BUILD_FUZZERS "Build the libFuzzer targets under tests/fuzz (Clang only; instruments our libraries)" OFF)
 
 # Fuzzing (scripts/fuzz.sh): libFuzzer coverage, ASan and UBSan on our libraries, so that the
@@ -39,6 +40,9 @@ add_subdirectory(model)
 add_subdirectory(ops)
 add_subdirectory(format)
 add_subdirectory(cli)
+if(SM_BUILD_APP)
+  add_subdirectory(app)
+endif()
 
 if(SM_BUILD_TESTS)
   enable_testing()

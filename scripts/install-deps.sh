@@ -6,6 +6,8 @@ packages=(
   libeigen3-dev libopenmesh-dev libopencv-dev libceres-dev libtbb-dev
   capnproto libcapnp-dev libzstd-dev libxxhash-dev
   nlohmann-json3-dev libcli11-dev doctest-dev
+  # the desktop app (app/) and its tests under Xvfb with Mesa's software renderer
+  libwxgtk3.2-dev libepoxy-dev xvfb xauth mesa-utils libgl1-mesa-dri imagemagick
 )
 sudo_if_needed() { if [ "$(id -u)" -eq 0 ]; then "$@"; else sudo "$@"; fi; }
 missing=()

@@ -68,6 +68,18 @@ sm_test_suite(sm_algorithms_tests
 )
 target_link_libraries(sm_algorithms_tests PRIVATE sm_algorithms sm_format nlohmann_json::nlohmann_json)
 
+# The desktop app under Xvfb (tests/app): real input events, then the documents it leaves.
+if(SM_BUILD_APP)
+  add_library(sm_app_test_support STATIC app/virtual_display.cpp)
+  target_include_directories(sm_app_test_support PUBLIC ${PROJECT_SOURCE_DIR})
+  sm_target_warnings(sm_app_test_support)
+  sm_test_suite(sm_app_tests app/test_app.cpp)
+  target_link_libraries(sm_app_tests PRIVATE sm_format sm_app_test_support)
+  target_compile_definitions(sm_app_tests PRIVATE SM_CLI_PATH="$<TARGET_FILE:scenemark>"
+                                                  SM_APP_PATH="$<TARGET_FILE:scenemark-app>")
+  add_dependencies(sm_app_tests scenemark scenemark-app)
+endif()
+
 # Architecture: each folder includes only what DESIGN.md's dependency graph allows.
 add_test(NAME architecture.folders_include_only_what_the_dependency_graph_allows
          COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_includes.cmake)

@@ -1,0 +1,83 @@
+#include "app/bench_mode.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <vector>
+
+#include "app/main_frame.hpp"
+#include "app/refine_tools.hpp"
+
+namespace sm::app {
+
+namespace {
+double median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+double seconds_since(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+}
+}  // namespace
+
+void run_bench(MainFrame& frame, const std::string& out_path, long long launch_ns, double open_seconds) {
+  std::FILE* out = std::fopen(out_path.c_str(), "w");
+  if (!out) {
+    std::fprintf(stderr, "scenemark-app: cannot write %s\n", out_path.c_str());
+    frame.Close(true);
+    return;
+  }
+  SceneView& view = frame.view();
+  view.draw_now(false);  // the first frame of the document
+  const auto now_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                          std::chrono::steady_clock::now().time_since_epoch()).count();
+  if (launch_ns > 0) std::fprintf(out, "start_open %.6f s\n", static_cast<double>(now_ns - launch_ns) * 1e-9);
+  std::fprintf(out, "open %.6f s\n", open_seconds);
+  std::fprintf(out, "vertices %zu count\n", frame.session().document().mesh().vertex_count());
+  std::fprintf(out, "coarse_faces %zu count\n", view.coarse_faces());
+
+  std::vector<double> moving, still;
+  for (int i = 0; i < 12; ++i) {
+    view.orbit_step(6, 2);
+    moving.push_back(view.draw_now(true).seconds);
+  }
+  for (int i = 0; i < 3; ++i) still.push_back(view.draw_now(false).seconds);
+  std::fprintf(out, "redraw_moving %.6f s\n", median(moving));
+  std::fprintf(out, "redraw_moving_max %.6f s\n", *std::max_element(moving.begin(), moving.end()));
+  std::fprintf(out, "redraw_still %.6f s\n", median(still));
+
+  // A merge of the two regions either side of a boundary at the centre of the view, as the
+  // self-test's Shift+drag does, timed without the mouse.
+  view.fit();
+  view.draw_now(false);
+  if (auto ends = view.boundary_stroke()) {
+    const auto a = view.region_at(ends->first), b = view.region_at(ends->second);
+    const auto& doc = frame.session().document();
+    std::vector<model::VertexIndex> stroke{doc.vertices_of(*a).front(), doc.vertices_of(*b).front()};
+    // The command and the view's update are timed apart: the listener is off during the edit.
+    frame.session().set_listener({});
+    const auto start = std::chrono::steady_clock::now();
+    auto done = apply_stroke(frame.session(), StrokeTool::merge, stroke);
+    const double command = seconds_since(start);
+    frame.session().set_listener([&frame] { frame.document_changed(); });
+    if (done) {
+      const auto update_start = std::chrono::steady_clock::now();
+      view.document_changed();  // colours diffed, changed runs uploaded, flags
+      const double update = seconds_since(update_start);
+      const double draw = view.draw_now(true).seconds;
+      frame.document_changed();  // panels and title, as after any change
+      std::fprintf(out, "merge_command %.6f s\n", command);
+      std::fprintf(out, "merge_view_update %.6f s\n", update);
+      std::fprintf(out, "merge_view_draw %.6f s\n", draw);
+      std::fprintf(out, "merge_view_total %.6f s\n", update + draw);
+      std::fprintf(out, "merge_recoloured_vertices %zu count\n", view.last_color_upload_vertices());
+    } else {
+      std::fprintf(stderr, "scenemark-app: bench merge failed: %s\n", done.error().what().c_str());
+    }
+  }
+  std::fclose(out);
+  frame.Close(true);
+}
+
+}  // namespace sm::app

@@ -1,0 +1,111 @@
+#include "app/document_session.hpp"
+
+#include <algorithm>
+
+#include "app/change_meta.hpp"
+#include "format/mesh_io.hpp"
+
+namespace sm::app {
+
+namespace {
+std::string lower_extension(const std::filesystem::path& p) {
+  std::string e = p.extension().string();
+  std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return e;
+}
+}  // namespace
+
+Status DocumentSession::adopt(Result<format::DocumentStore> store) {
+  if (!store) return store.error();
+  // Release the old lock before taking over: the old store's destructor closes it.
+  store_.reset();
+  store_.emplace(std::move(*store));
+  return notify({});
+}
+
+Status DocumentSession::notify(Status status) {
+  if (status && listener_) listener_();
+  return status;
+}
+
+Status DocumentSession::open(const std::filesystem::path& path) {
+  const std::string ext = lower_extension(path);
+  if (ext == ".ply" || ext == ".obj") return import_mesh(path, document_path_for(path));
+  if (!std::filesystem::exists(path)) return Error(ErrorCode::io, "no such file", path.string());
+  if (store_ && std::filesystem::equivalent(store_->path(), path)) return {};  // already open
+  return adopt(format::DocumentStore::open(path, format::OpenMode::write));
+}
+
+Status DocumentSession::import_mesh(const std::filesystem::path& mesh_path, const std::filesystem::path& document) {
+  auto data = format::read_mesh(mesh_path);
+  if (!data) return data.error();
+  auto mesh = model::Mesh::create(std::move(*data));
+  if (!mesh) return mesh.error().within(mesh_path.string());
+  ops::History history{model::Document(*mesh)};
+  const std::string source = mesh_path.filename().string();
+  auto recorded = history.edit(change_meta("Import " + source),
+                               [&](ops::ChangeBuilder& b) -> Status { return b.set_metadata("source", source); });
+  if (!recorded) return recorded.error();
+  return adopt(format::DocumentStore::create(document, std::move(history)));
+}
+
+std::filesystem::path DocumentSession::document_path_for(const std::filesystem::path& mesh) {
+  std::filesystem::path candidate = mesh;
+  candidate.replace_extension(".smk");
+  for (int n = 2; std::filesystem::exists(candidate); ++n)
+    candidate = mesh.parent_path() / (mesh.stem().string() + "-" + std::to_string(n) + ".smk");
+  return candidate;
+}
+
+Status DocumentSession::save() {
+  if (!store_) return Error(ErrorCode::precondition, "no document is open");
+  return notify(store_->save());
+}
+
+Status DocumentSession::save_as(const std::filesystem::path& path) {
+  if (!store_) return Error(ErrorCode::precondition, "no document is open");
+  if (std::filesystem::exists(path) && std::filesystem::equivalent(path, store_->path())) return save();
+  // The new file gets the whole history; the old file keeps what it had (and its journal).
+  return adopt(format::DocumentStore::create(path, store_->history(), /*overwrite=*/true));
+}
+
+void DocumentSession::close() {
+  store_.reset();
+  if (listener_) listener_();
+}
+
+Status DocumentSession::edit(const std::string& title, const std::function<Status(ops::ChangeBuilder&)>& edit) {
+  if (!store_) return Error(ErrorCode::precondition, "no document is open");
+  bool unchanged = false;
+  auto done = store_->edit(change_meta(title), [&](ops::ChangeBuilder& b) -> Status {
+    SM_TRY(edit(b));
+    unchanged = b.empty();
+    if (unchanged) return Error(ErrorCode::precondition, "nothing changed");  // no empty change in the history
+    return {};
+  });
+  if (!done) return done.error();
+  return notify({});
+}
+
+Status DocumentSession::commit(ops::Change change) {
+  if (!store_) return Error(ErrorCode::precondition, "no document is open");
+  auto done = store_->commit(std::move(change));
+  if (!done) return done.error();
+  return notify({});
+}
+
+Status DocumentSession::undo() {
+  if (!store_) return Error(ErrorCode::precondition, "no document is open");
+  auto done = store_->undo(change_meta(""));
+  if (!done) return done.error();
+  return notify({});
+}
+
+Status DocumentSession::redo() {
+  if (!store_) return Error(ErrorCode::precondition, "no document is open");
+  auto done = store_->redo(change_meta(""));
+  if (!done) return done.error();
+  return notify({});
+}
+
+}  // namespace sm::app

@@ -1,0 +1,56 @@
+#pragma once
+// The document the app edits: a format::DocumentStore (file + journal + lock), or nothing yet.
+// Every change goes through here, so each is journaled the moment it is made and every view
+// hears about it once. No wxWidgets here: this is the app's model side.
+
+#include <filesystem>
+#include <functional>
+#include <optional>
+#include <string>
+
+#include "format/document_store.hpp"
+
+namespace sm::app {
+
+class DocumentSession {
+ public:
+  // Called after every successful open, edit, undo, redo or save.
+  using Listener = std::function<void()>;
+  void set_listener(Listener listener) { listener_ = std::move(listener); }
+
+  bool is_open() const { return store_.has_value(); }
+  const format::DocumentStore& store() const { return *store_; }
+  const model::Document& document() const { return store_->history().current(); }
+  const ops::History& history() const { return store_->history(); }
+  const std::filesystem::path& path() const { return store_->path(); }
+  std::filesystem::path folder() const { return store_->path().parent_path(); }
+  // Unsaved changes live in the journal (durable, but not yet folded into the file).
+  bool dirty() const { return store_ && store_->journaled_changes() > 0; }
+
+  // Opens a .smk (replaying its journal), or imports a .ply/.obj into a new .smk beside it.
+  Status open(const std::filesystem::path& path);
+  Status import_mesh(const std::filesystem::path& mesh, const std::filesystem::path& document);
+  Status save();
+  Status save_as(const std::filesystem::path& path);
+  void close();
+
+  // One command = one change (REF-*): `edit` adds its ops to the builder. An edit that adds
+  // nothing records nothing and is reported as a precondition error ("nothing changed").
+  Status edit(const std::string& title, const std::function<Status(ops::ChangeBuilder&)>& edit);
+  // A change computed elsewhere (a background command on a copy of the document).
+  Status commit(ops::Change change);
+  Status undo();
+  Status redo();
+
+  // Where importing `mesh` puts its document: MESH.smk, or MESH-2.smk … when that is taken.
+  static std::filesystem::path document_path_for(const std::filesystem::path& mesh);
+
+ private:
+  Status adopt(Result<format::DocumentStore> store);
+  Status notify(Status status);
+
+  std::optional<format::DocumentStore> store_;
+  Listener listener_;
+};
+
+}  // namespace sm::app

@@ -1,0 +1,20 @@
+#pragma once
+// Every error the annotator must see goes through here: a modal dialog that says what failed
+// and why (with the file or entity the error names), and a line on stderr for logs and tests.
+
+#include <wx/window.h>
+
+#include <functional>
+#include <string>
+
+#include "model/error.hpp"
+
+namespace sm::app {
+
+// `what` is the action that failed: "Cannot open room.smk".
+void show_error(wxWindow* parent, const std::string& what, const Error& error);
+
+// Told of every error dialog as it opens (the self-test answers it with real key presses).
+void set_error_observer(std::function<void(const std::string& text)> observer);
+
+}  // namespace sm::app

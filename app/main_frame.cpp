@@ -1,0 +1,254 @@
+#include "app/main_frame.hpp"
+
+#include <wx/app.h>
+#include <wx/config.h>
+#include <wx/sizer.h>
+#include <wx/splitter.h>
+#include <wx/statbox.h>
+
+#include <cstdio>
+
+#include "app/ui_text.hpp"
+#include "app/change_meta.hpp"
+#include "app/coverage.hpp"
+#include "app/error_dialog.hpp"
+#include "app/refine_tools.hpp"
+
+namespace sm::app {
+
+namespace {
+std::string hex(model::RegionId id) { return model::id_to_hex(raw(id)); }
+}  // namespace
+
+MainFrame::MainFrame(wxSize size) : wxFrame(nullptr, wxID_ANY, "scenemark", wxDefaultPosition, size), pulse_(this) {
+  auto* split = new wxSplitterWindow(this, wxID_ANY, wxDefaultPosition, wxDefaultSize, wxSP_LIVE_UPDATE | wxSP_3D);
+  SceneViewEvents events;
+  events.stroke = [this](StrokeTool tool, std::vector<model::VertexIndex> v) { stroke(tool, std::move(v)); };
+  events.pick = [this](std::optional<model::RegionId> r) { pick(r); };
+  events.number_key = [this](int n) {
+    if (auto label = labels_->nth(n)) assign_label(*label);
+    else status("no label " + std::to_string(n) + " in the label list");
+  };
+  events.status = [this](const std::string& s) { status(s); };
+  events.fatal = [this](const Error& e) { show_error(this, "The 3D view cannot start", e); };
+  view_ = new SceneView(split, session_, std::move(events));
+
+  auto* side = new wxPanel(split);
+  auto* column = new wxBoxSizer(wxVERTICAL);
+  auto section = [&](const char* title, auto make, int proportion) {
+    auto* box = new wxStaticBoxSizer(wxVERTICAL, side, title);
+    auto* w = make(box->GetStaticBox());
+    box->Add(w, 1, wxEXPAND);
+    column->Add(box, proportion, wxEXPAND | wxALL, 3);
+    return w;
+  };
+  labels_ = section("Labels", [&](wxWindow* p) {
+    return new LabelPanel(p, session_, [this](model::LabelId l) { assign_label(l); },
+                          [this](const std::string& what, const Error& e) { command_failed(what, e); });
+  }, 3);
+  history_ = section("History", [&](wxWindow* p) { return new HistoryPanel(p, session_); }, 2);
+  frames_ = section("Frame", [&](wxWindow* p) {
+    return new FramePanel(p, session_, [this](std::optional<std::size_t> f) { view_->set_frame(f); });
+  }, 2);
+  side->SetSizer(column);
+  split->SplitVertically(view_, side, -330);
+  split->SetSashGravity(1.0);
+  split->SetMinimumPaneSize(200);
+
+  CreateStatusBar(3);
+  const int widths[3] = {-1, 260, 200};
+  SetStatusWidths(3, widths);
+  build_menus();
+  session_.set_listener([this] { document_changed(); });
+  Bind(wxEVT_MENU, &MainFrame::on_menu, this);
+  Bind(wxEVT_CLOSE_WINDOW, &MainFrame::on_close, this);
+  Bind(wxEVT_TIMER, &MainFrame::on_pulse, this, pulse_.GetId());
+  document_changed();
+  status("Left drag orbits · middle/right drag pans · wheel zooms · click picks · Shift/Alt/Ctrl+drag merge/extract/split");
+}
+
+MainFrame::~MainFrame() {
+  segment_.reset();  // joins the worker before the session goes
+  session_.set_listener({});
+}
+
+void MainFrame::status(const std::string& text) {
+  SetStatusText(wxString::FromUTF8(text), 0);
+  if (echo_status_) std::fprintf(stderr, "status: %s\n", text.c_str());
+}
+
+bool MainFrame::open_path(const std::string& path) {
+  if (segmenting()) return false;
+  wxBusyCursor busy;
+  if (Status s = session_.open(path); !s) {
+    show_error(this, "Cannot open " + path, s.error());
+    return false;
+  }
+  recent_.AddFileToHistory(wxString::FromUTF8(session_.path().string()));
+  const auto& journal = session_.store().journal_report();
+  if (journal.replayed > 0)
+    status("Restored " + std::to_string(journal.replayed) + " unsaved changes from the journal");
+  else
+    status("Opened " + session_.path().filename().string());
+  if (!journal.problem.empty())
+    show_error(this, "The journal of " + session_.path().filename().string() + " ends early",
+               Error(ErrorCode::corrupt_data, journal.problem));
+  return true;
+}
+
+bool MainFrame::save() {
+  if (!session_.is_open()) return false;
+  if (Status s = session_.save(); !s) {
+    show_error(this, "Cannot save " + session_.path().string(), s.error());
+    return false;
+  }
+  status("Saved " + session_.path().filename().string());
+  return true;
+}
+
+void MainFrame::undo() {
+  if (!session_.is_open() || !session_.history().can_undo() || segmenting()) return;
+  const std::string title = session_.history().undo_title();
+  if (Status s = session_.undo(); !s) return command_failed("Cannot undo " + title, s.error());
+  status("Undid " + title);
+}
+
+void MainFrame::redo() {
+  if (!session_.is_open() || !session_.history().can_redo() || segmenting()) return;
+  const std::string title = session_.history().redo_title();
+  if (Status s = session_.redo(); !s) return command_failed("Cannot redo " + title, s.error());
+  status("Redid " + title);
+}
+
+void MainFrame::document_changed() {
+  view_->document_changed();
+  labels_->document_changed();
+  history_->document_changed();
+  frames_->document_changed();
+  update_title();
+  update_menus();
+  update_coverage();
+}
+
+void MainFrame::update_title() {
+  if (!session_.is_open()) {
+    SetTitle("scenemark");
+    return;
+  }
+  // "*" while the journal holds changes the file does not (they are safe, but not saved).
+  SetTitle(wxString::FromUTF8((session_.dirty() ? "* " : "") + session_.path().filename().string() + " — scenemark"));
+}
+
+void MainFrame::update_coverage() {
+  if (!session_.is_open()) {
+    SetStatusText("", 1);
+    SetStatusText("", 2);
+    return;
+  }
+  const Coverage c = coverage(session_.document());
+  SetStatusText(wxString::Format("labelled %.1f %% (%zu of %zu regions)", c.percent(), c.labelled_regions, c.regions), 1);
+  SetStatusText(wxString::Format("%zu vertices, %zu changes", session_.document().mesh().vertex_count(),
+                                 session_.history().changes().size()),
+                2);
+}
+
+void MainFrame::command_failed(const std::string& what, const Error& error) {
+  // A gesture that does not fit the document (a merge stroke inside one region) is a hint in
+  // the status bar; anything else is a real error and gets a dialog.
+  if (error.code == ErrorCode::precondition || error.code == ErrorCode::invalid_argument) {
+    status(what + ": " + error.what());
+    wxBell();
+    return;
+  }
+  show_error(this, what, error);
+}
+
+void MainFrame::stroke(StrokeTool tool, std::vector<model::VertexIndex> vertices) {
+  if (segmenting()) return;
+  const char* names[] = {"Merge", "Extract", "Split"};
+  auto done = apply_stroke(session_, tool, vertices);
+  if (!done) return command_failed(std::string(names[static_cast<int>(tool)]) + " failed", done.error());
+  view_->set_selected(done->region);
+  status(done->message);
+}
+
+void MainFrame::pick(std::optional<model::RegionId> region) {
+  view_->set_selected(region);
+  if (!region) {
+    status("Nothing picked");
+    return;
+  }
+  const auto* r = session_.document().region(*region);
+  const auto* l = session_.document().label(r->annotation.label);
+  status("Region " + hex(*region) + ": " + std::to_string(r->vertex_count) + " vertices, " +
+         std::to_string(r->supervertices.size()) + " supervertices, " + (l ? "label " + l->name : "unlabelled") +
+         " — keys 1…9 assign a label");
+}
+
+void MainFrame::assign_label(model::LabelId label) {
+  if (segmenting()) return;
+  const auto region = view_->selected();
+  if (!region) {
+    status("Pick a region first (click it)");
+    wxBell();
+    return;
+  }
+  auto done = apply_label(session_, *region, label);
+  if (!done) return command_failed("Cannot label the region", done.error());
+  status(done->message);
+}
+
+void MainFrame::start_segmentation() {
+  if (!session_.is_open() || segmenting()) return;
+  ops::SegmentRequest request;
+  if (auto problem = request.validate(); !problem.empty())
+    return show_error(this, "Cannot segment", Error(ErrorCode::invalid_argument, problem));
+  segment_cancelled_ = false;
+  progress_ = new wxProgressDialog("Segmenting", ui("Graph segmentation and MRF grouping (" + request.describe() + ") …"),
+                                   100, this, wxPD_APP_MODAL | wxPD_CAN_ABORT | wxPD_ELAPSED_TIME);
+  pulse_.Start(100);
+  segment_ = std::make_unique<SegmentTask>(
+      session_.document(), session_.history().head(), change_meta("Segment (" + request.describe() + ")"), request,
+      [this](Result<ops::Change> change) {
+        // Worker thread: hand the result to the UI thread, which owns the store.
+        CallAfter([this, change = std::move(change)]() mutable { segmentation_done(std::move(change)); });
+      });
+}
+
+void MainFrame::on_pulse(wxTimerEvent&) {
+  if (progress_ && !progress_->Pulse()) segment_cancelled_ = true;
+  if (segment_cancelled_ && progress_) {
+    // The algorithm cannot stop midway; cancelling drops its result when it arrives.
+    progress_->Destroy();
+    progress_ = nullptr;
+    status("Segmentation cancelled: its result will be discarded");
+  }
+}
+
+void MainFrame::segmentation_done(Result<ops::Change> change) {
+  pulse_.Stop();
+  if (progress_) progress_->Destroy();
+  progress_ = nullptr;
+  segment_.reset();
+  if (segment_cancelled_) return;
+  if (!change) return show_error(this, "Segmentation failed", change.error());
+  const std::string title = change->title;
+  if (Status s = session_.commit(std::move(*change)); !s) return show_error(this, "Cannot record the segmentation", s.error());
+  status(title + ": " + std::to_string(session_.document().supervertex_count()) + " supervertices, " +
+         std::to_string(session_.document().region_count()) + " regions");
+}
+
+void MainFrame::on_close(wxCloseEvent& event) {
+  if (segmenting() && event.CanVeto()) {
+    status("Waiting for the segmentation to finish …");
+  }
+  segment_.reset();
+  if (progress_) progress_->Destroy();
+  progress_ = nullptr;
+  // No "save changes?" question: every change is already in the journal, and the next open
+  // replays it. Save folds the journal into the file.
+  recent_.Save(*wxConfigBase::Get());
+  Destroy();
+}
+
+}  // namespace sm::app

@@ -1,0 +1,72 @@
+#pragma once
+// The main window: the 3D view, the label / history / frame panels, menus and status bar. It
+// wires gestures to commands (refine_tools) and refreshes every view after each change.
+
+#include <wx/docview.h>
+#include <wx/frame.h>
+#include <wx/progdlg.h>
+#include <wx/timer.h>
+
+#include <memory>
+
+#include "app/document_session.hpp"
+#include "app/frame_panel.hpp"
+#include "app/history_panel.hpp"
+#include "app/label_panel.hpp"
+#include "app/scene_view.hpp"
+#include "app/segment_task.hpp"
+
+namespace sm::app {
+
+class MainFrame : public wxFrame {
+ public:
+  explicit MainFrame(wxSize size);
+  ~MainFrame() override;
+
+  // Opens a document or imports a mesh; an error shows a dialog and leaves the current document.
+  bool open_path(const std::string& path);
+  bool save();
+  void undo();
+  void redo();
+  void assign_label(model::LabelId label);
+  void start_segmentation();
+  bool segmenting() const { return segment_ != nullptr; }
+
+  DocumentSession& session() { return session_; }
+  SceneView& view() { return *view_; }
+  LabelPanel& labels() { return *labels_; }
+  FramePanel& frames() { return *frames_; }
+  void status(const std::string& text);
+  // Unattended runs (self-test, bench) also print the status line to stderr, for their logs.
+  void echo_status(bool on) { echo_status_ = on; }
+  // Refreshes every view and panel from the document (the session's listener).
+  void document_changed();
+
+ private:
+  void build_menus();
+  void update_menus();
+  void update_title();
+  void update_coverage();
+  void stroke(StrokeTool tool, std::vector<model::VertexIndex> vertices);
+  void pick(std::optional<model::RegionId> region);
+  void command_failed(const std::string& what, const Error& error);
+  void segmentation_done(Result<ops::Change> change);
+  void on_menu(wxCommandEvent& event);
+  void on_close(wxCloseEvent& event);
+  void on_pulse(wxTimerEvent&);
+
+  DocumentSession session_;
+  SceneView* view_ = nullptr;
+  LabelPanel* labels_ = nullptr;
+  HistoryPanel* history_ = nullptr;
+  FramePanel* frames_ = nullptr;
+  wxFileHistory recent_;
+  wxMenu* recent_menu_ = nullptr;
+  std::unique_ptr<SegmentTask> segment_;
+  wxProgressDialog* progress_ = nullptr;
+  bool segment_cancelled_ = false;
+  wxTimer pulse_;
+  bool echo_status_ = false;
+};
+
+}  // namespace sm::app

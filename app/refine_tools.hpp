@@ -1,0 +1,26 @@
+#pragma once
+// The app's gestures as commands: each stroke or key press becomes exactly one ops command in
+// one change (paper §6, spec/refine.md), like the CLI's merge / extract / split / label verbs.
+
+#include <optional>
+#include <vector>
+
+#include "app/document_session.hpp"
+#include "app/scene_view.hpp"
+
+namespace sm::app {
+
+// What a command did, for the status bar and the selection.
+struct ToolOutcome {
+  std::string message;
+  std::optional<model::RegionId> region;  // the region to select afterwards
+};
+
+// Merge: the regions under the stroke. Extract: the supervertices under it leave their region.
+// Split: the region under the stroke's first point, its ends forced apart.
+Result<ToolOutcome> apply_stroke(DocumentSession& session, StrokeTool tool, const std::vector<model::VertexIndex>& vertices);
+
+// Labels `region` (LabelId::none clears it).
+Result<ToolOutcome> apply_label(DocumentSession& session, model::RegionId region, model::LabelId label);
+
+}  // namespace sm::app

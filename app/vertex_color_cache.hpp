@@ -1,0 +1,31 @@
+#pragma once
+// The colours the GPU holds, kept on the CPU too, so that after a change only the vertices
+// whose colour really changed are re-uploaded (a merge recolours one region, not the scene).
+// Colours come from ops::vertex_colors, the same as the CLI's renders and PLY exports.
+
+#include <cstddef>
+#include <vector>
+
+#include "ops/vertex_colors.hpp"
+
+namespace sm::app {
+
+// A run of consecutive vertices [first, first + count).
+struct VertexRange {
+  std::size_t first = 0, count = 0;
+};
+
+class VertexColorCache {
+ public:
+  // Recomputes the colours; returns the runs that differ from before (all of them when the mode
+  // or the vertex count changed). Runs closer than `gap` vertices are joined (fewer uploads).
+  std::vector<VertexRange> update(const model::Document& doc, ops::ColorBy by, std::size_t gap = 256);
+  const std::vector<model::Rgb8>& colors() const { return colors_; }
+  void invalidate() { colors_.clear(); }
+
+ private:
+  std::vector<model::Rgb8> colors_;
+  ops::ColorBy by_ = ops::ColorBy::rgb;
+};
+
+}  // namespace sm::app

@@ -1,0 +1,69 @@
+// app_bench: the desktop app under Xvfb + llvmpipe on a generated scene (1.5M vertices; --quick:
+// 200k): start and open, redraw while navigating (coarse level) and still (full detail), and
+// the view's update after a merge. Targets from issue 9: ≤ 2 s, ≤ 100 ms, ≤ 50 ms.
+// Usage: app_bench [--quick] [--keep DIR]   (DIR keeps the generated scene between runs)
+#include <chrono>
+#include <cstring>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "tests/app/virtual_display.hpp"
+#include "tests/bench/bench_report.hpp"
+#include "tests/support/run_command.hpp"
+#include "tests/support/temp_dir.hpp"
+
+using namespace sm;
+using namespace std::chrono_literals;
+
+int main(int argc, char** argv) {
+  const bool quick = bench::quick_mode(argc, argv);
+  std::string keep;
+  for (int i = 1; i + 1 < argc; ++i)
+    if (std::strcmp(argv[i], "--keep") == 0) keep = argv[i + 1];
+  testing::TempDir temp;
+  const std::filesystem::path dir = keep.empty() ? temp.path() : std::filesystem::path(keep);
+  const std::string vertices = quick ? "200000" : "1500000";
+  const auto doc = dir / "scene.smk";
+  if (!std::filesystem::exists(doc)) {
+    std::filesystem::create_directories(dir);
+    std::printf("generating a %s-vertex scene in %s …\n", vertices.c_str(), dir.c_str());
+    auto g = testing::run_command(SM_CLI_PATH, {"--quiet", "generate", "--seed", "2", "--vertices", vertices, "--frames", "2",
+                                                "-o", dir.string()});
+    if (g.exit_code != 0) return std::fprintf(stderr, "generate failed: %s\n", g.err.c_str()), 1;
+    auto s = testing::run_command(SM_CLI_PATH, {"--quiet", "segment", doc.string()});
+    if (s.exit_code != 0) return std::fprintf(stderr, "segment failed: %s\n", s.err.c_str()), 1;
+  }
+  testing::VirtualDisplay display;
+  const auto out = dir / "bench.txt";
+  std::filesystem::remove(out);
+  const auto launch = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                          std::chrono::steady_clock::now().time_since_epoch()).count();
+  testing::Child app(SM_APP_PATH, {doc.string(), "--bench", out.string(), "--bench-launch", std::to_string(launch)},
+                     testing::gui_environment(display), dir / "bench.log");
+  const auto outcome = app.wait(180s);
+  if (outcome.exit_code != 0) return std::fprintf(stderr, "scenemark-app --bench failed:\n%s\n", outcome.err.c_str()), 1;
+  std::map<std::string, double> m;
+  std::ifstream in(out);
+  for (std::string line; std::getline(in, line);) {
+    std::istringstream row(line);
+    std::string name;
+    double value = 0;
+    if (row >> name >> value) m[name] = value;
+  }
+  const std::string scale = quick ? "200k" : "1500k";
+  bench::Report report("app");
+  report.figure("vertices_" + scale, m["vertices"], "count");
+  report.figure("coarse_faces_" + scale, m["coarse_faces"], "count");
+  report.figure("start_open_" + scale, m["start_open"], "s", 2.0);
+  report.figure("open_in_app_" + scale, m["open"], "s");
+  report.figure("redraw_moving_" + scale, m["redraw_moving"] * 1e3, "ms", 100.0);
+  report.figure("redraw_moving_max_" + scale, m["redraw_moving_max"] * 1e3, "ms");
+  report.figure("redraw_still_" + scale, m["redraw_still"] * 1e3, "ms");
+  report.figure("merge_command_" + scale, m["merge_command"] * 1e3, "ms");
+  report.figure("merge_view_update_" + scale, m["merge_view_update"] * 1e3, "ms");
+  report.figure("merge_view_draw_" + scale, m["merge_view_draw"] * 1e3, "ms");
+  report.figure("merge_view_total_" + scale, m["merge_view_total"] * 1e3, "ms", 50.0);
+  report.figure("merge_recoloured_vertices_" + scale, m["merge_recoloured_vertices"], "count");
+  return 0;
+}
