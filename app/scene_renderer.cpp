@@ -195,6 +195,11 @@ void SceneRenderer::set_lines(const std::vector<Eigen::Vector3f>& points) {
 }
 
 void SceneRenderer::draw_mesh(const DrawRequest& request, const GlProgram& program, bool coarse) {
+  // Back faces are culled, as in ops::render's overviews: from outside, a room is seen through
+  // the backs of its near walls. The id pass culls the same, so a pick sees what is drawn.
+  glEnable(GL_CULL_FACE);
+  glFrontFace(GL_CCW);
+  glCullFace(GL_BACK);
   program.use();
   glUniformMatrix4fv(program.uniform("view_projection"), 1, GL_FALSE, request.view_projection.data());
   glActiveTexture(GL_TEXTURE0);

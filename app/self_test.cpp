@@ -50,7 +50,14 @@ void SelfTest::fail(const std::string& why) {
 }
 
 void SelfTest::on_tick(wxTimerEvent&) {
-  if (finished_) return;
+  // Ticks keep coming inside modal loops (a dialog a step opened): never run two steps at once.
+  if (finished_ || in_tick_) return;
+  in_tick_ = true;
+  tick();
+  in_tick_ = false;
+}
+
+void SelfTest::tick() {
   elapsed_ += kTickMs / 1000.0;
   if (elapsed_ > kTimeoutSeconds) return fail("the script took longer than its timeout");
   while (line_ < lines_.size()) {
@@ -94,7 +101,8 @@ SelfTest::Step SelfTest::run(const std::string& line) {
     return waited_ >= std::atof(arg.c_str()) ? Step::next : Step::again;
   }
   if (command == "open") {
-    frame_.open_path(arg);
+    // After this tick returns: an error dialog's modal loop must not run inside the tick.
+    frame_.CallAfter([this, arg] { frame_.open_path(arg); });
     return Step::next;
   }
   if (command == "stroke") {

@@ -37,6 +37,7 @@ class SelfTest : public wxEvtHandler {
  private:
   enum class Step { next, again, failed };
   void on_tick(wxTimerEvent&);
+  void tick();
   Step run(const std::string& line);
   void fail(const std::string& why);
 
@@ -48,7 +49,7 @@ class SelfTest : public wxEvtHandler {
   wxPoint stroke_from_, stroke_to_;
   std::vector<std::string> errors_seen_;
   int exit_code_ = 0;
-  bool finished_ = false;
+  bool finished_ = false, in_tick_ = false;
   wxTimer timer_;
   wxUIActionSimulator sim_;
 };

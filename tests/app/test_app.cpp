@@ -18,7 +18,8 @@ using namespace std::chrono_literals;
 
 namespace {
 
-// A generated, segmented room with two frames (20k vertices: quick under llvmpipe).
+// A generated, segmented room with two frames (20k vertices: quick under llvmpipe) and three
+// labels (the generator leaves the label set empty).
 struct Scene {
   testing::TempDir dir;
   std::filesystem::path doc = dir.path() / "scene.smk";
@@ -28,6 +29,14 @@ struct Scene {
     REQUIRE_MESSAGE(g.exit_code == 0, g.err);
     auto s = testing::run_command(SM_CLI_PATH, {"--quiet", "segment", doc.string()});
     REQUIRE_MESSAGE(s.exit_code == 0, s.err);
+    for (const char* label : {"chair", "table", "wall"}) {
+      auto l = testing::run_command(SM_CLI_PATH, {"--quiet", "labels", "create", doc.string(), label});
+      REQUIRE_MESSAGE(l.exit_code == 0, l.err);
+    }
+    // Fold the CLI's journal into the file, so the app's journal holds the app's changes only.
+    auto store = format::DocumentStore::open(doc, format::OpenMode::write);
+    REQUIRE(store.has_value());
+    REQUIRE(store->save().ok());
   }
   format::DocumentStore open() const {
     auto store = format::DocumentStore::open(doc, format::OpenMode::read);
