@@ -29,7 +29,7 @@ void run_bench(MainFrame& frame, const std::string& out_path, long long launch_n
     return;
   }
   SceneView& view = frame.view();
-  view.draw_now(false);  // the first frame of the document
+  view.draw_now(true);  // the first frame of the document (coarse, as the app shows it first)
   const auto now_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
                           std::chrono::steady_clock::now().time_since_epoch()).count();
   if (launch_ns > 0) std::fprintf(out, "start_open %.6f s\n", static_cast<double>(now_ns - launch_ns) * 1e-9);
@@ -65,13 +65,14 @@ void run_bench(MainFrame& frame, const std::string& out_path, long long launch_n
       const auto update_start = std::chrono::steady_clock::now();
       view.document_changed();  // colours diffed, changed runs uploaded, flags
       const double update = seconds_since(update_start);
+      const std::size_t recoloured = view.last_color_upload_vertices();
       const double draw = view.draw_now(true).seconds;
       frame.document_changed();  // panels and title, as after any change
       std::fprintf(out, "merge_command %.6f s\n", command);
       std::fprintf(out, "merge_view_update %.6f s\n", update);
       std::fprintf(out, "merge_view_draw %.6f s\n", draw);
       std::fprintf(out, "merge_view_total %.6f s\n", update + draw);
-      std::fprintf(out, "merge_recoloured_vertices %zu count\n", view.last_color_upload_vertices());
+      std::fprintf(out, "merge_recoloured_vertices %zu count\n", recoloured);
     } else {
       std::fprintf(stderr, "scenemark-app: bench merge failed: %s\n", done.error().what().c_str());
     }

@@ -44,7 +44,7 @@ class SceneRenderer {
 
   // New mesh: uploads positions, normals (area-weighted when the mesh has none), faces, and the
   // coarse level (built here when the mesh has more than `coarse_above` faces).
-  void set_mesh(const model::Mesh& mesh, std::size_t coarse_faces_target = 600'000);
+  void set_mesh(const model::Mesh& mesh, std::size_t coarse_faces_target = 150'000);
   // Supervertex of every vertex (null: unsegmented, everything is supervertex 0).
   void set_segmentation(const model::Segmentation* segmentation, std::size_t vertex_count);
   void upload_colors(const std::vector<model::Rgb8>& colors, const std::vector<VertexRange>& runs);

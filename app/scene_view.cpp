@@ -123,6 +123,8 @@ void SceneView::document_changed() {
     selected_.reset();
     hovered_.reset();
     fit();
+    // The first frame of a new scene comes at the coarse level (fast), full detail once settled.
+    navigated();
   }
   if (segmentation_ != doc.segmentation().get()) {
     renderer_->set_segmentation(doc.segmentation().get(), doc.mesh().vertex_count());
