@@ -8,6 +8,8 @@ add_library(sm_algorithms STATIC
   view_camera.cpp
   # -- meshing and the synthetic scene generator --
   marching_cubes.cpp
+  tsdf_volume.cpp
+  median_vertex_colors.cpp
   page_memory.cpp
   scene_furnish.cpp
   scene_generator.cpp

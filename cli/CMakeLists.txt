@@ -13,6 +13,7 @@ add_executable(scenemark
   verb_import.cpp
   verb_info.cpp
   verb_labels.cpp
+  verb_reconstruct.cpp
   verb_refine.cpp
   verb_render.cpp
   verb_scannet.cpp

@@ -18,6 +18,7 @@ Verb add_import_scenenn(CLI::App& import, const GlobalOptions& options);
 Verb add_export_scannet(CLI::App& exporter, const GlobalOptions& options);
 Verb add_export_scenenn(CLI::App& exporter, const GlobalOptions& options);
 Verb add_frames(CLI::App& app, const GlobalOptions& options);
+Verb add_reconstruct(CLI::App& app, const GlobalOptions& options);  // cli/verb_reconstruct.cpp
 
 // Prints each warning as "scenemark: warning: …" on stderr (even with --quiet: a warning is
 // about the data, not progress). With `strict`, any warning is an error: returns the exit code

@@ -28,6 +28,7 @@ add_library(sm_format STATIC
   # -- ScanNet and SceneNN interchange, camera trajectories (spec/interop.md) --
   annotation_import.cpp
   camera_poses.cpp
+  rgbd_sequence.cpp
   json_dom.cpp
   label_png.cpp
   label_table.cpp

@@ -16,6 +16,7 @@ add_library(sm_ops STATIC
   inverse.cpp
   op.cpp
   refine.cpp
+  reconstruct.cpp
   region_table.cpp
   render.cpp
   scannet_categories.cpp

@@ -56,7 +56,7 @@ sm_target_warnings(sm_crash_worker)
 target_compile_definitions(sm_format_tests PRIVATE SM_CRASH_WORKER="$<TARGET_FILE:sm_crash_worker>")
 add_dependencies(sm_format_tests sm_crash_worker)
 
-sm_test_suite(sm_cli_tests cli/test_cli.cpp cli/test_cli_interop.cpp)
+sm_test_suite(sm_cli_tests cli/test_cli.cpp cli/test_cli_interop.cpp cli/test_cli_reconstruct.cpp)
 target_link_libraries(sm_cli_tests PRIVATE sm_format nlohmann_json::nlohmann_json)
 target_compile_definitions(sm_cli_tests PRIVATE SM_CLI_PATH="$<TARGET_FILE:scenemark>")
 add_dependencies(sm_cli_tests scenemark)
@@ -72,6 +72,15 @@ sm_test_suite(sm_algorithms_tests
   algorithms/test_oce.cpp
 )
 target_link_libraries(sm_algorithms_tests PRIVATE sm_algorithms sm_format nlohmann_json::nlohmann_json)
+
+# Reconstruction (spec/reconstruction.md): one pipeline stage across algorithms, ops and format,
+# checked against generated scenes and the real sequences of ../shared/data.
+sm_test_suite(sm_reconstruction_tests
+  algorithms/test_tsdf_volume.cpp
+  ops/test_reconstruct.cpp
+  format/test_rgbd_sequence.cpp
+)
+target_link_libraries(sm_reconstruction_tests PRIVATE sm_format)
 
 # Architecture: each folder includes only what DESIGN.md's dependency graph allows.
 add_test(NAME architecture.folders_include_only_what_the_dependency_graph_allows

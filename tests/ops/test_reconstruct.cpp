@@ -1,0 +1,216 @@
+// The reconstruction command on generated scenes with exact ground truth, and on bad input
+// (spec/reconstruction.md).
+#include <doctest/doctest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+
+#include "algorithms/rasterize.hpp"
+#include "ops/generate.hpp"
+#include "ops/reconstruct.hpp"
+#include "tests/support/surface_distance.hpp"
+
+using namespace sm;
+
+namespace {
+
+struct Sequence {
+  ops::GeneratedScene scene;
+  std::vector<ops::GeneratedFrame> frames;
+  std::vector<ops::ReconstructFrame> inputs;
+};
+
+const Sequence& generated_sequence() {
+  static const Sequence s = [] {
+    ops::GenerateRequest r;
+    r.scene.seed = 1;
+    r.scene.target_vertices = 100000;
+    r.frames.count = 30;
+    r.frames.width = 320;
+    r.frames.height = 240;
+    Sequence out;
+    auto scene = ops::generate(r);
+    REQUIRE(scene.has_value());
+    out.scene = std::move(*scene);
+    REQUIRE(ops::render_frames(out.scene, r.frames, [&](const ops::GeneratedFrame& f) -> Status {
+              out.frames.push_back(f);
+              return {};
+            }).ok());
+    for (const auto& f : out.frames) {
+      ops::ReconstructFrame in;
+      in.frame.intrinsics = out.scene.intrinsics;
+      in.frame.camera_to_world = f.recorded_pose;
+      in.frame.color_image = "color/" + ops::frame_file_name(f.index);
+      in.frame.depth_image = "depth/" + ops::frame_file_name(f.index);
+      in.color_source = in.frame.color_image;
+      in.depth_source = in.frame.depth_image;
+      out.inputs.push_back(in);
+    }
+    return out;
+  }();
+  return s;
+}
+
+ops::RgbdLoader memory_loader(const std::vector<ops::GeneratedFrame>& frames) {
+  return [&frames](std::size_t i) -> Result<ops::RgbdImages> {
+    const auto& f = frames[i];
+    return ops::RgbdImages{f.color, f.color.width, f.color.height, f.depth_mm};
+  };
+}
+
+ops::ReconstructOptions options_at(double voxel) {
+  ops::ReconstructOptions o;
+  o.tsdf.voxel_size = voxel;
+  o.tsdf.truncation = 4 * voxel;
+  o.tsdf.max_depth = 4.0;
+  return o;
+}
+
+const ops::ChangeMeta meta{"test", 0, "Reconstruct", ""};
+
+std::vector<Eigen::Vector3f> as_points(std::span<const model::Vec3f> p) { return {p.begin(), p.end()}; }
+
+}  // namespace
+
+TEST_CASE("REC-9: a generated scene reconstructs from its exact frames within one voxel, both ways, for 95 % of points") {
+  const auto& s = generated_sequence();
+  const double voxel = 0.02;
+  auto result = ops::reconstruct(s.inputs, memory_loader(s.frames), options_at(voxel), meta);
+  REQUIRE_MESSAGE(result.has_value(), (result.has_value() ? "" : result.error().what()));
+  const auto& mesh = *result->history.current().mesh_ptr();
+  REQUIRE(mesh.vertex_count() > 10000);
+
+  // Reconstruction → truth: every reconstructed vertex lies on the true surface.
+  const auto& truth = *s.scene.mesh;
+  const testing::SurfaceDistance to_truth(truth.positions(), truth.faces(), voxel);
+  std::size_t near = 0, color_close = 0;
+  std::vector<double> color_error;
+  for (std::size_t v = 0; v < mesh.vertex_count(); ++v) {
+    const auto hit = to_truth.nearest(mesh.positions()[v].cast<double>());
+    if (hit.distance > voxel) continue;
+    ++near;
+    // Colour against the true surface colour at the nearest point, interpolated as the renderer does.
+    const auto& f = truth.faces()[hit.face];
+    double err = 0;
+    for (int k = 0; k < 3; ++k) {
+      double expected = 0;
+      for (int c = 0; c < 3; ++c) expected += hit.bary[c] * truth.colors()[f[static_cast<std::size_t>(c)]][static_cast<std::size_t>(k)];
+      err = std::max(err, std::abs(expected - mesh.colors()[v][static_cast<std::size_t>(k)]));
+    }
+    color_error.push_back(err);
+    if (err <= 16) ++color_close;
+  }
+  const double precision = static_cast<double>(near) / mesh.vertex_count();
+  MESSAGE("reconstructed vertices within one voxel of the truth: ", precision);
+  CHECK(precision >= 0.95);
+
+  // Truth → reconstruction: every true vertex some frame sees (within the depth range) lies
+  // within one voxel of the reconstructed surface.
+  std::set<std::int32_t> seen;
+  const auto positions = truth.position_matrix();
+  const auto faces = truth.face_matrix();
+  for (const auto& f : s.frames) {
+    algo::RasterOptions ro;
+    ro.camera = {s.scene.intrinsics.fx, s.scene.intrinsics.fy, s.scene.intrinsics.cx, s.scene.intrinsics.cy,
+                 static_cast<int>(s.scene.intrinsics.width), static_cast<int>(s.scene.intrinsics.height), f.true_pose.inverse()};
+    const auto raster = algo::rasterize(positions, faces, ro);
+    const auto vertex = algo::vertex_at_pixels(raster, positions, faces, ro.camera);
+    for (std::size_t p = 0; p < vertex.size(); ++p)
+      if (vertex[p] >= 0 && raster.depth[p] < 3.9) seen.insert(vertex[p]);
+  }
+  REQUIRE(seen.size() > 1000);
+  const testing::SurfaceDistance to_mesh(mesh.positions(), mesh.faces(), voxel);
+  std::size_t covered = 0;
+  for (auto v : seen) covered += to_mesh.nearest(truth.positions()[static_cast<std::size_t>(v)].cast<double>()).distance <= voxel;
+  const double recall = static_cast<double>(covered) / seen.size();
+  MESSAGE("seen true vertices within one voxel of the reconstruction: ", recall);
+  CHECK(recall >= 0.95);
+
+  // Colours: the median of exact renderings matches the true surface colour.
+  REQUIRE(!color_error.empty());
+  std::sort(color_error.begin(), color_error.end());
+  const double median_error = color_error[color_error.size() / 2];
+  MESSAGE("colour: median max-channel error ", median_error, ", within 16 levels: ",
+          static_cast<double>(color_close) / color_error.size());
+  CHECK(median_error <= 8);
+  CHECK(static_cast<double>(color_close) / color_error.size() >= 0.8);
+  CHECK(result->stats.unseen_vertices < mesh.vertex_count() / 50);
+}
+
+TEST_CASE("REC-10: the document holds the frames: intrinsics, poses and image paths as given") {
+  const auto& s = generated_sequence();
+  std::vector<ops::ReconstructFrame> few(s.inputs.begin(), s.inputs.begin() + 3);
+  auto result = ops::reconstruct(few, memory_loader(s.frames), options_at(0.04), meta);
+  REQUIRE(result.has_value());
+  const auto& frames = result->history.current().frames();
+  REQUIRE(frames.size() == 3);
+  std::size_t i = 0;
+  for (const auto& frame : frames) {
+    CHECK(frame.intrinsics == s.scene.intrinsics);
+    CHECK(frame.camera_to_world == s.frames[i].recorded_pose);
+    CHECK(frame.color_image == "color/" + ops::frame_file_name(i));
+    CHECK(frame.depth_image == "depth/" + ops::frame_file_name(i));
+    ++i;
+  }
+  CHECK(result->history.current().mesh_ptr()->has_normals());
+  CHECK(result->history.current().mesh_ptr()->has_colors());
+}
+
+TEST_CASE("REC-6: a frame whose pose is not a finite rigid transform is an error naming its file") {
+  const auto& s = generated_sequence();
+  std::vector<ops::ReconstructFrame> few(s.inputs.begin(), s.inputs.begin() + 3);
+  few[1].frame.camera_to_world(0, 3) = std::nan("");
+  int loads = 0;
+  auto result = ops::reconstruct(few, [&](std::size_t i) { ++loads; return memory_loader(s.frames)(i); }, options_at(0.04), meta);
+  REQUIRE(!result.has_value());
+  CHECK(std::string(result.error().what()).find(few[1].depth_source) != std::string::npos);
+  CHECK(loads == 0);  // checked before any image is read
+}
+
+TEST_CASE("REC-7: an image of the wrong size is an error naming the file") {
+  const auto& s = generated_sequence();
+  std::vector<ops::ReconstructFrame> few(s.inputs.begin(), s.inputs.begin() + 2);
+  auto wrong_depth = [&](std::size_t i) -> Result<ops::RgbdImages> {
+    auto images = memory_loader(s.frames)(i);
+    if (i == 1) images->depth_width /= 2;
+    return images;
+  };
+  auto result = ops::reconstruct(few, wrong_depth, options_at(0.04), meta);
+  REQUIRE(!result.has_value());
+  CHECK(std::string(result.error().what()).find(few[1].depth_source) != std::string::npos);
+  auto wrong_color = [&](std::size_t i) -> Result<ops::RgbdImages> {
+    auto images = memory_loader(s.frames)(i);
+    if (i == 0) images->color = algo::RgbImage(10, 10);
+    return images;
+  };
+  result = ops::reconstruct(few, wrong_color, options_at(0.04), meta);
+  REQUIRE(!result.has_value());
+  CHECK(std::string(result.error().what()).find(few[0].color_source) != std::string::npos);
+}
+
+TEST_CASE("REC-8: depth that is zero everywhere (or all out of range) is an error, not an empty document") {
+  const auto& s = generated_sequence();
+  std::vector<ops::ReconstructFrame> few(s.inputs.begin(), s.inputs.begin() + 2);
+  auto zero = [&](std::size_t i) -> Result<ops::RgbdImages> {
+    auto images = memory_loader(s.frames)(i);
+    std::fill(images->depth.begin(), images->depth.end(), 0);
+    return images;
+  };
+  auto result = ops::reconstruct(few, zero, options_at(0.04), meta);
+  REQUIRE(!result.has_value());
+  CHECK(std::string(result.error().what()).find("no frame has a depth") != std::string::npos);
+  auto options = options_at(0.04);
+  options.depth_scale = 1.0;  // millimetres read as metres: everything beyond the range
+  result = ops::reconstruct(few, memory_loader(s.frames), options, meta);
+  CHECK(!result.has_value());
+}
+
+TEST_CASE("REC-6: no frames, or invalid options, are errors") {
+  static const std::vector<ops::GeneratedFrame> none;
+  CHECK(!ops::reconstruct({}, memory_loader(none), options_at(0.04), meta).has_value());
+  const auto& s = generated_sequence();
+  auto options = options_at(0.04);
+  options.depth_scale = 0;
+  CHECK(!ops::reconstruct(s.inputs, memory_loader(s.frames), options, meta).has_value());
+}
