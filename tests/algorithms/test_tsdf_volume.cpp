@@ -56,7 +56,9 @@ TEST_CASE("REC-2: only blocks within the truncation band of an observed depth ex
     if (!in_band) CHECK(volume.voxel({0, 0, z * 8}).second == 0.0f);
   }
   CHECK(volume.voxel({0, 0, 50}).second > 0.0f);  // the voxel on the wall, at z = 1.0 m
-  CHECK(volume.block_count() < 200);  // a dense volume over the frustum would hold thousands
+  // The view is about 12 × 10 blocks wide at 1 m and the band two blocks deep; a dense volume
+  // over the frustum out to the wall would hold seven layers.
+  CHECK(volume.block_count() <= 2 * 13 * 11);
 }
 
 TEST_CASE("REC-3: the fused mesh does not depend on the thread count") {

@@ -69,8 +69,6 @@ ops::ReconstructOptions options_at(double voxel) {
 
 const ops::ChangeMeta meta{"test", 0, "Reconstruct", ""};
 
-std::vector<Eigen::Vector3f> as_points(std::span<const model::Vec3f> p) { return {p.begin(), p.end()}; }
-
 }  // namespace
 
 TEST_CASE("REC-9: a generated scene reconstructs from its exact frames within one voxel, both ways, for 95 % of points") {
