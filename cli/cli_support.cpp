@@ -80,4 +80,17 @@ VerbResult record_change(const std::string& document, const GlobalOptions& optio
   return folded ? ok : report(folded.error());
 }
 
+VerbResult create_document(const std::string& output, bool force, const GlobalOptions& options,
+                           std::shared_ptr<const model::Mesh> mesh, const std::string& title,
+                           const std::function<Status(ops::ChangeBuilder&)>& edit) {
+  ops::History history{model::Document(std::move(mesh))};
+  auto recorded = history.edit(change_meta(options, title), edit);
+  if (!recorded) return report(recorded.error());
+  Progress writing(options, "writing " + output);
+  auto store = format::DocumentStore::create(output, std::move(history), force);
+  if (!store) return report(store.error());
+  writing.done();
+  return ok;
+}
+
 }  // namespace sm::cli

@@ -58,6 +58,12 @@ class Progress {
 VerbResult record_change(const std::string& document, const GlobalOptions& options, const std::string& title,
                          const std::function<Result<std::string>(ops::ChangeBuilder&)>& edit);
 
+// A new document at `output` over `mesh`, its first change titled `title` made by `edit`, saved
+// with progress on stderr: what every importing verb ends with.
+VerbResult create_document(const std::string& output, bool force, const GlobalOptions& options,
+                           std::shared_ptr<const model::Mesh> mesh, const std::string& title,
+                           const std::function<Status(ops::ChangeBuilder&)>& edit);
+
 // Each verb registers its subcommand; `run` is set to what the verb does once parsed.
 struct Verb {
   CLI::App* command = nullptr;

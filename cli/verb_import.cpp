@@ -42,17 +42,9 @@ Verb add_import(CLI::App& app, const GlobalOptions& options) {
             reading.done(std::to_string((*mesh)->vertex_count()) + " vertices, " +
                          std::to_string((*mesh)->face_count()) + " faces");
 
-            ops::History history{model::Document(*mesh)};
             const std::string source = std::filesystem::path(args->mesh).filename().string();
-            auto recorded = history.edit(change_meta(options, "Import " + source), [&](ops::ChangeBuilder& b) {
-              return b.set_metadata("source", source);
-            });
-            if (!recorded) return report(recorded.error());
-            Progress writing(options, "writing " + args->output);
-            auto store = format::DocumentStore::create(args->output, std::move(history), args->force);
-            if (!store) return report(store.error());
-            writing.done();
-            return ok;
+            return create_document(args->output, args->force, options, *mesh, "Import " + source,
+                                   [&](ops::ChangeBuilder& b) { return b.set_metadata("source", source); });
           }};
 }
 

@@ -41,17 +41,10 @@ Verb add_import_scannet(CLI::App& import, const GlobalOptions& options) {
                          std::to_string(scene->annotation.labels.size()) + " labels");
             if (int stop = report_warnings(scene->warnings, args->strict); stop != ok) return stop;
 
-            ops::History history{model::Document(scene->mesh)};
             const std::string title = "Import ScanNet " + std::filesystem::path(args->folder).filename().string();
-            auto recorded = history.edit(change_meta(options, title), [&](ops::ChangeBuilder& b) {
+            return create_document(args->output, args->force, options, scene->mesh, title, [&](ops::ChangeBuilder& b) {
               return format::record_annotation(b, std::move(scene->annotation));
             });
-            if (!recorded) return report(recorded.error());
-            Progress writing(options, "writing " + args->output);
-            auto store = format::DocumentStore::create(args->output, std::move(history), args->force);
-            if (!store) return report(store.error());
-            writing.done();
-            return ok;
           }};
 }
 

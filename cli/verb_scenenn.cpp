@@ -47,16 +47,8 @@ Verb add_import_scenenn(CLI::App& import, const GlobalOptions& options) {
                          std::to_string(scene->annotation.frames.size()) + " frames");
             if (int stop = report_warnings(scene->warnings, args->strict); stop != ok) return stop;
 
-            ops::History history{model::Document(scene->mesh)};
-            auto recorded = history.edit(change_meta(options, "Import SceneNN " + scene->scene), [&](ops::ChangeBuilder& b) {
-              return format::record_annotation(b, std::move(scene->annotation));
-            });
-            if (!recorded) return report(recorded.error());
-            Progress writing(options, "writing " + args->output);
-            auto store = format::DocumentStore::create(args->output, std::move(history), args->force);
-            if (!store) return report(store.error());
-            writing.done();
-            return ok;
+            return create_document(args->output, args->force, options, scene->mesh, "Import SceneNN " + scene->scene,
+                                   [&](ops::ChangeBuilder& b) { return format::record_annotation(b, std::move(scene->annotation)); });
           }};
 }
 
