@@ -21,6 +21,11 @@ if $sm --help | grep -q "^  segment"; then
   $sm segment "$out/imported.smk"
   $sm eval oce "$out/imported.smk" --truth "$out/ground_truth.smk" --level supervertex
   $sm eval oce "$out/imported.smk" --truth "$out/ground_truth.smk" --level region
+  $sm eval oce "$out/imported.smk" --truth "$out/ground_truth.smk" --level region --boundary-tolerance 1
+  echo "== refinement: label the floor by a 3D point; what a simulated annotator still needs =="
+  $sm labels create "$out/imported.smk" floor --nyu40 2
+  $sm label "$out/imported.smk" floor --points "1.0,1.0,0.0"
+  $sm eval effort "$out/imported.smk" --truth "$out/ground_truth.smk"
 fi
 $sm info "$out/imported.smk"
 $sm verify "$out/imported.smk"
@@ -31,6 +36,7 @@ $sm -q render "$out/scene.smk" --view iso --color-by rgb -o "$out/scene_iso.png"
 $sm -q render "$out/scene.smk" --view top --color-by rgb -o "$out/scene_top.png"
 $sm -q render "$out/ground_truth.smk" --view iso --color-by label -o "$out/ground_truth_labels.png"
 $sm -q render "$out/imported.smk" --view iso --color-by region -o "$out/regions_iso.png"
+$sm -q render "$out/imported.smk" --view iso --color-by label -o "$out/labels_iso.png"
 $sm -q render "$out/scene.smk" --view frame:5 --color-by rgb -o "$out/frame5.png"
 
 cat <<DONE
@@ -40,5 +46,5 @@ Outputs in $out/:
   imported.smk                  the mesh imported from scene.ply$($sm --help | grep -q "^  segment" && echo ", segmented")
   color/ depth/ instance/       RGB-D frames and ground-truth instance masks, trajectory.log
   regions.ply                   the mesh coloured by region
-  scene_iso.png scene_top.png ground_truth_labels.png regions_iso.png frame5.png
+  scene_iso.png scene_top.png ground_truth_labels.png regions_iso.png labels_iso.png frame5.png
 DONE
