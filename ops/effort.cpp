@@ -150,7 +150,8 @@ Result<EffortReport> simulate_annotation(const model::Document& doc, const model
   std::map<std::uint32_t, std::vector<RegionId>> regions_of_object;
   for (const RegionId id : history.current().region_ids_sorted())
     regions_of_object[objects_in(history.current(), id, t)[0].first].push_back(id);
-  for (const auto& [object, regions] : regions_of_object) {
+  for (const auto& entry : regions_of_object) {
+    const std::vector<RegionId>& regions = entry.second;  // named: a structured binding cannot be captured (clang)
     if (regions.size() < 2) continue;
     auto merged = history.edit(meta, [&](ChangeBuilder& b) -> Status {
       auto r = merge_regions(b, regions);
@@ -161,7 +162,8 @@ Result<EffortReport> simulate_annotation(const model::Document& doc, const model
   }
 
   // REF-44 label: each object's region gets the truth's label, created first when missing.
-  for (const auto& [object, regions] : regions_of_object) {
+  for (const auto& [object, object_regions] : regions_of_object) {
+    const RegionId region = object_regions[0];  // captured below: a structured binding cannot be (clang)
     const auto* truth_label = truth.label(truth.region(t.truth_region[object])->annotation.label);
     if (!truth_label) continue;
     if (!history.current().label_by_name(truth_label->name)) {
@@ -173,7 +175,7 @@ Result<EffortReport> simulate_annotation(const model::Document& doc, const model
       ++report.label_creations;
     }
     const LabelId label = history.current().label_by_name(truth_label->name)->id;
-    auto labelled = history.edit(meta, [&](ChangeBuilder& b) -> Status { return label_region(b, regions[0], label); });
+    auto labelled = history.edit(meta, [&](ChangeBuilder& b) -> Status { return label_region(b, region, label); });
     if (!labelled) return labelled.error().within("simulated labelling");
     if (*labelled) ++report.labellings;
   }

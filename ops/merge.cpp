@@ -385,7 +385,8 @@ class Merger {
     }
     std::set<FrameId> frames;
     for (const auto& f : parts.frames) frames.insert(f.id);
-    for (const auto& [id, mask] : parts.masks) {
+    for (const auto& entry : parts.masks) {
+      const FrameId id = entry.first;  // named: a structured binding cannot be captured (clang)
       if (frames.contains(id)) continue;
       const Document* from = side_with([&](const Document& d) { return d.frame(id) != nullptr; });
       conflict("frame", "frame " + hex(raw(id)), b_.frame(id) ? "present" : "absent", o_.frame(id) ? "present" : "removed",
