@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "algorithms/mrf_grouping.hpp"
+#include "ops/segment.hpp"
 
 namespace sm::ops {
 
@@ -82,12 +83,9 @@ Result<SplitReport> split_region(ChangeBuilder& b, const SplitRequest& request) 
   std::sort(subset.begin(), subset.end());  // the result must not depend on the index's order
 
   const model::Mesh& mesh = doc.mesh();
-  Eigen::Matrix<std::uint8_t, Eigen::Dynamic, 3, Eigen::RowMajor> grey;
-  if (!mesh.has_colors()) grey.setConstant(Eigen::Index(mesh.vertex_count()), 3, 128);
-  const Eigen::Map<const Eigen::Matrix<std::uint8_t, Eigen::Dynamic, 3, Eigen::RowMajor>> colors(
-      mesh.has_colors() ? mesh.colors()[0].data() : grey.data(), Eigen::Index(mesh.vertex_count()), 3);
+  const MrfColors colors(mesh);
   const auto sv = doc.segmentation()->supervertex_of_vertex();
-  const auto [features, graph] = algo::subset_supervertex_problem(mesh.position_matrix(), mesh.face_matrix(), colors, sv,
+  const auto [features, graph] = algo::subset_supervertex_problem(mesh.position_matrix(), mesh.face_matrix(), colors.view(), sv,
                                                                   static_cast<std::uint32_t>(count), subset);
   algo::MrfGroupingOptions options;
   options.gamma = request.gamma;

@@ -26,6 +26,14 @@ std::string SegmentRequest::describe() const {
   return buf;
 }
 
+MrfColors::MrfColors(const model::Mesh& mesh) : mesh_(mesh) {
+  if (!mesh.has_colors()) grey_.setConstant(Eigen::Index(mesh.vertex_count()), 3, 128);
+}
+
+Eigen::Map<const Eigen::Matrix<std::uint8_t, Eigen::Dynamic, 3, Eigen::RowMajor>> MrfColors::view() const {
+  return {mesh_.has_colors() ? mesh_.colors()[0].data() : grey_.data(), Eigen::Index(mesh_.vertex_count()), 3};
+}
+
 Result<SegmentReport> segment(ChangeBuilder& b, const SegmentRequest& request) {
   if (auto problem = request.validate(); !problem.empty()) return Error(ErrorCode::invalid_argument, problem);
   const model::Mesh& mesh = b.document().mesh();
@@ -40,12 +48,8 @@ Result<SegmentReport> segment(ChangeBuilder& b, const SegmentRequest& request) {
   std::uint32_t regions = graph.supervertex_count;
   if (request.group_regions) {
     start = std::chrono::steady_clock::now();
-    // Meshes without colours group by normals alone (a uniform grey carries no information).
-    Eigen::Matrix<std::uint8_t, Eigen::Dynamic, 3, Eigen::RowMajor> grey;
-    if (!mesh.has_colors()) grey.setConstant(Eigen::Index(mesh.vertex_count()), 3, 128);
-    const Eigen::Map<const Eigen::Matrix<std::uint8_t, Eigen::Dynamic, 3, Eigen::RowMajor>> colors(
-        mesh.has_colors() ? mesh.colors()[0].data() : grey.data(), Eigen::Index(mesh.vertex_count()), 3);
-    const auto grouping = algo::mrf_grouping(mesh.face_matrix(), graph.normals, colors, graph.supervertex,
+    const MrfColors colors(mesh);
+    const auto grouping = algo::mrf_grouping(mesh.face_matrix(), graph.normals, colors.view(), graph.supervertex,
                                              graph.supervertex_count, request.mrf);
     if (!grouping.error.empty()) return Error(ErrorCode::invalid_argument, grouping.error);
     report.mrf_seconds = seconds_since(start);

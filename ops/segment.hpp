@@ -21,6 +21,19 @@ struct SegmentRequest {
   std::string describe() const;
 };
 
+// The per-vertex colours the MRF groups by, as a #V by 3 view: the mesh's own, or, for a mesh
+// without colours, a uniform grey that carries no information (it groups by normals alone).
+// Shared by segment and the §6 split.
+class MrfColors {
+ public:
+  explicit MrfColors(const model::Mesh& mesh);
+  Eigen::Map<const Eigen::Matrix<std::uint8_t, Eigen::Dynamic, 3, Eigen::RowMajor>> view() const;
+
+ private:
+  const model::Mesh& mesh_;
+  Eigen::Matrix<std::uint8_t, Eigen::Dynamic, 3, Eigen::RowMajor> grey_;
+};
+
 struct SegmentReport {
   std::size_t supervertices = 0, regions = 0;
   double graph_seconds = 0, mrf_seconds = 0;
