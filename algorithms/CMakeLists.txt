@@ -23,6 +23,14 @@ add_library(sm_algorithms STATIC
   mrf_grouping.cpp
   nearest_vertex.cpp
   oce.cpp
+  # -- object search --
+  linear_assignment.cpp
+  object_search.cpp
+  principal_frame.cpp
+  rigid_alignment.cpp
+  shape_context.cpp
+  shape_match.cpp
+  surface_samples.cpp
 )
 target_include_directories(sm_algorithms PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sm_algorithms PUBLIC Eigen3::Eigen ${OpenCV_LIBS} TBB::tbb)

@@ -18,6 +18,7 @@ add_executable(scenemark
   verb_render.cpp
   verb_scannet.cpp
   verb_scenenn.cpp
+  verb_search.cpp
   verb_segment.cpp
   verb_verify.cpp
 )

@@ -8,6 +8,7 @@
 #include "ops/diff.hpp"
 #include "ops/merge_history.hpp"
 #include "ops/region_table.hpp"
+#include "ops/search_evaluation.hpp"
 #include "ops/summary.hpp"
 
 namespace sm::format {
@@ -35,5 +36,7 @@ std::string labels_to_json(const model::Document& doc);
 std::string to_json(const ops::DocumentDiff& diff, bool verbose);
 std::string to_json(const ops::HistoryMerge& merge, const std::string& output);
 std::string to_json(const std::vector<ops::BlameLine>& lines);
+std::string to_json(const ops::SearchReport& search);
+std::string to_json(const ops::SearchEvaluation& evaluation);
 
 }  // namespace sm::format

@@ -13,6 +13,8 @@ add_library(sm_ops STATIC
   label_set.cpp
   merge.cpp
   merge_history.cpp
+  object_search.cpp
+  search_evaluation.cpp
   inverse.cpp
   op.cpp
   refine.cpp

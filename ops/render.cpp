@@ -49,22 +49,37 @@ Result<ViewCamera> view_camera(const model::Document& doc, const RenderView& vie
   return out;
 }
 
-Result<algo::RgbImage> render(const model::Document& doc, const RenderRequest& request) {
+namespace {
+
+algo::RgbImage shaded(const model::Document& doc, const ViewCamera& view, std::span<const model::Rgb8> colors,
+                      bool interpolate, double lighting, const algo::RasterOptions& options) {
   const model::Mesh& mesh = doc.mesh();
+  const auto raster = algo::rasterize(mesh.position_matrix(), mesh.face_matrix(), options);
+  algo::ShadeOptions shading;
+  shading.interpolate = interpolate;
+  shading.lighting = lighting;
+  return algo::shade(raster, mesh.position_matrix(), mesh.face_matrix(), colors, view.camera, shading);
+}
+
+Result<algo::RasterOptions> raster_options(const ViewCamera& view) {
+  algo::RasterOptions options;
+  options.camera = view.camera;
+  options.far = 1e4;
+  options.cull_back_faces = view.cull_back_faces;
+  if (auto problem = options.validate(); !problem.empty()) return Error(ErrorCode::invalid_argument, problem);
+  return options;
+}
+
+}  // namespace
+
+Result<algo::RgbImage> render(const model::Document& doc, const RenderRequest& request) {
   auto view = view_camera(doc, request.view, request.width, request.height);
   if (!view) return view.error();
-  const algo::Camera camera = view->camera;
-  algo::RasterOptions options;
-  options.camera = camera;
-  options.far = 1e4;
-  options.cull_back_faces = view->cull_back_faces;
-  if (auto problem = options.validate(); !problem.empty()) return Error(ErrorCode::invalid_argument, problem);
-  const auto raster = algo::rasterize(mesh.position_matrix(), mesh.face_matrix(), options);
+  auto options = raster_options(*view);
+  if (!options) return options.error();
   const auto colors = vertex_colors(doc, request.color_by);
-  algo::ShadeOptions shading;
-  shading.interpolate = request.color_by == ColorBy::rgb;  // ids stay crisp
-  shading.lighting = request.color_by == ColorBy::rgb ? 0.15 : 0.4;
-  auto image = algo::shade(raster, mesh.position_matrix(), mesh.face_matrix(), colors, camera, shading);
+  const bool rgb = request.color_by == ColorBy::rgb;
+  auto image = shaded(doc, *view, colors, /*interpolate=*/rgb, rgb ? 0.15 : 0.4, *options);  // ids stay crisp
   if (request.legend && request.color_by == ColorBy::label) {
     std::set<model::LabelId> used;
     for (const auto& [id, r] : doc.regions())
@@ -73,6 +88,20 @@ Result<algo::RgbImage> render(const model::Document& doc, const RenderRequest& r
     for (model::LabelId id : used) entries.push_back({doc.label(id)->name, doc.label(id)->color});
     if (!entries.empty()) algo::draw_legend(image, entries);
   }
+  return image;
+}
+
+Result<algo::RgbImage> render_vertex_colors(const model::Document& doc, std::span<const model::Rgb8> colors,
+                                            const RenderView& view_kind, int width, int height,
+                                            std::span<const algo::LegendEntry> legend) {
+  if (colors.size() != doc.mesh().vertex_count())
+    return Error(ErrorCode::invalid_argument, "one colour per vertex is needed");
+  auto view = view_camera(doc, view_kind, width, height);
+  if (!view) return view.error();
+  auto options = raster_options(*view);
+  if (!options) return options.error();
+  auto image = shaded(doc, *view, colors, false, 0.4, *options);
+  if (!legend.empty()) algo::draw_legend(image, std::vector<algo::LegendEntry>(legend.begin(), legend.end()));
   return image;
 }
 

@@ -4,7 +4,10 @@
 
 #include <string>
 
+#include <span>
+
 #include "algorithms/image.hpp"
+#include "algorithms/legend.hpp"
 #include "algorithms/rasterize.hpp"
 #include "model/document.hpp"
 #include "ops/vertex_colors.hpp"
@@ -37,5 +40,11 @@ struct ViewCamera {
 Result<ViewCamera> view_camera(const model::Document& doc, const RenderView& view, int width, int height);
 
 Result<algo::RgbImage> render(const model::Document& doc, const RenderRequest& request);
+
+// The mesh in colours of the caller's choosing (one per vertex: search hits, masks, picks), flat
+// shaded so ids stay crisp, with an optional legend.
+Result<algo::RgbImage> render_vertex_colors(const model::Document& doc, std::span<const model::Rgb8> colors,
+                                            const RenderView& view, int width, int height,
+                                            std::span<const algo::LegendEntry> legend = {});
 
 }  // namespace sm::ops

@@ -57,7 +57,13 @@ sm_target_warnings(sm_crash_worker)
 target_compile_definitions(sm_format_tests PRIVATE SM_CRASH_WORKER="$<TARGET_FILE:sm_crash_worker>")
 add_dependencies(sm_format_tests sm_crash_worker)
 
-sm_test_suite(sm_cli_tests cli/test_cli.cpp cli/test_cli_interop.cpp cli/test_cli_reconstruct.cpp)
+# -- object search (paper §7) --
+sm_test_suite(sm_search_tests
+  algorithms/test_object_search.cpp
+  ops/test_object_search.cpp
+)
+
+sm_test_suite(sm_cli_tests cli/test_cli.cpp cli/test_cli_interop.cpp cli/test_cli_reconstruct.cpp cli/test_cli_search.cpp)
 target_link_libraries(sm_cli_tests PRIVATE sm_format nlohmann_json::nlohmann_json)
 target_compile_definitions(sm_cli_tests PRIVATE SM_CLI_PATH="$<TARGET_FILE:scenemark>")
 add_dependencies(sm_cli_tests scenemark)
