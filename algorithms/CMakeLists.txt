@@ -3,6 +3,7 @@ add_library(sm_algorithms STATIC
   # -- rendering --
   camera_path.cpp
   legend.cpp
+  contact_sheet.cpp
   rasterize.cpp
   shade.cpp
   view_camera.cpp

@@ -5,6 +5,7 @@ add_executable(scenemark
   main.cpp
   stroke_options.cpp
   verb_apply.cpp
+  verb_dataset.cpp
   verb_diff.cpp
   verb_export.cpp
   verb_frames.cpp
@@ -22,4 +23,5 @@ add_executable(scenemark
   verb_verify.cpp
 )
 target_link_libraries(scenemark PRIVATE sm_ops sm_format CLI11::CLI11)
+target_link_libraries(scenemark PRIVATE sm_dataset)  # the dataset verbs (spec/dataset.md)
 sm_target_warnings(scenemark)

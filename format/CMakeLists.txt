@@ -14,6 +14,7 @@ add_library(sm_format STATIC
   container.cpp
   document_file.cpp
   document_store.cpp
+  dataset_files.cpp
   image_io.cpp
   journal.cpp
   report_json.cpp

@@ -8,6 +8,8 @@ packages=(
   nlohmann-json3-dev libpugixml-dev libcli11-dev doctest-dev
   # the desktop app (app/) and its tests under Xvfb with Mesa's software renderer
   libwxgtk3.2-dev libepoxy-dev xvfb xauth mesa-utils libgl1-mesa-dri imagemagick
+  # the dataset tests start a single-node Slurm cluster (spec/dataset.md, DS-33)
+  munge slurmctld slurmd slurm-client
 )
 sudo_if_needed() { if [ "$(id -u)" -eq 0 ]; then "$@"; else sudo "$@"; fi; }
 missing=()

@@ -3,13 +3,15 @@
 #   model      → Eigen, std (xxHash for the content hash)
 #   ops        → model, algorithms
 #   format     → model, ops, Cap'n Proto, zstd, OpenMesh IO, JSON
-#   cli, app   → ops, format (app also wxWidgets)
+#   dataset    → ops, format, algorithms' image composition (spec/dataset.md, DS-1)
+#   cli, app   → ops, format (app also wxWidgets; cli also dataset)
 # Only ops/ and format/ may use model/document_editor.hpp (the document's mutators).
 set(rules
   "algorithms|^(model|ops|format|cli|app)/|^wx/|^capnp/|^kj/|^zstd|^nlohmann/"
   "model|^(ops|format|algorithms|cli|app)/|^OpenMesh/|^capnp/|^kj/|^opencv2/|^ceres/|^zstd|^nlohmann/|^wx/"
   "ops|^(format|cli|app)/|^OpenMesh/|^capnp/|^kj/|^opencv2/|^zstd|^nlohmann/|^wx/"
-  "format|^(cli|app)/|^wx/"
+  "format|^(cli|app|dataset)/|^wx/"
+  "dataset|^(cli|app)/|^model/document_editor|^OpenMesh/|^capnp/|^kj/|^opencv2/|^ceres/|^zstd|^nlohmann/|^wx/"
   "cli|^algorithms/|^model/document_editor|^OpenMesh/|^capnp/|^kj/|^opencv2/|^ceres/|^zstd|^wx/"
   "app|^algorithms/|^model/document_editor|^OpenMesh/|^capnp/|^kj/|^opencv2/|^ceres/|^zstd"
 )

@@ -1,0 +1,38 @@
+#pragma once
+// Child processes for the local runner and for sbatch (spec/dataset.md, DS-17): started
+// without a shell, output to a log file, optionally with an address-space limit.
+
+#include <sys/types.h>
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "model/error.hpp"
+
+namespace sm::dataset {
+
+struct ChildSpec {
+  std::string program;
+  std::vector<std::string> args;
+  std::filesystem::path log;           // stdout and stderr (truncated first)
+  std::uint64_t memory_limit_bytes = 0;  // RLIMIT_AS; 0: none
+};
+
+Result<pid_t> spawn_child(const ChildSpec& spec);
+
+struct ChildExit {
+  int exit_code = -1;  // when it exited
+  int signal = 0;      // when a signal ended it
+  std::uint64_t peak_rss_kib = 0;
+  std::string describe() const;  // "exit 4", "killed by signal 9 (Killed)"
+};
+
+// The child's exit if it has ended (reaps it), else nothing. Only `pid` is waited for.
+std::optional<ChildExit> poll_child(pid_t pid);
+
+// Runs `program` to its end; its stdout, or an error with its stderr and exit.
+Result<std::string> run_and_capture(const std::string& program, const std::vector<std::string>& args);
+
+}  // namespace sm::dataset

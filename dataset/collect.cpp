@@ -1,0 +1,75 @@
+#include "dataset/collect.hpp"
+
+#include <algorithm>
+#include <optional>
+
+#include "algorithms/contact_sheet.hpp"
+#include "dataset/plan.hpp"
+#include "dataset/task_key.hpp"
+#include "format/image_io.hpp"
+
+namespace sm::dataset {
+
+namespace fs = std::filesystem;
+
+Result<CollectReport> collect(const fs::path& work) {
+  auto plan = read_plan(work);
+  if (!plan) return plan.error();
+  CollectReport report;
+  auto& summary = report.summary;
+  std::error_code ec;
+  summary.tool = tool_version();
+  summary.work = fs::absolute(work, ec).lexically_normal().string();
+  summary.layout = plan->layout;
+  summary.tasks = plan->tasks.size();
+
+  std::vector<std::optional<algo::RgbImage>> pictures;
+  for (const auto& task : plan->tasks) {
+    auto result = format::read_task_result(result_path(work, task));
+    format::TaskResult r;
+    if (result) {
+      r = std::move(*result);
+    } else {
+      r.task = task.index;
+      r.scene = task.scene;
+      r.status = "missing";
+      // No result file: never run, or killed before it could write one. Anything else (a
+      // damaged file) is said as it is.
+      if (fs::exists(result_path(work, task), ec)) r.error = result.error().what();
+    }
+    if (r.status == "ok") {
+      ++summary.ok;
+    } else if (r.status == "failed") {
+      ++summary.failed;
+      report.failed.push_back(task.index);
+    } else {
+      ++summary.missing;
+      report.missing.push_back(task.index);
+    }
+    summary.seconds += r.seconds;
+    summary.peak_rss_kib = std::max(summary.peak_rss_kib, r.peak_rss_kib);
+    std::optional<algo::RgbImage> picture;
+    if (r.status == "ok")
+      if (auto image = format::read_image(scene_output(work, task) / "thumbnail.png")) picture = std::move(*image);
+    pictures.push_back(std::move(picture));
+    summary.scenes.push_back(std::move(r));
+  }
+
+  report.summary_file = work / "summary.json";
+  SM_TRY(format::write_dataset_summary(report.summary_file, summary));
+
+  std::vector<algo::ContactSheetTile> tiles;
+  for (std::size_t i = 0; i < summary.scenes.size(); ++i) {
+    const auto& r = summary.scenes[i];
+    std::string caption = r.scene;
+    if (r.status == "ok" && r.counts.count("regions")) caption += ": " + std::to_string(r.counts.at("regions")) + " regions";
+    if (r.status == "failed") caption += ": FAILED" + (r.failed_stage.empty() ? "" : " (" + r.failed_stage + ")");
+    if (r.status == "missing") caption += ": not run";
+    tiles.push_back({pictures[i] ? &*pictures[i] : nullptr, caption, r.status != "ok"});
+  }
+  report.contact_sheet = work / "contact_sheet.png";
+  SM_TRY(format::write_image(report.contact_sheet, algo::contact_sheet(tiles, {})));
+  return report;
+}
+
+}  // namespace sm::dataset

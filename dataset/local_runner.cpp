@@ -1,0 +1,142 @@
+#include "dataset/local_runner.hpp"
+
+#include <signal.h>
+
+#include <chrono>
+#include <deque>
+#include <thread>
+#include <vector>
+
+#include "dataset/child_process.hpp"
+#include "dataset/plan.hpp"
+#include "dataset/task.hpp"
+#include "dataset/task_key.hpp"
+
+namespace sm::dataset {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+struct Running {
+  pid_t pid = 0;
+  std::size_t task = 0;
+  Clock::time_point start;
+};
+
+}  // namespace
+
+Result<LocalRunReport> run_locally(const fs::path& work, const LocalRunOptions& options) {
+  auto plan = read_plan(work);
+  if (!plan) return plan.error();
+  if (options.jobs < 1) return Error(ErrorCode::invalid_argument, "needs at least one job", "-j");
+  if (options.executable.empty()) return Error(ErrorCode::invalid_argument, "no scenemark executable to run tasks with");
+  std::error_code ec;
+  fs::create_directories(work / "logs", ec);
+  if (ec) return Error(ErrorCode::io, "cannot create: " + ec.message(), (work / "logs").string());
+
+  const auto start = Clock::now();
+  LocalRunReport report;
+  report.total = plan->tasks.size();
+  auto emit = [&](RunEvent event) {
+    event.finished = report.ok + report.failed;
+    event.skipped = report.skipped;
+    event.failed = report.failed;
+    event.total = report.total;
+    if (options.on_event) options.on_event(event);
+  };
+
+  // Current tasks are skipped here, without a process (DS-10); the child checks again, which
+  // costs a listing of the inputs.
+  std::deque<std::size_t> pending;
+  for (std::size_t i = 0; i < plan->tasks.size(); ++i) {
+    auto key = current_task_key(*plan, i);
+    if (!options.force && key && task_is_current(work, *plan, i, *key)) {
+      ++report.skipped;
+      RunEvent e;
+      e.kind = RunEvent::Kind::skipped;
+      e.task = i;
+      e.scene = plan->tasks[i].scene;
+      e.status = "ok";
+      emit(e);
+    } else {
+      pending.push_back(i);
+    }
+  }
+
+  std::vector<Running> running;
+  auto stopping = [&] { return options.stop && options.stop->load(); };
+  while (!pending.empty() || !running.empty()) {
+    while (!pending.empty() && running.size() < options.jobs && !stopping()) {
+      const std::size_t i = pending.front();
+      pending.pop_front();
+      const auto& task = plan->tasks[i];
+      ChildSpec spec;
+      spec.program = options.executable;
+      spec.args = {"--quiet", "dataset", "run-task", fs::absolute(work, ec).string(), "--task", std::to_string(i)};
+      if (options.force) spec.args.push_back("--force");
+      spec.log = log_path(work, task);
+      spec.memory_limit_bytes = options.memory_limit_mb << 20;
+      auto pid = spawn_child(spec);
+      if (!pid) {  // the machine refuses processes: stop starting, let the running ones end
+        pending.clear();
+        for (const auto& r : running) ::kill(r.pid, SIGTERM);
+        return pid.error();
+      }
+      running.push_back({*pid, i, Clock::now()});
+      ++report.ran;
+      RunEvent e;
+      e.kind = RunEvent::Kind::started;
+      e.task = i;
+      e.scene = task.scene;
+      e.running = running.size();
+      emit(e);
+    }
+    if (stopping() && !pending.empty()) {
+      report.interrupted = true;
+      pending.clear();
+    }
+    bool reaped = false;
+    for (std::size_t r = 0; r < running.size();) {
+      auto exit = poll_child(running[r].pid);
+      if (!exit) {
+        ++r;
+        continue;
+      }
+      reaped = true;
+      const auto& task = plan->tasks[running[r].task];
+      RunEvent e;
+      e.kind = RunEvent::Kind::finished;
+      e.task = running[r].task;
+      e.scene = task.scene;
+      e.seconds = std::chrono::duration<double>(Clock::now() - running[r].start).count();
+      // Exit 0: ok; exit 4: the task failed and said why in its result. Anything else is a
+      // process that died before it could: the runner writes the failure for it (DS-16).
+      if (exit->signal != 0 || (exit->exit_code != 0 && exit->exit_code != 4)) {
+        if (stopping() && exit->signal == SIGINT) report.interrupted = true;
+        (void)record_dead_task(work, *plan, running[r].task, "the task process ended abnormally: " + exit->describe(),
+                               exit->peak_rss_kib);
+      }
+      auto result = format::read_task_result(result_path(work, task));
+      if (result && result->status == "ok") {
+        ++report.ok;
+        e.status = "ok";
+      } else {
+        ++report.failed;
+        e.status = "failed";
+        e.error = result ? result->error : "no result: " + exit->describe();
+      }
+      running.erase(running.begin() + static_cast<std::ptrdiff_t>(r));
+      e.running = running.size();
+      emit(e);
+    }
+    if (!reaped && !running.empty()) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  if (stopping()) report.interrupted = true;
+  report.wall_seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  return report;
+}
+
+}  // namespace sm::dataset

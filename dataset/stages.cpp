@@ -1,0 +1,346 @@
+#include "dataset/stages.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <chrono>
+
+#include "format/document_store.hpp"
+#include "format/image_io.hpp"
+#include "format/mesh_io.hpp"
+#include "format/scannet_interop.hpp"
+#include "format/scenenn_interop.hpp"
+#include "ops/render.hpp"
+#include "ops/segment.hpp"
+#include "ops/summary.hpp"
+#include "ops/vertex_colors.hpp"
+
+namespace sm::dataset {
+
+namespace fs = std::filesystem;
+
+ops::ChangeMeta TaskContext::meta(std::string title) const {
+  const auto now = std::chrono::system_clock::now().time_since_epoch();
+  return {"scenemark dataset", std::chrono::duration_cast<std::chrono::milliseconds>(now).count(), std::move(title), ""};
+}
+
+namespace {
+
+Error stage_error(const std::string& stage, const std::string& what) {
+  return Error(ErrorCode::invalid_argument, what, "stage " + stage);
+}
+
+Result<double> number(const StageParameters& p, const std::string& stage, const std::string& name) {
+  const std::string& text = p.at(name);
+  double value = 0;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (ec != std::errc() || end != text.data() + text.size())
+    return stage_error(stage, name + "=" + text + " is not a number");
+  return value;
+}
+
+void count_document(TaskContext& c) {
+  const auto s = ops::summarize(*c.document);
+  c.counts["vertices"] = s.vertices;
+  c.counts["faces"] = s.faces;
+  c.counts["supervertices"] = s.supervertices;
+  c.counts["regions"] = s.regions;
+  c.counts["labelled_regions"] = s.labelled_regions;
+  c.counts["labels"] = s.labels.size();
+  c.counts["frames"] = s.frames;
+  c.counts["masks"] = s.masks;
+}
+
+void add_warnings(TaskContext& c, const std::vector<std::string>& warnings) {
+  c.warnings.insert(c.warnings.end(), warnings.begin(), warnings.end());
+}
+
+// -- import: the scene's document from the dataset's own files --
+
+Status run_import(TaskContext& c, const StageParameters& p) {
+  const fs::path source = c.task.source;
+  if (c.plan.layout == "generated") {
+    // A generated scene folder already holds the document an annotator receives.
+    auto store = format::DocumentStore::open(source / "scene.smk", format::OpenMode::read);
+    if (!store) return store.error();
+    c.document.emplace(store->history());
+  } else if (c.plan.layout == "scannet") {
+    auto scene = format::read_scannet_scene(source, {nullptr, p.at("allow_unknown_labels") == "yes"});
+    if (!scene) return scene.error();
+    add_warnings(c, scene->warnings);
+    c.document.emplace(model::Document(scene->mesh));
+    auto recorded = c.document->edit(c.meta("Import ScanNet " + c.task.scene), [&](ops::ChangeBuilder& b) {
+      return format::record_annotation(b, std::move(scene->annotation));
+    });
+    if (!recorded) return recorded.error();
+  } else {
+    auto scene = format::read_scenenn_scene(source, nullptr);
+    if (!scene) return scene.error();
+    add_warnings(c, scene->warnings);
+    c.document.emplace(model::Document(scene->mesh));
+    auto recorded = c.document->edit(c.meta("Import SceneNN " + scene->scene), [&](ops::ChangeBuilder& b) {
+      return format::record_annotation(b, std::move(scene->annotation));
+    });
+    if (!recorded) return recorded.error();
+  }
+  count_document(c);
+  return {};
+}
+
+// -- segment: supervertices and MRF regions (spec/segmentation.md) --
+
+Result<ops::SegmentRequest> segment_request(const StageParameters& p) {
+  ops::SegmentRequest r;
+  r.graph = p.at("mode") == "scannet" ? algo::GraphSegmentationOptions::scannet() : algo::GraphSegmentationOptions::paper();
+  if (!p.at("k").empty()) {
+    auto k = number(p, "segment", "k");
+    if (!k) return k.error();
+    r.graph.k = *k;
+  }
+  if (!p.at("min_size").empty()) {
+    auto n = number(p, "segment", "min_size");
+    if (!n) return n.error();
+    if (*n < 1 || *n != static_cast<double>(static_cast<std::uint32_t>(*n)))
+      return stage_error("segment", "min_size=" + p.at("min_size") + " is not a positive whole number");
+    r.graph.min_size = static_cast<std::uint32_t>(*n);
+  }
+  if (!p.at("smoothing").empty()) {
+    auto s = number(p, "segment", "smoothing");
+    if (!s) return s.error();
+    r.graph.smoothing = *s;
+  }
+  auto gamma = number(p, "segment", "gamma");
+  if (!gamma) return gamma.error();
+  r.mrf.gamma = *gamma;
+  r.group_regions = p.at("regions") == "yes";
+  if (auto problem = r.validate(); !problem.empty()) return stage_error("segment", problem);
+  return r;
+}
+
+Status run_segment(TaskContext& c, const StageParameters& p) {
+  auto request = segment_request(p);
+  if (!request) return request.error();
+  auto done = c.document->edit(c.meta("Segment (" + p.at("mode") + ")"), [&](ops::ChangeBuilder& b) -> Status {
+    auto r = ops::segment(b, *request);
+    if (!r) return r.error();
+    return {};
+  });
+  if (!done) return done.error();
+  count_document(c);
+  return {};
+}
+
+// -- export: the dataset's interchange format (spec/interop.md) --
+
+std::size_t count_files(const fs::path& dir) {
+  std::error_code ec;
+  std::size_t n = 0;
+  for (fs::recursive_directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec))
+    if (it->is_regular_file(ec)) ++n;
+  return n;
+}
+
+Status run_export(TaskContext& c, const StageParameters& p) {
+  const auto& doc = c.document->current();
+  const fs::path out = c.output / "export";
+  const std::string& format = p.at("format");
+  if (format == "scannet") {
+    format::ScannetExportOptions o;
+    o.scene = c.task.scene;
+    auto written = format::write_scannet_scene(out, doc, o);
+    if (!written) return written.error();
+    add_warnings(c, written->warnings);
+  } else if (format == "scenenn") {
+    auto written = format::write_scenenn_scene(out, doc, {c.task.scene, false});
+    if (!written) return written.error();
+    add_warnings(c, written->warnings);
+  } else {
+    std::error_code ec;
+    fs::create_directories(out, ec);
+    if (ec) return Error(ErrorCode::io, "cannot create: " + ec.message(), out.string());
+    const auto colors = ops::vertex_colors(doc, *ops::parse_color_by(p.at("color_by")));
+    SM_TRY(format::write_ply(out / (c.task.scene + ".ply"), doc.mesh(), colors));
+  }
+  c.counts["exported_files"] = count_files(out);
+  return {};
+}
+
+// -- render: the picture the contact sheet shows (DS-24) --
+
+Status run_render(TaskContext& c, const StageParameters& p) {
+  ops::RenderRequest request;
+  request.color_by = *ops::parse_color_by(p.at("color_by"));
+  auto view = ops::RenderView::parse(p.at("view"));
+  if (!view) return view.error();
+  request.view = *view;
+  auto width = number(p, "render", "width"), height = number(p, "render", "height");
+  if (!width) return width.error();
+  if (!height) return height.error();
+  request.width = static_cast<int>(*width);
+  request.height = static_cast<int>(*height);
+  auto image = ops::render(c.document->current(), request);
+  if (!image) return image.error();
+  return format::write_image(c.output / "thumbnail.png", *image);
+}
+
+Status check_size(const StageParameters& p, const char* name) {
+  auto v = number(p, "render", name);
+  if (!v) return v.error();
+  if (*v < 16 || *v > 4096 || *v != static_cast<double>(static_cast<int>(*v)))
+    return stage_error("render", std::string(name) + "=" + p.at(name) + " is not a whole number of pixels in 16 … 4096");
+  return {};
+}
+
+const std::vector<std::string> kColorBy{"rgb", "supervertex", "region", "label"};
+
+std::vector<Stage> make_registry() {
+  std::vector<Stage> stages;
+  stages.push_back({"import",
+                    "the scene's document from the dataset's files (ScanNet scan, SceneNN scene, generated scene.smk)",
+                    {{"allow_unknown_labels", "no", "ScanNet: labels missing from the label table are warnings", {"yes", "no"}}},
+                    true,
+                    "",
+                    {},
+                    run_import});
+  stages.push_back({"reconstruct", "a mesh by TSDF fusion of the scene's RGB-D frames", {}, true,
+                    "reconstruction as a dataset stage is not in this build yet (issue 12 is landing it)", {}, {}});
+  stages.push_back({"segment",
+                    "supervertices, then MRF regions (spec/segmentation.md)",
+                    {{"mode", "paper", "the paper's parameters or ScanNet's Segmentator", {"paper", "scannet"}},
+                     {"k", "", "contrast threshold (mode default when empty)", {}},
+                     {"min_size", "", "minimum supervertex size in vertices (default 20)", {}},
+                     {"smoothing", "", "normal smoothing, paper mode (default 0.5)", {}},
+                     {"gamma", "0.5", "Potts weight of the MRF grouping", {}},
+                     {"regions", "yes", "group supervertices into regions", {"yes", "no"}}},
+                    false,
+                    "",
+                    [](const StageParameters& p) -> Status {
+                      auto r = segment_request(p);
+                      if (!r) return r.error();
+                      return {};
+                    },
+                    run_segment});
+  stages.push_back({"project", "2D masks of the regions in every frame (paper §8)", {}, false,
+                    "2D projection of masks is not in this build yet (issue 11 is landing it)", {}, {}});
+  stages.push_back({"export",
+                    "the document in an interchange format, into export/",
+                    {{"format", "", "scannet | scenenn | ply (default: the layout's own; generated: scannet)",
+                      {"scannet", "scenenn", "ply"}},
+                     {"color_by", "region", "ply: the level the colours show", kColorBy}},
+                    false,
+                    "",
+                    {},
+                    run_export});
+  stages.push_back({"render",
+                    "thumbnail.png for the contact sheet",
+                    {{"color_by", "region", "the level the colours show", kColorBy},
+                     {"view", "iso", "iso | top", {"iso", "top"}},
+                     {"width", "320", "pixels", {}},
+                     {"height", "240", "pixels", {}}},
+                    false,
+                    "",
+                    [](const StageParameters& p) -> Status {
+                      SM_TRY(check_size(p, "width"));
+                      return check_size(p, "height");
+                    },
+                    run_render});
+  return stages;
+}
+
+std::vector<std::string> split(const std::string& text, char by) {
+  std::vector<std::string> parts;
+  std::size_t start = 0;
+  while (start <= text.size()) {
+    const auto end = std::min(text.find(by, start), text.size());
+    parts.push_back(text.substr(start, end - start));
+    start = end + 1;
+  }
+  return parts;
+}
+
+std::string join(const std::vector<std::string>& parts) {
+  std::string text;
+  for (const auto& p : parts) text += (text.empty() ? "" : ", ") + p;
+  return text;
+}
+
+std::string known_stages() {
+  std::vector<std::string> names;
+  for (const auto& s : stage_registry()) names.push_back(s.name + (s.unavailable.empty() ? "" : " (not in this build)"));
+  return join(names);
+}
+
+}  // namespace
+
+const std::vector<Stage>& stage_registry() {
+  static const std::vector<Stage> stages = make_registry();
+  return stages;
+}
+
+const Stage* find_stage(std::string_view name) {
+  for (const auto& s : stage_registry())
+    if (s.name == name) return &s;
+  return nullptr;
+}
+
+Result<std::vector<format::DatasetStage>> plan_stages(const std::string& list, const std::vector<std::string>& settings,
+                                                      const std::string& layout) {
+  const auto& registry = stage_registry();
+  std::vector<std::size_t> chosen;  // positions in the registry
+  for (const auto& name : split(list, ',')) {
+    const Stage* stage = find_stage(name);
+    if (!stage)
+      return Error(ErrorCode::invalid_argument, "unknown stage '" + name + "' (stages: " + known_stages() + ")", "--stages");
+    if (!stage->unavailable.empty())
+      return Error(ErrorCode::unsupported, "stage '" + name + "' cannot run: " + stage->unavailable, "--stages");
+    const std::size_t at = static_cast<std::size_t>(stage - registry.data());
+    if (std::find(chosen.begin(), chosen.end(), at) != chosen.end())
+      return Error(ErrorCode::invalid_argument, "stage '" + name + "' is listed twice", "--stages");
+    if (!chosen.empty() && at < chosen.back())
+      return Error(ErrorCode::invalid_argument,
+                   "stage '" + name + "' comes after '" + registry[chosen.back()].name + "'; stages run in the order " +
+                       known_stages(), "--stages");
+    chosen.push_back(at);
+  }
+  if (chosen.empty() || !registry[chosen.front()].creates_document)
+    return Error(ErrorCode::invalid_argument, "the first stage must make the document (import or reconstruct)", "--stages");
+  const std::size_t render = static_cast<std::size_t>(find_stage("render") - registry.data());
+  if (chosen.back() != render) chosen.push_back(render);  // the contact sheet shows every scene (DS-6)
+
+  std::vector<format::DatasetStage> stages;
+  for (const auto at : chosen) {
+    format::DatasetStage s{registry[at].name, {}};
+    for (const auto& parameter : registry[at].parameters) s.parameters[parameter.name] = parameter.default_value;
+    stages.push_back(std::move(s));
+  }
+  for (const auto& setting : settings) {
+    const auto dot = setting.find('.'), eq = setting.find('=');
+    if (dot == std::string::npos || eq == std::string::npos || dot > eq)
+      return Error(ErrorCode::invalid_argument, "'" + setting + "' is not STAGE.NAME=VALUE", "--param");
+    const std::string stage_name = setting.substr(0, dot), name = setting.substr(dot + 1, eq - dot - 1),
+                      value = setting.substr(eq + 1);
+    auto it = std::find_if(stages.begin(), stages.end(), [&](const auto& s) { return s.name == stage_name; });
+    if (it == stages.end())
+      return Error(ErrorCode::invalid_argument, "stage '" + stage_name + "' is not in the plan's stages", "--param " + setting);
+    const Stage& stage = *find_stage(stage_name);
+    auto parameter = std::find_if(stage.parameters.begin(), stage.parameters.end(), [&](const auto& q) { return q.name == name; });
+    if (parameter == stage.parameters.end()) {
+      std::vector<std::string> names;
+      for (const auto& q : stage.parameters) names.push_back(q.name);
+      return Error(ErrorCode::invalid_argument,
+                   "stage '" + stage_name + "' has no parameter '" + name + "' (it has: " + (names.empty() ? "none" : join(names)) + ")",
+                   "--param " + setting);
+    }
+    if (!parameter->choices.empty() && std::find(parameter->choices.begin(), parameter->choices.end(), value) == parameter->choices.end())
+      return Error(ErrorCode::invalid_argument, name + " must be one of: " + join(parameter->choices), "--param " + setting);
+    it->parameters[name] = value;
+  }
+  for (auto& s : stages) {
+    if (s.name == "export" && s.parameters["format"].empty())
+      s.parameters["format"] = layout == "scenenn" ? "scenenn" : "scannet";
+    const Stage& stage = *find_stage(s.name);
+    if (stage.check) SM_TRY(stage.check(s.parameters));
+  }
+  return stages;
+}
+
+}  // namespace sm::dataset

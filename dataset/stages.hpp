@@ -1,0 +1,63 @@
+#pragma once
+// The stages a dataset task runs, as a registry (spec/dataset.md, DS-5 … DS-8). A stage is a
+// name, its parameters with their defaults, and a function that does its work on the task's
+// working document and output folder. A stage that this build cannot run (issue not landed)
+// is registered with the reason, so that a plan asking for it fails with that reason.
+
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "format/dataset_files.hpp"
+#include "ops/history.hpp"
+
+namespace sm::dataset {
+
+using StageParameters = std::map<std::string, std::string>;
+
+// What the stages of one task share while it runs.
+struct TaskContext {
+  const format::DatasetPlan& plan;
+  const format::PlannedTask& task;
+  std::filesystem::path output;         // the folder this attempt writes (staged, DS-20)
+  std::optional<ops::History> document;  // the working document, once a stage made it
+  std::vector<std::string> warnings;
+  std::map<std::string, std::uint64_t> counts;
+
+  // Metadata for a change a stage records ("scenemark dataset" as the author, now).
+  ops::ChangeMeta meta(std::string title) const;
+};
+
+struct StageParameter {
+  std::string name;
+  std::string default_value;  // "" is a value too: "not set, the stage's own default"
+  std::string help;
+  std::vector<std::string> choices;  // empty: any value the stage's check accepts
+};
+
+struct Stage {
+  std::string name;
+  std::string summary;
+  std::vector<StageParameter> parameters;
+  bool creates_document = false;  // import, reconstruct: must come first
+  std::string unavailable;        // why this build cannot run it; empty when it can
+  // Checks the values once, at plan time (after defaults are filled in).
+  std::function<Status(const StageParameters&)> check;
+  std::function<Status(TaskContext&, const StageParameters&)> run;
+};
+
+// Every stage, in the order a task runs them.
+const std::vector<Stage>& stage_registry();
+const Stage* find_stage(std::string_view name);
+
+// The stages of a plan from "import,segment,export" and "stage.name=value" settings: unknown or
+// unavailable stages, a wrong order, duplicates, an unknown parameter or a bad value are errors
+// (invalid_argument) that say what is possible. `render` is added when missing: the contact
+// sheet shows it (DS-6). Export's format defaults to the layout's own.
+Result<std::vector<format::DatasetStage>> plan_stages(const std::string& list, const std::vector<std::string>& settings,
+                                                      const std::string& layout);
+
+}  // namespace sm::dataset

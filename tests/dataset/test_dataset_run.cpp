@@ -1,0 +1,212 @@
+// Plans and the local runner end to end (spec/dataset.md): independent, idempotent tasks over
+// generated scenes; a killed task and a corrupted scene.
+#include <doctest/doctest.h>
+
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <fstream>
+
+#include "format/image_io.hpp"
+#include "tests/dataset/dataset_fixture.hpp"
+
+using namespace sm;
+using testing::GeneratedDataset;
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::size_t count_of(const std::string& text, const std::string& what) {
+  std::size_t n = 0;
+  for (auto at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+  return n;
+}
+
+bool has_leftovers(const fs::path& scenes) {
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(scenes, ec))
+    if (e.path().filename().string().front() == '.') return true;
+  return false;
+}
+
+}  // namespace
+
+TEST_CASE("DS-1 DS-22 plan and run over four generated scenes complete every task with a summary and a contact sheet") {
+  GeneratedDataset data(4);
+  auto planned = data.plan();
+  REQUIRE_MESSAGE(planned.exit_code == 0, planned.err);
+  CHECK(planned.out.find("planned 4 tasks (import,segment,export,render)") != std::string::npos);
+  auto plan = format::read_dataset_plan(data.work / "plan.json");
+  REQUIRE(plan);
+  CHECK(plan->tasks.size() == 4);
+  CHECK(plan->tasks[2].scene == "scene_02");
+
+  auto ran = data.run();
+  REQUIRE_MESSAGE(ran.exit_code == 0, ran.out + ran.err);
+  CHECK(ran.out.find("ran 4 tasks (4 ok, 0 failed), skipped 0") != std::string::npos);
+  for (std::size_t i = 0; i < 4; ++i) {
+    const auto r = testing::result_of(data.work, GeneratedDataset::scene_name(i));
+    CHECK(r.status == "ok");
+    CHECK(r.counts.at("regions") > 1);
+    CHECK(r.counts.at("supervertices") >= r.counts.at("regions"));
+    CHECK(r.counts.at("exported_files") > 2);
+    CHECK(r.stages.size() == 5);  // import, segment, export, render, save
+    CHECK(r.peak_rss_kib > 0);
+    CHECK(fs::exists(data.work / "scenes" / r.scene / "scene.smk"));
+    CHECK(fs::exists(data.work / "scenes" / r.scene / "export" / (r.scene + "_vh_clean_2.ply")));
+  }
+  const std::string summary = testing::file_text(data.work / "summary.json");
+  CHECK(summary.find("\"ok\": 4") != std::string::npos);
+  CHECK(count_of(summary, "\"status\": \"ok\"") == 4);
+  auto sheet = format::read_image(data.work / "contact_sheet.png");
+  REQUIRE(sheet);
+  CHECK(sheet->width > 2 * 320);
+  CHECK(sheet->height > 2 * 240);
+
+  // A task's document opens and holds the segmentation it reports.
+  auto info = testing::scenemark({"info", (data.work / "scenes" / "scene_01" / "scene.smk").string(), "--json"});
+  CHECK(info.exit_code == 0);
+}
+
+TEST_CASE("DS-10 a second run skips every task and leaves every result as it was") {
+  GeneratedDataset data(4);
+  REQUIRE(data.plan().exit_code == 0);
+  REQUIRE(data.run().exit_code == 0);
+  std::vector<std::string> before;
+  for (std::size_t i = 0; i < 4; ++i)
+    before.push_back(testing::file_text(data.work / "scenes" / GeneratedDataset::scene_name(i) / "result.json"));
+
+  REQUIRE(data.plan().exit_code == 0);  // planning again keeps the keys
+  auto again = data.run();
+  REQUIRE_MESSAGE(again.exit_code == 0, again.out + again.err);
+  CHECK(again.out.find("ran 0 tasks (0 ok, 0 failed), skipped 4 current") != std::string::npos);
+  for (std::size_t i = 0; i < 4; ++i)
+    CHECK(testing::file_text(data.work / "scenes" / GeneratedDataset::scene_name(i) / "result.json") == before[i]);
+  auto task = testing::scenemark({"dataset", "run-task", data.work.string(), "--task", "3"});
+  CHECK(task.exit_code == 0);
+  CHECK(task.out.find("skipped") != std::string::npos);
+
+  // Other parameters are other keys: every task runs again.
+  REQUIRE(data.plan(data.work, {"--param", "segment.mode=scannet"}).exit_code == 0);
+  auto replanned = data.run();
+  REQUIRE_MESSAGE(replanned.exit_code == 0, replanned.out + replanned.err);
+  CHECK(replanned.out.find("ran 4 tasks (4 ok, 0 failed), skipped 0") != std::string::npos);
+}
+
+TEST_CASE("DS-16 a task killed midway leaves its folder untouched, and the next run completes the dataset") {
+  GeneratedDataset data(4, 30'000);
+  REQUIRE(data.plan().exit_code == 0);
+
+  // Run task 1 alone and kill it once it has started segmenting.
+  int pipe_fds[2];
+  REQUIRE(::pipe(pipe_fds) == 0);
+  const std::string work = data.work.string();
+  const pid_t pid = ::fork();
+  REQUIRE(pid >= 0);
+  if (pid == 0) {
+    ::dup2(pipe_fds[1], STDERR_FILENO);
+    ::close(pipe_fds[0]);
+    ::execl(SM_CLI_PATH, SM_CLI_PATH, "dataset", "run-task", work.c_str(), "--task", "1", static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  ::close(pipe_fds[1]);
+  std::string seen;
+  char buffer[256];
+  for (ssize_t n; seen.find("segment …") == std::string::npos && (n = ::read(pipe_fds[0], buffer, sizeof buffer)) > 0;)
+    seen.append(buffer, static_cast<std::size_t>(n));
+  ::kill(pid, SIGKILL);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  ::close(pipe_fds[0]);
+  REQUIRE_MESSAGE(seen.find("segment …") != std::string::npos, seen);
+  REQUIRE(WIFSIGNALED(status));
+  CHECK(!fs::exists(data.work / "scenes" / "scene_01"));  // nothing half-written in its place
+  CHECK(has_leftovers(data.work / "scenes"));           // the staging folder it was writing
+
+  auto collected = testing::scenemark({"--quiet", "dataset", "collect", data.work.string()});
+  CHECK(collected.exit_code == 4);
+  CHECK(collected.out.find("task 1 scene_01: missing") != std::string::npos);
+
+  auto ran = data.run();
+  REQUIRE_MESSAGE(ran.exit_code == 0, ran.out + ran.err);
+  CHECK(ran.out.find("ran 4 tasks (4 ok, 0 failed)") != std::string::npos);
+  CHECK(testing::result_of(data.work, "scene_01").status == "ok");
+  CHECK(!has_leftovers(data.work / "scenes"));
+}
+
+TEST_CASE("DS-14 a corrupted scene fails alone, named in the summary, and the others complete") {
+  GeneratedDataset data(4);
+  {
+    std::ofstream broken(data.dir / "scene_02" / "scene.smk", std::ios::binary | std::ios::trunc);
+    broken << "this is not a scenemark document";
+  }
+  REQUIRE(data.plan().exit_code == 0);
+  auto ran = data.run();
+  CHECK(ran.exit_code == 4);
+  CHECK(ran.out.find("ran 4 tasks (3 ok, 1 failed)") != std::string::npos);
+  CHECK(ran.out.find("task 2 scene_02: failed: stage import:") != std::string::npos);
+  CHECK(ran.out.find("--tasks 2") != std::string::npos);
+  const auto failed = testing::result_of(data.work, "scene_02");
+  CHECK(failed.status == "failed");
+  CHECK(failed.failed_stage == "import");
+  CHECK(failed.error.find("scene.smk") != std::string::npos);
+  for (const char* scene : {"scene_00", "scene_01", "scene_03"}) CHECK(testing::result_of(data.work, scene).status == "ok");
+  const std::string summary = testing::file_text(data.work / "summary.json");
+  CHECK(summary.find("\"failed\": 1") != std::string::npos);
+  CHECK(summary.find("\"scene\": \"scene_02\"") != std::string::npos);
+  CHECK(fs::exists(data.work / "contact_sheet.png"));
+
+  // Running again retries only the failed task, which fails the same way.
+  auto again = data.run();
+  CHECK(again.exit_code == 4);
+  CHECK(again.out.find("ran 1 tasks (0 ok, 1 failed), skipped 3") != std::string::npos);
+}
+
+TEST_CASE("DS-6 an unknown or unavailable stage, a wrong order or an unknown parameter is refused with the reason") {
+  GeneratedDataset data(1);
+  auto unknown = data.plan(data.work, {"--stages", "import,colorize"});
+  CHECK(unknown.exit_code == 2);
+  CHECK(unknown.err.find("unknown stage 'colorize'") != std::string::npos);
+  CHECK(unknown.err.find("import, reconstruct") != std::string::npos);  // names what there is
+  auto unavailable = data.plan(data.work, {"--stages", "import,project"});
+  CHECK(unavailable.exit_code == 2);
+  CHECK(unavailable.err.find("stage 'project' cannot run") != std::string::npos);
+  CHECK(unavailable.err.find("issue 11") != std::string::npos);
+  auto order = data.plan(data.work, {"--stages", "segment,import"});
+  CHECK(order.exit_code == 2);
+  auto first = data.plan(data.work, {"--stages", "segment"});
+  CHECK(first.exit_code == 2);
+  CHECK(first.err.find("first stage must make the document") != std::string::npos);
+  auto parameter = data.plan(data.work, {"--param", "segment.colour=red"});
+  CHECK(parameter.exit_code == 2);
+  CHECK(parameter.err.find("has no parameter 'colour'") != std::string::npos);
+  auto value = data.plan(data.work, {"--param", "segment.gamma=lots"});
+  CHECK(value.exit_code == 2);
+  CHECK(value.err.find("gamma=lots is not a number") != std::string::npos);
+  CHECK(!fs::exists(data.work / "plan.json"));
+  auto bad_task = testing::scenemark({"dataset", "run-task", data.work.string(), "--task", "0"});
+  CHECK(bad_task.exit_code == 4);  // no plan
+  CHECK(bad_task.err.find("no plan.json") != std::string::npos);
+}
+
+TEST_CASE("DS-30 the sbatch script runs task N of the plan as array task N") {
+  GeneratedDataset data(3);
+  REQUIRE(data.plan().exit_code == 0);
+  auto written = testing::scenemark({"dataset", "slurm", data.work.string(), "--partition", "gpu", "--mem", "2048"});
+  REQUIRE_MESSAGE(written.exit_code == 0, written.err);
+  const std::string script = testing::file_text(data.work / "slurm" / "dataset.sbatch");
+  CHECK(script.find("#SBATCH --array=0-2\n") != std::string::npos);
+  CHECK(script.find("#SBATCH --partition=gpu\n") != std::string::npos);
+  CHECK(script.find("#SBATCH --mem=2048M\n") != std::string::npos);
+  CHECK(script.find("#SBATCH --requeue\n") != std::string::npos);
+  CHECK(script.find("dataset run-task '" + fs::absolute(data.work).lexically_normal().string() +
+                    "' --task \"$SLURM_ARRAY_TASK_ID\"") != std::string::npos);
+  auto rerun = testing::scenemark({"dataset", "slurm", data.work.string(), "--tasks", "2,0"});
+  CHECK(rerun.exit_code == 0);
+  CHECK(rerun.out.find("sbatch --parsable --array=0,2 ") != std::string::npos);
+  auto outside = testing::scenemark({"dataset", "slurm", data.work.string(), "--tasks", "3"});
+  CHECK(outside.exit_code == 4);
+  CHECK(outside.err.find("task 3 is not in the plan") != std::string::npos);
+}
