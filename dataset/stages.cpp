@@ -18,6 +18,12 @@ namespace sm::dataset {
 
 namespace fs = std::filesystem;
 
+ops::UuidGenerator TaskContext::ids() const {
+  std::uint64_t seed = 0;
+  for (const char ch : task.key) seed = seed * 131 + static_cast<unsigned char>(ch);
+  return ops::UuidGenerator(seed);
+}
+
 ops::ChangeMeta TaskContext::meta(std::string title) const {
   const auto now = std::chrono::system_clock::now().time_since_epoch();
   return {"scenemark dataset", std::chrono::duration_cast<std::chrono::milliseconds>(now).count(), std::move(title), ""};
@@ -62,12 +68,15 @@ Status run_import(TaskContext& c, const StageParameters& p) {
     // A generated scene folder already holds the document an annotator receives.
     auto store = format::DocumentStore::open(source / "scene.smk", format::OpenMode::read);
     if (!store) return store.error();
-    c.document.emplace(store->history());
+    const auto& h = store->history();
+    auto restored = ops::History::restored(h.base(), h.changes(), h.current(), c.ids());
+    if (!restored) return restored.error();
+    c.document.emplace(std::move(*restored));
   } else if (c.plan.layout == "scannet") {
     auto scene = format::read_scannet_scene(source, {nullptr, p.at("allow_unknown_labels") == "yes"});
     if (!scene) return scene.error();
     add_warnings(c, scene->warnings);
-    c.document.emplace(model::Document(scene->mesh));
+    c.document.emplace(model::Document(scene->mesh), c.ids());
     auto recorded = c.document->edit(c.meta("Import ScanNet " + c.task.scene), [&](ops::ChangeBuilder& b) {
       return format::record_annotation(b, std::move(scene->annotation));
     });
@@ -76,7 +85,7 @@ Status run_import(TaskContext& c, const StageParameters& p) {
     auto scene = format::read_scenenn_scene(source, nullptr);
     if (!scene) return scene.error();
     add_warnings(c, scene->warnings);
-    c.document.emplace(model::Document(scene->mesh));
+    c.document.emplace(model::Document(scene->mesh), c.ids());
     auto recorded = c.document->edit(c.meta("Import SceneNN " + scene->scene), [&](ops::ChangeBuilder& b) {
       return format::record_annotation(b, std::move(scene->annotation));
     });

@@ -21,12 +21,15 @@ using StageParameters = std::map<std::string, std::string>;
 // What the stages of one task share while it runs.
 struct TaskContext {
   const format::DatasetPlan& plan;
-  const format::PlannedTask& task;
+  const format::PlannedTask& task;      // with the key of its inputs as they are now
   std::filesystem::path output;         // the folder this attempt writes (staged, DS-20)
   std::optional<ops::History> document;  // the working document, once a stage made it
   std::vector<std::string> warnings;
   std::map<std::string, std::uint64_t> counts;
 
+  // Ids for the working document's changes and regions, drawn from the task's key: the same
+  // inputs and parameters give the same document, region ids and pictures (DS-21).
+  ops::UuidGenerator ids() const;
   // Metadata for a change a stage records ("scenemark dataset" as the author, now).
   ops::ChangeMeta meta(std::string title) const;
 };

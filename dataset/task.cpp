@@ -196,7 +196,9 @@ Result<TaskOutcome> run_task(const fs::path& work, const format::DatasetPlan& pl
       result.failed_stage = "inputs";
       result.error = key.error().what();
     } else {
-      SM_TRY(run_stages(plan, task, staging, options, result));
+      format::PlannedTask current = task;  // the stages see the key of the inputs as they are now
+      current.key = *key;
+      SM_TRY(run_stages(plan, current, staging, options, result));
     }
     result.seconds = seconds_since(start);
     result.peak_rss_kib = peak_rss_kib();

@@ -44,7 +44,7 @@ TEST_CASE("DS-1 DS-22 plan and run over four generated scenes complete every tas
   CHECK(plan->tasks[2].scene == "scene_02");
 
   auto ran = data.run();
-  REQUIRE_MESSAGE(ran.exit_code == 0, ran.out + ran.err);
+  REQUIRE_MESSAGE(ran.exit_code == 0, (ran.out + ran.err));
   CHECK(ran.out.find("ran 4 tasks (4 ok, 0 failed), skipped 0") != std::string::npos);
   for (std::size_t i = 0; i < 4; ++i) {
     const auto r = testing::result_of(data.work, GeneratedDataset::scene_name(i));
@@ -80,7 +80,7 @@ TEST_CASE("DS-10 a second run skips every task and leaves every result as it was
 
   REQUIRE(data.plan().exit_code == 0);  // planning again keeps the keys
   auto again = data.run();
-  REQUIRE_MESSAGE(again.exit_code == 0, again.out + again.err);
+  REQUIRE_MESSAGE(again.exit_code == 0, (again.out + again.err));
   CHECK(again.out.find("ran 0 tasks (0 ok, 0 failed), skipped 4 current") != std::string::npos);
   for (std::size_t i = 0; i < 4; ++i)
     CHECK(testing::file_text(data.work / "scenes" / GeneratedDataset::scene_name(i) / "result.json") == before[i]);
@@ -91,7 +91,7 @@ TEST_CASE("DS-10 a second run skips every task and leaves every result as it was
   // Other parameters are other keys: every task runs again.
   REQUIRE(data.plan(data.work, {"--param", "segment.mode=scannet"}).exit_code == 0);
   auto replanned = data.run();
-  REQUIRE_MESSAGE(replanned.exit_code == 0, replanned.out + replanned.err);
+  REQUIRE_MESSAGE(replanned.exit_code == 0, (replanned.out + replanned.err));
   CHECK(replanned.out.find("ran 4 tasks (4 ok, 0 failed), skipped 0") != std::string::npos);
 }
 
@@ -130,7 +130,7 @@ TEST_CASE("DS-16 a task killed midway leaves its folder untouched, and the next 
   CHECK(collected.out.find("task 1 scene_01: missing") != std::string::npos);
 
   auto ran = data.run();
-  REQUIRE_MESSAGE(ran.exit_code == 0, ran.out + ran.err);
+  REQUIRE_MESSAGE(ran.exit_code == 0, (ran.out + ran.err));
   CHECK(ran.out.find("ran 4 tasks (4 ok, 0 failed)") != std::string::npos);
   CHECK(testing::result_of(data.work, "scene_01").status == "ok");
   CHECK(!has_leftovers(data.work / "scenes"));

@@ -68,12 +68,12 @@ TEST_CASE("DS-33 a single-node Slurm cluster runs the plan as a job array and it
   REQUIRE(data.plan(local).exit_code == 0);
   REQUIRE(data.plan(cluster_work).exit_code == 0);
   auto ran = data.run(local);
-  REQUIRE_MESSAGE(ran.exit_code == 0, ran.out + ran.err);
+  REQUIRE_MESSAGE(ran.exit_code == 0, (ran.out + ran.err));
 
   Cluster cluster(data.temp.path() / "cluster");
   REQUIRE_MESSAGE(cluster.started(), cluster.log());
   auto submitted = testing::scenemark({"--quiet", "dataset", "slurm", cluster_work.string(), "--submit"});
-  REQUIRE_MESSAGE(submitted.exit_code == 0, submitted.out + submitted.err);
+  REQUIRE_MESSAGE(submitted.exit_code == 0, (submitted.out + submitted.err));
   const auto at = submitted.out.find("submitted job ");
   REQUIRE(at != std::string::npos);
   const std::string job = submitted.out.substr(at + 14, submitted.out.find(' ', at + 14) - at - 14);
@@ -83,7 +83,7 @@ TEST_CASE("DS-33 a single-node Slurm cluster runs the plan as a job array and it
   REQUIRE_MESSAGE(!job_in_queue(job), "job " << job << " still queued after 180 s");
 
   auto collected = testing::scenemark({"--quiet", "dataset", "collect", cluster_work.string()});
-  REQUIRE_MESSAGE(collected.exit_code == 0, collected.out + collected.err);
+  REQUIRE_MESSAGE(collected.exit_code == 0, (collected.out + collected.err));
   CHECK(collected.out.find("4 tasks: 4 ok, 0 failed, 0 not run") != std::string::npos);
   for (std::size_t i = 0; i < 4; ++i) {
     const auto on_cluster = testing::result_of(cluster_work, GeneratedDataset::scene_name(i));
