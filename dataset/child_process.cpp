@@ -1,6 +1,7 @@
 #include "dataset/child_process.hpp"
 
 #include <fcntl.h>
+#include <sched.h>
 #include <signal.h>
 #include <sys/resource.h>
 #include <sys/select.h>
@@ -39,6 +40,16 @@ std::string ChildExit::describe() const {
   return "exit " + std::to_string(exit_code);
 }
 
+std::vector<int> allowed_cpus() {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  std::vector<int> cpus;
+  if (::sched_getaffinity(0, sizeof set, &set) != 0) return cpus;
+  for (int c = 0; c < CPU_SETSIZE; ++c)
+    if (CPU_ISSET(c, &set)) cpus.push_back(c);
+  return cpus;
+}
+
 Result<pid_t> spawn_child(const ChildSpec& spec) {
   // Everything the child needs is prepared here: between fork and exec only async-signal-safe
   // calls are allowed.
@@ -46,6 +57,10 @@ Result<pid_t> spawn_child(const ChildSpec& spec) {
   if (log < 0) return Error(ErrorCode::io, std::string("cannot open the log: ") + std::strerror(errno), spec.log.string());
   auto argv = argv_of(spec.program, spec.args);
   rlimit limit{static_cast<rlim_t>(spec.memory_limit_bytes), static_cast<rlim_t>(spec.memory_limit_bytes)};
+  cpu_set_t cpus;
+  CPU_ZERO(&cpus);
+  for (const int c : spec.cpus)
+    if (c >= 0 && c < CPU_SETSIZE) CPU_SET(c, &cpus);
   const pid_t pid = ::fork();
   if (pid < 0) {
     const int error = errno;
@@ -58,6 +73,7 @@ Result<pid_t> spawn_child(const ChildSpec& spec) {
     const int null = ::open("/dev/null", O_RDONLY);
     if (null >= 0) ::dup2(null, STDIN_FILENO);
     if (spec.memory_limit_bytes) ::setrlimit(RLIMIT_AS, &limit);
+    if (!spec.cpus.empty()) ::sched_setaffinity(0, sizeof cpus, &cpus);
     ::execv(spec.program.c_str(), argv.data());
     static const char message[] = "scenemark: error: cannot run the task program\n";
     [[maybe_unused]] auto n = ::write(STDERR_FILENO, message, sizeof message - 1);

@@ -18,7 +18,11 @@ struct ChildSpec {
   std::vector<std::string> args;
   std::filesystem::path log;           // stdout and stderr (truncated first)
   std::uint64_t memory_limit_bytes = 0;  // RLIMIT_AS; 0: none
+  std::vector<int> cpus;                 // the CPUs it may run on; empty: those of this process
 };
+
+// The CPUs this process may run on, in order.
+std::vector<int> allowed_cpus();
 
 Result<pid_t> spawn_child(const ChildSpec& spec);
 

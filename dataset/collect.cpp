@@ -68,7 +68,15 @@ Result<CollectReport> collect(const fs::path& work) {
     tiles.push_back({pictures[i] ? &*pictures[i] : nullptr, caption, r.status != "ok"});
   }
   report.contact_sheet = work / "contact_sheet.png";
-  SM_TRY(format::write_image(report.contact_sheet, algo::contact_sheet(tiles, {})));
+  // Tiles shrink as scenes grow in number, so that the sheet of a whole ScanNet (1,513 scans)
+  // stays about 4,000 pixels wide.
+  algo::ContactSheetOptions sheet;
+  int columns = 1;
+  while (static_cast<std::size_t>(columns) * static_cast<std::size_t>(columns) < tiles.size()) ++columns;
+  sheet.tile_width = std::clamp(4000 / columns - sheet.gap, 64, 320);
+  sheet.tile_height = sheet.tile_width * 3 / 4;
+  sheet.caption_height = std::clamp(sheet.tile_height / 10, 12, 22);
+  SM_TRY(format::write_image(report.contact_sheet, algo::contact_sheet(tiles, sheet)));
   return report;
 }
 

@@ -2,6 +2,7 @@
 
 #include <signal.h>
 
+#include <algorithm>
 #include <chrono>
 #include <deque>
 #include <thread>
@@ -23,8 +24,20 @@ using Clock = std::chrono::steady_clock;
 struct Running {
   pid_t pid = 0;
   std::size_t task = 0;
+  std::size_t slot = 0;
   Clock::time_point start;
 };
+
+// The CPUs of each of `jobs` slots: the allowed CPUs dealt out in turn, so that N tasks on N
+// or more cores do not share one (a task's own thread pool sizes itself to its CPUs, DS-17).
+// More jobs than CPUs: no pinning.
+std::vector<std::vector<int>> cpu_slots(unsigned jobs) {
+  const auto cpus = allowed_cpus();
+  std::vector<std::vector<int>> slots(jobs);
+  if (jobs < 2 || cpus.size() < jobs) return slots;
+  for (std::size_t i = 0; i < cpus.size(); ++i) slots[i % jobs].push_back(cpus[i]);
+  return slots;
+}
 
 }  // namespace
 
@@ -67,6 +80,8 @@ Result<LocalRunReport> run_locally(const fs::path& work, const LocalRunOptions& 
   }
 
   std::vector<Running> running;
+  const auto slots = cpu_slots(options.jobs);
+  std::vector<bool> slot_busy(options.jobs, false);
   auto stopping = [&] { return options.stop && options.stop->load(); };
   while (!pending.empty() || !running.empty()) {
     while (!pending.empty() && running.size() < options.jobs && !stopping()) {
@@ -79,13 +94,16 @@ Result<LocalRunReport> run_locally(const fs::path& work, const LocalRunOptions& 
       if (options.force) spec.args.push_back("--force");
       spec.log = log_path(work, task);
       spec.memory_limit_bytes = options.memory_limit_mb << 20;
+      const auto slot = static_cast<std::size_t>(std::find(slot_busy.begin(), slot_busy.end(), false) - slot_busy.begin());
+      spec.cpus = slots[slot];
       auto pid = spawn_child(spec);
       if (!pid) {  // the machine refuses processes: stop starting, let the running ones end
         pending.clear();
         for (const auto& r : running) ::kill(r.pid, SIGTERM);
         return pid.error();
       }
-      running.push_back({*pid, i, Clock::now()});
+      slot_busy[slot] = true;
+      running.push_back({*pid, i, slot, Clock::now()});
       ++report.ran;
       RunEvent e;
       e.kind = RunEvent::Kind::started;
@@ -128,6 +146,7 @@ Result<LocalRunReport> run_locally(const fs::path& work, const LocalRunOptions& 
         e.status = "failed";
         e.error = result ? result->error : "no result: " + exit->describe();
       }
+      slot_busy[running[r].slot] = false;
       running.erase(running.begin() + static_cast<std::ptrdiff_t>(r));
       e.running = running.size();
       emit(e);

@@ -53,6 +53,17 @@ Run run(const fs::path& dataset_dir, const fs::path& work, unsigned jobs) {
   return r;
 }
 
+// The 1-minute load average: on a machine that other work keeps busy, -j 2 has no second core
+// to gain, and the ratio says so rather than the runner.
+double load_average() {
+  double load = 0;
+  if (FILE* f = std::fopen("/proc/loadavg", "r")) {
+    if (std::fscanf(f, "%lf", &load) != 1) load = 0;
+    std::fclose(f);
+  }
+  return load;
+}
+
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   return v.empty() ? 0 : v[v.size() / 2];
@@ -83,8 +94,10 @@ int main(int argc, char** argv) {
       return std::fprintf(stderr, "write: %s\n", w.error().what().c_str()), 1;
   }
 
+  const double load_before = load_average();
   const Run sequential = run(dataset_dir, root / "work_j1", 1);
   const Run parallel = run(dataset_dir, root / "work_j2", 2);
+  const double load_after = load_average();
   const double speedup = sequential.wall / parallel.wall;
 
   bench::Report report("dataset");
@@ -99,6 +112,8 @@ int main(int argc, char** argv) {
   report.figure("task_peak_rss_median", median(parallel.peak_mib), "MiB");
   report.figure("task_peak_rss_max", *std::max_element(parallel.peak_mib.begin(), parallel.peak_mib.end()), "MiB");
   report.figure("hardware_threads", std::thread::hardware_concurrency(), "");
+  report.figure("load_average_before", load_before, "");
+  report.figure("load_average_after", load_after, "");
   std::error_code ec;
   fs::remove_all(root, ec);
   return 0;
