@@ -132,7 +132,8 @@ Result<LocalRunReport> run_locally(const fs::path& work, const LocalRunOptions& 
       e.seconds = std::chrono::duration<double>(Clock::now() - running[r].start).count();
       // Exit 0: ok; exit 4: the task failed and said why in its result. Anything else is a
       // process that died before it could: the runner writes the failure for it (DS-16).
-      if (exit->signal != 0 || (exit->exit_code != 0 && exit->exit_code != 4)) {
+      // Exit 5 is a task that another process holds (DS-12): its result is that process's to write.
+      if (exit->signal != 0 || (exit->exit_code != 0 && exit->exit_code != 4 && exit->exit_code != 5)) {
         if (stopping() && exit->signal == SIGINT) report.interrupted = true;
         (void)record_dead_task(work, *plan, running[r].task, "the task process ended abnormally: " + exit->describe(),
                                exit->peak_rss_kib);

@@ -210,3 +210,41 @@ TEST_CASE("DS-30 the sbatch script runs task N of the plan as array task N") {
   CHECK(outside.exit_code == 4);
   CHECK(outside.err.find("task 3 is not in the plan") != std::string::npos);
 }
+
+TEST_CASE("DS-2 DS-7 ScanNet and SceneNN dataset folders are planned one task per scan and imported with their annotation") {
+  GeneratedDataset data(2);
+  const fs::path scannet = data.temp.path() / "scannet", scenenn = data.temp.path() / "scenenn";
+  fs::create_directories(scannet / "scans");
+  fs::create_directories(scenenn);
+  for (std::size_t i = 0; i < 2; ++i) {
+    const std::string truth = (data.dir / GeneratedDataset::scene_name(i) / "ground_truth.smk").string();
+    const std::string id = "scene000" + std::to_string(i) + "_00", nn = "00" + std::to_string(i);
+    REQUIRE(testing::scenemark({"--quiet", "export", "scannet", truth, "-o", (scannet / "scans" / id).string()}).exit_code == 0);
+    REQUIRE(testing::scenemark({"--quiet", "export", "scenenn", truth, "--scene", nn, "-o", (scenenn / nn).string()}).exit_code == 0);
+  }
+  fs::create_directories(scannet / "scans" / "notes");  // no scan: ignored, and said so
+
+  auto planned = testing::scenemark({"dataset", "plan", scannet.string(), "--layout", "scannet", "--stages", "import,export",
+                                     "-o", (data.temp.path() / "w_scannet").string()});
+  REQUIRE_MESSAGE(planned.exit_code == 0, planned.err);
+  CHECK(planned.out.find("planned 2 tasks (import,export,render)") != std::string::npos);
+  CHECK(planned.err.find("notes: not a scannet scene, ignored") != std::string::npos);
+  auto ran = data.run(data.temp.path() / "w_scannet");
+  REQUIRE_MESSAGE(ran.exit_code == 0, (ran.out + ran.err));
+  const auto imported = testing::result_of(data.temp.path() / "w_scannet", "scene0001_00");
+  CHECK(imported.counts.at("labelled_regions") > 3);  // the ground truth's objects, as segGroups
+  CHECK(fs::exists(data.temp.path() / "w_scannet" / "scenes" / "scene0001_00" / "export" / "scene0001_00.aggregation.json"));
+
+  REQUIRE(testing::scenemark({"--quiet", "dataset", "plan", scenenn.string(), "--layout", "scenenn", "-o",
+                              (data.temp.path() / "w_scenenn").string()}).exit_code == 0);
+  auto nn = data.run(data.temp.path() / "w_scenenn");
+  REQUIRE_MESSAGE(nn.exit_code == 0, (nn.out + nn.err));
+  const auto scene = testing::result_of(data.temp.path() / "w_scenenn", "001");
+  CHECK(scene.counts.at("regions") > 1);
+  CHECK(fs::exists(data.temp.path() / "w_scenenn" / "scenes" / "001" / "export" / "001.xml"));
+
+  auto nothing = testing::scenemark({"dataset", "plan", scenenn.string(), "--layout", "generated", "-o",
+                                     (data.temp.path() / "w_none").string()});
+  CHECK(nothing.exit_code == 4);
+  CHECK(nothing.err.find("no generated scene in it") != std::string::npos);
+}
