@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <deque>
+#include <fstream>
 #include <thread>
 #include <vector>
 
@@ -37,6 +38,20 @@ std::vector<std::vector<int>> cpu_slots(unsigned jobs) {
   if (jobs < 2 || cpus.size() < jobs) return slots;
   for (std::size_t i = 0; i < cpus.size(); ++i) slots[i % jobs].push_back(cpus[i]);
   return slots;
+}
+
+// The last line a dead task printed ("what(): std::bad_alloc"), to say why it died.
+std::string last_line(const fs::path& log) {
+  std::ifstream in(log, std::ios::binary | std::ios::ate);
+  if (!in) return {};
+  const std::streamoff size = in.tellg();
+  const std::streamoff from = std::max<std::streamoff>(0, size - 4096);
+  in.seekg(from);
+  std::string tail(static_cast<std::size_t>(size - from), '\0');
+  in.read(tail.data(), static_cast<std::streamsize>(tail.size()));
+  while (!tail.empty() && (tail.back() == '\n' || tail.back() == ' ')) tail.pop_back();
+  const auto start = tail.find_last_of('\n');
+  return start == std::string::npos ? tail : tail.substr(start + 1);
 }
 
 }  // namespace
@@ -135,7 +150,9 @@ Result<LocalRunReport> run_locally(const fs::path& work, const LocalRunOptions& 
       // Exit 5 is a task that another process holds (DS-12): its result is that process's to write.
       if (exit->signal != 0 || (exit->exit_code != 0 && exit->exit_code != 4 && exit->exit_code != 5)) {
         if (stopping() && exit->signal == SIGINT) report.interrupted = true;
-        (void)record_dead_task(work, *plan, running[r].task, "the task process ended abnormally: " + exit->describe(),
+        const std::string said = last_line(log_path(work, task));
+        (void)record_dead_task(work, *plan, running[r].task,
+                               "the task process ended abnormally: " + exit->describe() + (said.empty() ? "" : ": " + said),
                                exit->peak_rss_kib);
       }
       auto result = format::read_task_result(result_path(work, task));

@@ -81,6 +81,16 @@ class TaskLock {
   int fd_;
 };
 
+// The folders a task writes into; the first attempt (or a runner recording a dead one) makes them.
+Status make_work_folders(const fs::path& work) {
+  std::error_code ec;
+  for (const char* folder : {"locks", "scenes", "logs"}) {
+    fs::create_directories(work / folder, ec);
+    if (ec) return Error(ErrorCode::io, "cannot create: " + ec.message(), (work / folder).string());
+  }
+  return {};
+}
+
 // Staging folders that a killed attempt left beside the task's folder.
 void remove_leftovers(const fs::path& scenes, const std::string& scene) {
   std::error_code ec;
@@ -168,11 +178,7 @@ Result<TaskOutcome> run_task(const fs::path& work, const format::DatasetPlan& pl
     return Error(ErrorCode::out_of_range, "task " + std::to_string(index) + " is not in the plan (it has " +
                                               std::to_string(plan.tasks.size()) + ")", plan_path(work).string());
   const auto& task = plan.tasks[index];
-  std::error_code ec;
-  for (const char* folder : {"locks", "scenes", "logs"}) {
-    fs::create_directories(work / folder, ec);
-    if (ec) return Error(ErrorCode::io, "cannot create: " + ec.message(), (work / folder).string());
-  }
+  SM_TRY(make_work_folders(work));
   auto lock = TaskLock::take(work / "locks" / (task.scene + ".lock"), "task " + std::to_string(index) + " (" + task.scene + ")");
   if (!lock) return lock.error();
 
@@ -213,6 +219,7 @@ Status record_dead_task(const fs::path& work, const format::DatasetPlan& plan, s
                         std::uint64_t peak_rss) {
   if (index >= plan.tasks.size()) return Error(ErrorCode::out_of_range, "task " + std::to_string(index) + " is not in the plan");
   const auto& task = plan.tasks[index];
+  SM_TRY(make_work_folders(work));
   auto lock = TaskLock::take(work / "locks" / (task.scene + ".lock"), "task " + std::to_string(index) + " (" + task.scene + ")");
   if (!lock) return lock.error();
   remove_leftovers(work / "scenes", task.scene);

@@ -248,3 +248,21 @@ TEST_CASE("DS-2 DS-7 ScanNet and SceneNN dataset folders are planned one task pe
   CHECK(nothing.exit_code == 4);
   CHECK(nothing.err.find("no generated scene in it") != std::string::npos);
 }
+
+TEST_CASE("DS-16 DS-17 a task process that dies gets a failed result from the runner, and the next run repairs it") {
+  GeneratedDataset data(2);
+  REQUIRE(data.plan().exit_code == 0);
+  // 50 MiB of address space cannot even load scenemark's libraries: every child dies at once.
+  auto starved = testing::scenemark({"--quiet", "dataset", "run", data.work.string(), "--memory-limit", "50"});
+  CHECK(starved.exit_code == 4);
+  CHECK(starved.out.find("ran 2 tasks (0 ok, 2 failed)") != std::string::npos);
+  const auto dead = testing::result_of(data.work, "scene_01");
+  CHECK(dead.status == "failed");
+  CHECK(dead.error.find("the task process ended abnormally") != std::string::npos);
+  CHECK(dead.error.find("logs/scene_01.log") != std::string::npos);
+  CHECK(dead.key.empty());  // never current: the next run retries it
+
+  auto repaired = data.run();
+  REQUIRE_MESSAGE(repaired.exit_code == 0, (repaired.out + repaired.err));
+  CHECK(repaired.out.find("ran 2 tasks (2 ok, 0 failed)") != std::string::npos);
+}
