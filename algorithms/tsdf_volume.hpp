@@ -15,6 +15,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <string>
 #include <unordered_map>
@@ -69,30 +70,44 @@ class TsdfVolume {
   // give nothing, so holes stay holes rather than closing up with invented surface.
   MarchingCubesResult extract_mesh() const;
 
-  std::size_t block_count() const { return blocks_.size(); }
+  std::size_t block_count() const { return block_count_; }
   const TsdfOptions& options() const { return options_; }
 
   // One voxel's state, for tests: {tsdf (× truncation = metres), weight}; weight 0 when unknown.
   std::pair<float, float> voxel(const Eigen::Vector3i& g) const;
 
  private:
+  // A voxel's distance and weight side by side: the integration loop reads and writes both, so
+  // one cache line serves eight voxels. A block is 4 KiB, one page.
+  struct Voxel {
+    float tsdf, weight;
+  };
   struct Block {
-    float tsdf[kBlockVoxels];
-    float weight[kBlockVoxels];
+    Voxel voxels[kBlockVoxels];
   };
-  struct KeyHash {
-    std::size_t operator()(const Eigen::Vector3i& b) const {
-      return (static_cast<std::size_t>(static_cast<std::uint32_t>(b.x())) * 73856093u) ^
-             (static_cast<std::size_t>(static_cast<std::uint32_t>(b.y())) * 19349663u) ^
-             (static_cast<std::size_t>(static_cast<std::uint32_t>(b.z())) * 83492791u);
-    }
+  // Blocks live in fixed chunks of kChunkBlocks (2 MiB, huge-page advised), so allocating more
+  // never moves or copies the blocks already fused (a growing vector would copy them all).
+  static constexpr std::size_t kChunkBlocks = 512;
+  struct ChunkDeleter {
+    void operator()(Block* p) const noexcept;
   };
+  using Chunk = std::unique_ptr<Block[], ChunkDeleter>;
+
+  Block& block(std::uint32_t i) { return chunks_[i / kChunkBlocks][i % kChunkBlocks]; }
+  const Block& block(std::uint32_t i) const { return chunks_[i / kChunkBlocks][i % kChunkBlocks]; }
   const Block* find(const Eigen::Vector3i& b) const;
+  std::uint32_t add_block(const Eigen::Vector3i& b);
 
   TsdfOptions options_;
-  std::unordered_map<Eigen::Vector3i, std::uint32_t, KeyHash> index_;  // block coordinate → blocks_
-  std::vector<Eigen::Vector3i> keys_;                                  // blocks_[i]'s coordinate
-  std::vector<Block> blocks_;
+  std::unordered_map<std::uint64_t, std::uint32_t> index_;  // packed block coordinate → block index
+  std::vector<Eigen::Vector3i> keys_;                       // block i's coordinate
+  std::vector<Chunk> chunks_;
+  std::uint32_t block_count_ = 0;
+  // Per-frame scratch kept between frames: fresh pages cost more than the work on them.
+  std::vector<float> depth_scratch_;
+  std::vector<std::uint64_t> keys_scratch_;
+  std::vector<std::uint32_t> touched_scratch_;
+  std::vector<std::vector<std::uint64_t>> row_keys_;  // per image row
 };
 
 }  // namespace sm::algo

@@ -9,6 +9,7 @@ namespace sm::ops {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+constexpr double kMaxPosition = 1.0e5;  // metres: keeps voxel coordinates far inside int range
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
 algo::Camera camera_of(const model::Intrinsics& k, const Eigen::Matrix4d& camera_to_world) {
@@ -18,6 +19,8 @@ algo::Camera camera_of(const model::Intrinsics& k, const Eigen::Matrix4d& camera
 Status check_frame(const ReconstructFrame& f) {
   if (!model::is_rigid(f.frame.camera_to_world))
     return Error(ErrorCode::invalid_argument, "the pose of " + f.depth_source + " is not a finite rigid transform");
+  if (f.frame.camera_to_world.topRightCorner<3, 1>().cwiseAbs().maxCoeff() > kMaxPosition)
+    return Error(ErrorCode::invalid_argument, "the pose of " + f.depth_source + " lies more than 100 km from the origin");
   const auto& k = f.frame.intrinsics;
   const bool finite = std::isfinite(k.fx) && std::isfinite(k.fy) && std::isfinite(k.cx) && std::isfinite(k.cy);
   if (!finite || !(k.fx > 0) || !(k.fy > 0) || k.width == 0 || k.height == 0 || k.width > model::kMaxImageSide ||

@@ -37,3 +37,18 @@ endif()
 add_executable(reconstruct_bench reconstruct_bench.cpp)
 target_link_libraries(reconstruct_bench PRIVATE sm_ops)
 sm_target_warnings(reconstruct_bench)
+# The Open3D baseline of reconstruct_bench (issue 12), only where Debian's libopen3d-dev is
+# installed: a dependency of this benchmark alone, not of CI (scripts/install-deps.sh leaves it
+# out). SM_BENCH_OPEN3D=OFF skips the lookup where Open3D's CMake config misbehaves.
+option(SM_BENCH_OPEN3D "Measure Open3D's ScalableTSDFVolume in reconstruct_bench when Open3D is found" ON)
+if(SM_BENCH_OPEN3D)
+  find_package(Open3D CONFIG QUIET)  # no version: its version file accepts 0.16.1 exactly
+endif()
+if(SM_BENCH_OPEN3D AND Open3D_FOUND AND TARGET Open3D::Open3D)
+  add_library(sm_open3d_tsdf_baseline STATIC open3d_tsdf_baseline.cpp)
+  target_link_libraries(sm_open3d_tsdf_baseline PRIVATE Open3D::Open3D PUBLIC Eigen3::Eigen)
+  target_include_directories(sm_open3d_tsdf_baseline PRIVATE ${PROJECT_SOURCE_DIR})
+  target_link_libraries(reconstruct_bench PRIVATE sm_open3d_tsdf_baseline)
+  target_compile_definitions(reconstruct_bench PRIVATE SM_HAVE_OPEN3D=1)
+  message(STATUS "reconstruct_bench: Open3D ${Open3D_VERSION} baseline enabled")
+endif()

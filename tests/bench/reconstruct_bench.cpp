@@ -1,18 +1,50 @@
 // TSDF reconstruction (issue 12): integration time per 640×480 frame at 1 cm voxels, marching
 // cubes over the fused room, and the median-colour pass, on a generated room's exact frames.
-// Open3D's ScalableTSDFVolume baseline is not measured here (see spec/reconstruction.md).
+// Baseline in the same run (when built with Open3D, tests/bench/CMakeLists.txt): Open3D's
+// ScalableTSDFVolume on the same frames, with the same voxel, truncation and depth range. The
+// two alternate pass by pass, so that load from other processes falls on both alike; figures
+// are medians over every frame of every pass.
+#include <unistd.h>
+
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 
 #include "algorithms/median_vertex_colors.hpp"
 #include "algorithms/tsdf_volume.hpp"
 #include "ops/generate.hpp"
 #include "tests/bench/bench_report.hpp"
+#ifdef SM_HAVE_OPEN3D
+#include "tests/bench/open3d_tsdf_baseline.hpp"
+#endif
 
 using namespace sm;
 
+namespace {
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
+#ifdef SM_HAVE_OPEN3D
+  // Open3D parallelises with OpenMP, whose threads spin while waiting; on a machine shared with
+  // other processes the spinning starves them (Open3D measured 10x slower). Passive waiting is
+  // Open3D's best case here; libgomp reads it at load time, hence the re-exec.
+  if (!std::getenv("OMP_WAIT_POLICY")) {
+    setenv("OMP_WAIT_POLICY", "PASSIVE", 1);
+    execv("/proc/self/exe", argv);
+  }
+#endif
   const bool quick = bench::quick_mode(argc, argv);
+  bool baseline_wanted = true;
+  for (int i = 1; i < argc; ++i)
+    if (std::strcmp(argv[i], "--no-baseline") == 0) baseline_wanted = false;
   bench::Report report("reconstruct");
   ops::GenerateRequest request;
   request.scene.seed = 1;
@@ -40,32 +72,68 @@ int main(int argc, char** argv) {
   options.voxel_size = 0.01;
   options.truncation = 0.04;
   options.max_depth = 4.0;
-  algo::TsdfVolume volume(options);
-  std::vector<float> metres;
-  double integrate_total = 0;
-  for (const auto& f : frames) {
-    metres.resize(f.depth_mm.size());
-    for (std::size_t p = 0; p < metres.size(); ++p) metres[p] = static_cast<float>(f.depth_mm[p]) * 0.001f;
-    integrate_total += bench::median_seconds(1, [&] {
-      volume.integrate({static_cast<int>(k.width), static_cast<int>(k.height), metres}, camera_of(f.recorded_pose));
-    });
+  std::vector<std::vector<float>> metres(frames.size());
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    metres[i].resize(frames[i].depth_mm.size());
+    for (std::size_t p = 0; p < metres[i].size(); ++p) metres[i][p] = static_cast<float>(frames[i].depth_mm[p]) * 0.001f;
   }
-  std::printf("# %zu frames 640x480, %zu blocks of 8^3 at 1 cm\n", frames.size(), volume.block_count());
-  // Target: faster than Open3D's ScalableTSDFVolume, about 170 ms a frame on this machine.
-  report.figure("integrate_640x480_1cm_per_frame", integrate_total / frames.size() * 1e3, "ms", 170.0);
-
+  const int passes = quick ? 2 : 3;
+  std::vector<double> ours, theirs, theirs_color;
+  std::vector<double> ours_mc, theirs_mc;
   algo::MarchingCubesResult mesh;
-  const double mc = bench::median_seconds(quick ? 1 : 3, [&] { mesh = volume.extract_mesh(); });
+  std::size_t blocks = 0;
+  for (int pass = 0; pass < passes; ++pass) {
+    algo::TsdfVolume volume(options);
+    for (std::size_t i = 0; i < frames.size(); ++i)
+      ours.push_back(bench::median_seconds(1, [&] {
+        volume.integrate({static_cast<int>(k.width), static_cast<int>(k.height), metres[i]},
+                         camera_of(frames[i].recorded_pose));
+      }));
+    ours_mc.push_back(bench::median_seconds(1, [&] { mesh = volume.extract_mesh(); }));
+    blocks = volume.block_count();
+#ifdef SM_HAVE_OPEN3D
+    if (!baseline_wanted) continue;
+    std::vector<bench::Open3dFrame> o3d;
+    for (const auto& f : frames) o3d.push_back({&f.color.pixels, &f.depth_mm, f.recorded_pose.inverse()});
+    const auto t = bench::open3d_tsdf(o3d, static_cast<int>(k.width), static_cast<int>(k.height), k.fx, k.fy, k.cx, k.cy,
+                                      options.voxel_size, options.truncation, options.max_depth, false);
+    theirs.insert(theirs.end(), t.integrate_seconds.begin(), t.integrate_seconds.end());
+    theirs_mc.push_back(t.mesh_seconds);
+    if (pass == 0) std::printf("# Open3D mesh: %zu vertices, %zu faces\n", t.mesh_vertices, t.mesh_faces);
+    // Open3D's default keeps a colour per voxel too (more work than ours): for reference.
+    const auto c = bench::open3d_tsdf(o3d, static_cast<int>(k.width), static_cast<int>(k.height), k.fx, k.fy, k.cx, k.cy,
+                                      options.voxel_size, options.truncation, options.max_depth, true);
+    theirs_color.insert(theirs_color.end(), c.integrate_seconds.begin(), c.integrate_seconds.end());
+#endif
+  }
+  std::printf("# %zu frames 640x480 x %d passes, %zu blocks of 8^3 at 1 cm\n", frames.size(), passes, blocks);
   std::printf("# mesh: %lld vertices, %lld faces\n", static_cast<long long>(mesh.positions.rows()),
               static_cast<long long>(mesh.faces.rows()));
-  report.figure("marching_cubes_room_1cm", mc, "s", 0.3);
+  // Target: faster than Open3D's ScalableTSDFVolume on the same frames (about 170 ms a frame here).
+#ifdef SM_HAVE_OPEN3D
+  if (baseline_wanted) {
+  const double baseline = median(theirs) * 1e3;
+  report.figure("integrate_640x480_1cm_per_frame_median", median(ours) * 1e3, "ms", baseline);
+  report.figure("open3d_scalable_tsdf_per_frame_median", baseline, "ms");
+  report.figure("open3d_scalable_tsdf_rgb8_per_frame_median", median(theirs_color) * 1e3, "ms");
+  report.figure("marching_cubes_room_1cm", median(ours_mc), "s", 0.3);
+  report.figure("open3d_extract_triangle_mesh", median(theirs_mc), "s");
+  } else {
+    report.figure("integrate_640x480_1cm_per_frame_median", median(ours) * 1e3, "ms", 170.0);
+    report.figure("marching_cubes_room_1cm", median(ours_mc), "s", 0.3);
+  }
+#else
+  std::printf("# built without Open3D: no baseline (install libopen3d-dev and reconfigure)\n");
+  report.figure("integrate_640x480_1cm_per_frame_median", median(ours) * 1e3, "ms", 170.0);
+  report.figure("marching_cubes_room_1cm", median(ours_mc), "s", 0.3);
+#endif
 
   algo::MedianVertexColors colors(mesh.positions, mesh.faces, {});
-  double color_total = 0;
+  std::vector<double> color_times;
   for (const auto& f : frames)
-    color_total += bench::median_seconds(1, [&] { colors.add_frame(f.color, camera_of(f.recorded_pose)); });
+    color_times.push_back(bench::median_seconds(1, [&] { colors.add_frame(f.color, camera_of(f.recorded_pose)); }));
   const double finish = bench::median_seconds(1, [&] { (void)colors.finish(); });
-  report.figure("median_colour_per_frame", color_total / frames.size() * 1e3, "ms");
+  report.figure("median_colour_per_frame_median", median(color_times) * 1e3, "ms");
   report.figure("median_colour_finish", finish, "s");
   return 0;
 }
