@@ -10,6 +10,8 @@ add_library(sm_algorithms STATIC
   marching_cubes.cpp
   tsdf_volume.cpp
   median_vertex_colors.cpp
+  frame_correspondence.cpp
+  color_map_optimization.cpp
   page_memory.cpp
   scene_furnish.cpp
   scene_generator.cpp
@@ -26,6 +28,7 @@ add_library(sm_algorithms STATIC
 )
 target_include_directories(sm_algorithms PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sm_algorithms PUBLIC Eigen3::Eigen ${OpenCV_LIBS} TBB::tbb)
+target_link_libraries(sm_algorithms PRIVATE Ceres::ceres)  # color_map_optimization (Zhou & Koltun 2014)
 sm_target_warnings(sm_algorithms)
 # scannet mode reproduces the Segmentator's float arithmetic bit for bit: no fused multiply-adds.
 set_source_files_properties(vertex_normals.cpp graph_segmentation.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)

@@ -87,9 +87,14 @@ std::vector<std::array<std::uint8_t, 3>> MedianVertexColors::finish() const {
   return colors;
 }
 
-std::size_t MedianVertexColors::unseen_vertices() const {
+std::vector<bool> MedianVertexColors::seen_vertices() const {
   std::vector<bool> seen(static_cast<std::size_t>(positions_.rows()), false);
   for (const auto& s : samples_) seen[s.first] = true;
+  return seen;
+}
+
+std::size_t MedianVertexColors::unseen_vertices() const {
+  const auto seen = seen_vertices();
   return static_cast<std::size_t>(std::count(seen.begin(), seen.end(), false));
 }
 

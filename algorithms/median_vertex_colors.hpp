@@ -40,6 +40,7 @@ class MedianVertexColors {
   // #V colours; vertices no frame saw get options.unseen.
   std::vector<std::array<std::uint8_t, 3>> finish() const;
   std::size_t unseen_vertices() const;
+  std::vector<bool> seen_vertices() const;  // #V: whether some frame saw the vertex
 
  private:
   PositionsView positions_;

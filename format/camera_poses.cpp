@@ -217,6 +217,10 @@ Status write_text(const std::filesystem::path& path, const std::string& text) {
 
 }  // namespace
 
+std::map<std::string, std::string> parse_key_values(const std::string& text) { return key_values(text); }
+std::optional<std::vector<double>> parse_numbers(std::string_view text) { return numbers(text); }
+Result<Eigen::Matrix4d> read_matrix4(const std::filesystem::path& path) { return read_matrix_file(path); }
+
 Status write_scannet_pose(const std::filesystem::path& path, const Eigen::Matrix4d& m) {
   std::string text;
   char buf[128];

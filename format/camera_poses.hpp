@@ -13,6 +13,8 @@
 #include <Eigen/Core>
 
 #include <filesystem>
+#include <map>
+#include <string_view>
 #include <optional>
 #include <string>
 #include <vector>
@@ -55,6 +57,13 @@ Result<model::Intrinsics> read_intrinsics(const std::optional<std::filesystem::p
 // fy_color, mx_color, my_color, numColorFrames). Atomic.
 Status write_scannet_pose(const std::filesystem::path& path, const Eigen::Matrix4d& camera_to_world);
 Status write_scannet_scan_info(const std::filesystem::path& path, const model::Intrinsics& colour, std::size_t frames);
+
+// Helpers of the readers above, shared by format/rgbd_calibration: `key = value` lines (ScanNet's
+// metadata; values trimmed), whitespace-separated numbers (nullopt if any is not one), a file
+// holding one 4×4 matrix row by row.
+std::map<std::string, std::string> parse_key_values(const std::string& text);
+std::optional<std::vector<double>> parse_numbers(std::string_view text);
+Result<Eigen::Matrix4d> read_matrix4(const std::filesystem::path& path);
 
 // A rotation and translation from a quaternion (x y z w, normalised here) and a position.
 std::optional<Eigen::Matrix4d> pose_from_quaternion(const Eigen::Vector3d& t, double qx, double qy, double qz, double qw);

@@ -49,10 +49,11 @@ Result<std::vector<fs::path>> list_images(const fs::path& dir, std::initializer_
 }  // namespace
 
 Result<std::vector<RgbdFramePaths>> pair_rgbd_frames(const fs::path& frames_dir, const Trajectory& trajectory,
-                                                     TrajectoryFormat format) {
+                                                     TrajectoryFormat format, bool need_depth) {
   auto color = list_images(frames_dir / "color", {".png", ".jpg", ".jpeg"});
   if (!color) return color.error();
-  auto depth = list_images(frames_dir / "depth", {".png", ".pgm"});
+  Result<std::vector<fs::path>> depth = std::vector<fs::path>{};
+  if (need_depth) depth = list_images(frames_dir / "depth", {".png", ".pgm"});
   if (!depth) return depth.error();
   if (trajectory.frames.empty()) return Error(ErrorCode::invalid_argument, "the trajectory holds no frame");
   std::vector<RgbdFramePaths> out;
@@ -65,9 +66,9 @@ Result<std::vector<RgbdFramePaths>> pair_rgbd_frames(const fs::path& frames_dir,
       auto d = by_number_depth.find(f.index);
       if (c == by_number_color.end())
         return Error(ErrorCode::not_found, (frames_dir / "color").string() + " has no image of frame " + std::to_string(f.index));
-      if (d == by_number_depth.end())
+      if (d == by_number_depth.end() && need_depth)
         return Error(ErrorCode::not_found, (frames_dir / "depth").string() + " has no image of frame " + std::to_string(f.index));
-      out.push_back({c->second, d->second, f});
+      out.push_back({c->second, need_depth ? d->second : fs::path(), f});
     }
     return out;
   }
@@ -75,10 +76,10 @@ Result<std::vector<RgbdFramePaths>> pair_rgbd_frames(const fs::path& frames_dir,
   if (color->size() != n)
     return Error(ErrorCode::invalid_argument, (frames_dir / "color").string() + " holds " + std::to_string(color->size()) +
                                                   " images, the trajectory " + std::to_string(n) + " poses");
-  if (depth->size() != n)
+  if (need_depth && depth->size() != n)
     return Error(ErrorCode::invalid_argument, (frames_dir / "depth").string() + " holds " + std::to_string(depth->size()) +
                                                   " images, the trajectory " + std::to_string(n) + " poses");
-  for (std::size_t i = 0; i < n; ++i) out.push_back({(*color)[i], (*depth)[i], trajectory.frames[i]});
+  for (std::size_t i = 0; i < n; ++i) out.push_back({(*color)[i], need_depth ? (*depth)[i] : fs::path(), trajectory.frames[i]});
   return out;
 }
 

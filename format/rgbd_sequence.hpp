@@ -22,8 +22,9 @@ struct RgbdFramePaths {
 
 // Colour: .png .jpg .jpeg; depth: .png .pgm (16-bit). Errors name the folder that is missing or
 // whose image count disagrees with the trajectory.
+// need_depth false: only colour is paired (colouring a given mesh, REC-22); depth paths stay empty.
 Result<std::vector<RgbdFramePaths>> pair_rgbd_frames(const std::filesystem::path& frames_dir, const Trajectory& trajectory,
-                                                     TrajectoryFormat format);
+                                                     TrajectoryFormat format, bool need_depth = true);
 
 // Both images of a frame; a file that cannot be read, or a depth image that is not 16-bit, is an
 // error naming it.

@@ -17,6 +17,7 @@ add_library(sm_ops STATIC
   op.cpp
   refine.cpp
   reconstruct.cpp
+  correspondences.cpp
   region_table.cpp
   render.cpp
   scannet_categories.cpp

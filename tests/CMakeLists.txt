@@ -92,6 +92,9 @@ sm_test_suite(sm_reconstruction_tests
   algorithms/test_tsdf_volume.cpp
   ops/test_reconstruct.cpp
   format/test_rgbd_sequence.cpp
+  format/test_rgbd_calibration.cpp
+  ops/test_correspondences.cpp
+  ops/test_refine_poses.cpp
 )
 target_link_libraries(sm_reconstruction_tests PRIVATE sm_format)
 

@@ -84,3 +84,51 @@ TEST_CASE("REC-13: a trajectory with a non-finite pose exits non-zero and writes
   CHECK(r.err.find("bad.log") != std::string::npos);
   CHECK(!fs::exists(out));
 }
+
+TEST_CASE("REC-22: reconstruct --mesh colours a given mesh from the frames, without depth, and stores the frames") {
+  GeneratedFolder g;
+  fs::remove_all(g.scene / "depth");  // a mesh and colour frames are all it needs
+  const fs::path out = g.scene / "coloured.smk";
+  auto r = scenemark({"reconstruct", g.scene.string(), "--trajectory", (g.scene / "trajectory.log").string(), "--mesh",
+                      (g.scene / "scene.ply").string(), "-o", out.string()});
+  REQUIRE_MESSAGE(r.exit_code == 0, r.err);
+  auto store = format::DocumentStore::open(out, format::OpenMode::read);
+  REQUIRE(store.has_value());
+  const auto& doc = store->history().current();
+  CHECK(doc.frames().size() == 4);
+  CHECK(doc.metadata().at("source") == "scenemark reconstruct --mesh");
+  CHECK(doc.mesh().has_colors());
+
+  auto missing = scenemark({"reconstruct", g.scene.string(), "--trajectory", (g.scene / "trajectory.log").string(),
+                            "--mesh", (g.scene / "absent.ply").string(), "-o", (g.scene / "x.smk").string()});
+  CHECK(missing.exit_code != 0);
+  CHECK(missing.err.find("absent.ply") != std::string::npos);
+  CHECK(!fs::exists(g.scene / "x.smk"));
+}
+
+TEST_CASE("REC-14: reconstruct --calibration takes both cameras from ScanNet's _info.txt and rejects a depth image of the wrong size") {
+  GeneratedFolder g;
+  // The generated frames are registered 160×120: a calibration saying so fuses them as before.
+  std::ofstream(g.scene / "scan_info.txt")
+      << "m_colorWidth = 160\nm_colorHeight = 120\nm_depthWidth = 160\nm_depthHeight = 120\nm_depthShift = 1000\n"
+         "m_calibrationColorIntrinsic = 131.25 0 79.5 0 0 131.25 59.5 0 0 0 1 0 0 0 0 1\n"
+         "m_calibrationDepthIntrinsic = 131.25 0 79.5 0 0 131.25 59.5 0 0 0 1 0 0 0 0 1\n";
+  const fs::path out = g.scene / "calibrated.smk";
+  auto r = scenemark({"reconstruct", g.scene.string(), "--trajectory", (g.scene / "trajectory.log").string(), "--calibration",
+                      (g.scene / "scan_info.txt").string(), "--voxel", "0.04", "--truncation", "0.12", "-o", out.string()});
+  REQUIRE_MESSAGE(r.exit_code == 0, r.err);
+  auto store = format::DocumentStore::open(out, format::OpenMode::read);
+  REQUIRE(store.has_value());
+  CHECK(store->history().current().metadata().count("depth_intrinsics") == 1);
+
+  // Depth said to be 640×480: the 160×120 depth images are refused, by name.
+  std::ofstream(g.scene / "wrong_info.txt")
+      << "m_colorWidth = 160\nm_colorHeight = 120\nm_depthWidth = 640\nm_depthHeight = 480\n"
+         "m_calibrationColorIntrinsic = 131.25 0 79.5 0 0 131.25 59.5 0 0 0 1 0 0 0 0 1\n"
+         "m_calibrationDepthIntrinsic = 525 0 319.5 0 0 525 239.5 0 0 0 1 0 0 0 0 1\n";
+  auto wrong = scenemark({"reconstruct", g.scene.string(), "--trajectory", (g.scene / "trajectory.log").string(),
+                          "--calibration", (g.scene / "wrong_info.txt").string(), "-o", (g.scene / "w.smk").string()});
+  CHECK(wrong.exit_code != 0);
+  CHECK(wrong.err.find("the depth intrinsics say 640x480") != std::string::npos);
+  CHECK(!fs::exists(g.scene / "w.smk"));
+}

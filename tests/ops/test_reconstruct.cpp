@@ -6,7 +6,10 @@
 #include <cmath>
 #include <set>
 
+#include <Eigen/Geometry>
+
 #include "algorithms/rasterize.hpp"
+#include "algorithms/shade.hpp"
 #include "ops/generate.hpp"
 #include "ops/reconstruct.hpp"
 #include "tests/support/surface_distance.hpp"
@@ -211,4 +214,154 @@ TEST_CASE("REC-6: no frames, or invalid options, are errors") {
   auto options = options_at(0.04);
   options.depth_scale = 0;
   CHECK(!ops::reconstruct(s.inputs, memory_loader(s.frames), options, meta).has_value());
+}
+
+namespace {
+
+// Per vertex, the largest channel difference between two colourings of one mesh: its quantile q.
+double color_difference(const model::Mesh& a, const model::Mesh& b, double q) {
+  REQUIRE(a.vertex_count() == b.vertex_count());
+  std::vector<int> d(a.vertex_count());
+  for (std::size_t v = 0; v < d.size(); ++v)
+    for (std::size_t k = 0; k < 3; ++k) d[v] = std::max(d[v], std::abs(int{a.colors()[v][k]} - int{b.colors()[v][k]}));
+  const auto k = static_cast<std::size_t>(q * static_cast<double>(d.size() - 1));
+  std::nth_element(d.begin(), d.begin() + static_cast<std::ptrdiff_t>(k), d.end());
+  return d[k];
+}
+
+// The colour image of the generated scene seen by a colour camera at `color_to_world`.
+algo::RgbImage render_color(const ops::GeneratedScene& scene, const model::Intrinsics& k, const Eigen::Matrix4d& color_to_world) {
+  algo::RasterOptions ro;
+  ro.camera = {k.fx, k.fy, k.cx, k.cy, static_cast<int>(k.width), static_cast<int>(k.height), color_to_world.inverse()};
+  const auto positions = scene.mesh->position_matrix();
+  const auto faces = scene.mesh->face_matrix();
+  const auto raster = algo::rasterize(positions, faces, ro);
+  algo::ShadeOptions shading;
+  shading.lighting = 0.0;
+  shading.background = {0, 0, 0};
+  return algo::shade(raster, positions, faces, scene.mesh->colors(), ro.camera, shading);
+}
+
+}  // namespace
+
+TEST_CASE("REC-14: colour of twice the depth's size, with its own intrinsics, colours the mesh as registered colour does") {
+  const auto& s = generated_sequence();
+  std::vector<ops::ReconstructFrame> few(s.inputs.begin(), s.inputs.begin() + 8);
+  const auto registered = ops::reconstruct(few, memory_loader(s.frames), options_at(0.03), meta);
+  REQUIRE(registered.has_value());
+
+  // Colour at 640×480 (each pixel doubled: pixel centres x' = 2x + 0.5), depth at 320×240.
+  const auto& d = s.scene.intrinsics;
+  const model::Intrinsics color{2 * d.fx, 2 * d.fy, 2 * d.cx + 0.5, 2 * d.cy + 0.5, 2 * d.width, 2 * d.height};
+  for (auto& f : few) {
+    f.depth_intrinsics = d;
+    f.frame.intrinsics = color;
+  }
+  const auto big = [&](std::size_t i) -> Result<ops::RgbdImages> {
+    const auto& f = s.frames[i];
+    algo::RgbImage c(f.color.width * 2, f.color.height * 2);
+    for (int y = 0; y < c.height; ++y)
+      for (int x = 0; x < c.width; ++x) std::copy_n(f.color.at(x / 2, y / 2), 3, c.at(x, y));
+    return ops::RgbdImages{std::move(c), f.color.width, f.color.height, f.depth_mm};
+  };
+  const auto sized = ops::reconstruct(few, big, options_at(0.03), meta);
+  REQUIRE_MESSAGE(sized.has_value(), (sized.has_value() ? "" : sized.error().what()));
+  const auto& a = *registered->history.current().mesh_ptr();
+  const auto& b = *sized->history.current().mesh_ptr();
+  CHECK(a.vertex_count() == b.vertex_count());  // fusion saw the same depth
+  CHECK(color_difference(a, b, 0.5) <= 4);
+  CHECK(color_difference(a, b, 0.9) <= 16);
+  CHECK(sized->history.current().frames().front().intrinsics == color);
+  CHECK(sized->history.current().metadata().count("depth_intrinsics") == 1);
+
+  // The colour image must have the colour intrinsics' size, the depth the depth's.
+  auto wrong = ops::reconstruct(few, memory_loader(s.frames), options_at(0.03), meta);
+  REQUIRE(!wrong.has_value());
+  CHECK(std::string(wrong.error().what()).find("the colour intrinsics say 640x480") != std::string::npos);
+}
+
+TEST_CASE("REC-15: a colour camera offset from the depth camera colours the mesh right only with its colour-to-depth transform") {
+  const auto& s = generated_sequence();
+  std::vector<ops::ReconstructFrame> few(s.inputs.begin(), s.inputs.begin() + 8);
+  const auto registered = ops::reconstruct(few, memory_loader(s.frames), options_at(0.03), meta);
+  REQUIRE(registered.has_value());
+  // A Kinect-like baseline: the colour camera 5 cm to the depth camera's right, turned 2°.
+  Eigen::Matrix4d color_to_depth = Eigen::Matrix4d::Identity();
+  color_to_depth.topLeftCorner<3, 3>() = Eigen::AngleAxisd(2.0 * M_PI / 180, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  color_to_depth(0, 3) = 0.05;
+  std::vector<algo::RgbImage> colors;
+  for (std::size_t i = 0; i < few.size(); ++i)
+    colors.push_back(render_color(s.scene, s.scene.intrinsics, s.frames[i].true_pose * color_to_depth));
+  const auto offset = [&](std::size_t i) -> Result<ops::RgbdImages> {
+    const auto& f = s.frames[i];
+    return ops::RgbdImages{colors[i], f.color.width, f.color.height, f.depth_mm};
+  };
+  auto with = few, without = few;
+  for (std::size_t i = 0; i < few.size(); ++i) {
+    with[i].color_to_depth = color_to_depth;
+    with[i].frame.camera_to_world = s.frames[i].recorded_pose * color_to_depth;  // the colour camera
+  }
+  const auto right = ops::reconstruct(with, offset, options_at(0.03), meta);
+  const auto wrong = ops::reconstruct(without, offset, options_at(0.03), meta);
+  REQUIRE(right.has_value());
+  REQUIRE(wrong.has_value());
+  const auto& truth = *registered->history.current().mesh_ptr();
+  // Walls are plain: the misregistration shows at colour edges, in the tail of the differences.
+  const double with_error = color_difference(truth, *right->history.current().mesh_ptr(), 0.9);
+  const double without_error = color_difference(truth, *wrong->history.current().mesh_ptr(), 0.9);
+  MESSAGE("90th-percentile colour difference with the transform ", with_error, ", without ", without_error);
+  CHECK(with_error <= 16);
+  CHECK(without_error > 2 * with_error + 8);
+  CHECK(right->history.current().frames().front().camera_to_world.isApprox(few[0].frame.camera_to_world * color_to_depth));
+
+  auto bent = with;
+  bent[0].color_to_depth(0, 0) = 2;  // not a rigid transform
+  const auto rejected = ops::reconstruct(bent, offset, options_at(0.03), meta);
+  REQUIRE(!rejected.has_value());
+  CHECK(std::string(rejected.error().what()).find("colour-to-depth") != std::string::npos);
+}
+
+TEST_CASE("REC-22: a mesh made elsewhere gets median colours from the frames, without fusion") {
+  const auto& s = generated_sequence();
+  const auto& truth = *s.scene.mesh;
+  model::MeshData grey;
+  grey.positions.assign(truth.positions().begin(), truth.positions().end());
+  grey.faces.assign(truth.faces().begin(), truth.faces().end());
+  grey.colors.assign(truth.vertex_count(), model::Rgb8{7, 7, 7});
+  std::vector<ops::ReconstructFrame> few(s.inputs.begin(), s.inputs.begin() + 10);
+  const ops::ColorLoader color_only = [&](std::size_t i) -> Result<algo::RgbImage> { return s.frames[i].color; };
+  auto result = ops::colorize_mesh(grey, few, color_only, options_at(0.02), meta);
+  REQUIRE_MESSAGE(result.has_value(), (result.has_value() ? "" : result.error().what()));
+  const auto& doc = result->history.current();
+  const auto& mesh = *doc.mesh_ptr();
+  REQUIRE(mesh.vertex_count() == truth.vertex_count());  // the mesh itself, untouched
+  CHECK(mesh.has_normals());
+  CHECK(doc.frames().size() == 10);
+  CHECK(doc.metadata().at("source") == "scenemark reconstruct --mesh");
+  std::vector<int> error;
+  std::size_t kept = 0;
+  for (std::size_t v = 0; v < mesh.vertex_count(); ++v) {
+    if (mesh.colors()[v] == model::Rgb8{7, 7, 7}) {
+      ++kept;  // no frame saw it: the mesh's own colour stays
+      continue;
+    }
+    int e = 0;
+    for (std::size_t k = 0; k < 3; ++k) e = std::max(e, std::abs(int{mesh.colors()[v][k]} - int{truth.colors()[v][k]}));
+    error.push_back(e);
+  }
+  CHECK(kept == result->stats.unseen_vertices);
+  REQUIRE(error.size() > truth.vertex_count() / 4);
+  std::nth_element(error.begin(), error.begin() + static_cast<std::ptrdiff_t>(error.size() / 2), error.end());
+  MESSAGE("median max-channel error of the seen vertices: ", error[error.size() / 2]);
+  CHECK(error[error.size() / 2] <= 8);
+
+  // Bad input: a colour image of the wrong size, no frames.
+  const ops::ColorLoader small = [&](std::size_t) -> Result<algo::RgbImage> { return algo::RgbImage(8, 8); };
+  auto wrong = ops::colorize_mesh(grey, few, small, options_at(0.02), meta);
+  REQUIRE(!wrong.has_value());
+  CHECK(std::string(wrong.error().what()).find(few[0].color_source) != std::string::npos);
+  CHECK(!ops::colorize_mesh(grey, {}, color_only, options_at(0.02), meta).has_value());
+  model::MeshData broken = grey;
+  broken.faces[0][1] = 1u << 30;
+  CHECK(!ops::colorize_mesh(broken, few, color_only, options_at(0.02), meta).has_value());
 }

@@ -1,0 +1,62 @@
+#pragma once
+// Camera pose refinement for photometric consistency (Zhou & Koltun 2014, "Color map
+// optimization for 3D reconstruction with consumer depth cameras", its rigid variant; paper §8's
+// misaligned projected masks come from these pose errors; spec/reconstruction.md REC-30 …).
+//
+// Unknowns: each frame's pose; each vertex's intensity C(v). Objective: Σ_frames Σ_visible v
+// (Γ_i(π(T_i p_v)) − C(v))², Γ_i the frame's intensity image. Alternation as in the paper:
+// C(v) ← the mean of its observations under the current poses; then each frame's pose by
+// Levenberg–Marquardt (Ceres, bicubic image interpolation, Huber loss for occlusion edges and
+// specularities) with C fixed — frames are independent given C, so they are solved in parallel.
+// Coarse to fine over an image pyramid: the photometric basin is a few pixels wide at full
+// resolution, a few times wider at a quarter.
+//
+// Visibility is depth-tested against the mesh rendered from the current pose (as the median
+// colours, REC-5). The mesh fixes the world frame, so there is no gauge to fix.
+
+#include <Eigen/Core>
+
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "algorithms/rasterize.hpp"
+
+namespace sm::algo {
+
+// A grey image, row-major, values in [0, 1].
+struct GreyImage {
+  int width = 0, height = 0;
+  std::vector<float> pixels;
+};
+
+struct ColorMapOptions {
+  int outer_iterations = 4;       // alternations of C(v) and the poses, per pyramid level
+  int pyramid_levels = 3;         // 1: full resolution only; each level halves the image
+  int solver_iterations = 20;     // Levenberg–Marquardt steps per frame and alternation
+  std::size_t max_vertices_per_frame = 20000;  // observations a frame contributes (evenly spread)
+  double huber = 0.1;             // intensity units (images are in [0, 1])
+  double depth_tolerance = 0.02;  // metres (+ 1 % of the depth), the visibility test
+  double near = 0.05;
+  int threads = 0;                // 0: as many as the machine has
+
+  std::string validate() const;  // empty when valid
+};
+
+struct ColorMapResult {
+  std::vector<Eigen::Matrix4d> world_to_camera;  // per frame, refined
+  double initial_cost = 0, final_cost = 0;       // mean squared intensity residual over observations (full resolution)
+  std::size_t observations = 0;                  // at full resolution, after refinement
+};
+
+// cameras[i] (intrinsics and initial world_to_camera) sees images[i], of the camera's size.
+// Throws std::invalid_argument when the options are invalid or sizes disagree (a caller's bug:
+// ops checks its input first).
+ColorMapResult optimize_color_map(const PositionsView& positions, const FacesView& faces, std::span<const GreyImage> images,
+                                  std::span<const Camera> cameras, const ColorMapOptions& options);
+
+// The luma of an RGB image (Rec. 601), in [0, 1].
+GreyImage grey_of(const std::uint8_t* rgb, int width, int height);
+
+}  // namespace sm::algo
