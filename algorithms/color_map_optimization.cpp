@@ -111,6 +111,7 @@ struct PhotometricResidual {
   Eigen::Vector3d point;  // the vertex in the camera's coordinates before this solve
   double target;          // C(v)
   double fx, fy, cx, cy;
+  int width, height;
   const Interpolator* image;
 
   template <typename T>
@@ -124,6 +125,11 @@ struct PhotometricResidual {
       return true;
     }
     const T u = T(fx) * q[0] / q[2] + T(cx), v = T(fy) * q[1] / q[2] + T(cy);
+    // Outside the image the interpolator extends the border: no information, and a false pull.
+    if (!(u >= T(0) && v >= T(0) && u <= T(width - 1) && v <= T(height - 1))) {
+      residual[0] = T(0);
+      return true;
+    }
     T value;
     image->Evaluate(v, u, &value);
     residual[0] = value - T(target);
@@ -135,12 +141,14 @@ struct Observations {
   std::vector<std::vector<std::uint32_t>> visible;  // per frame
   std::vector<double> intensity;                    // C(v), per vertex
   std::vector<std::uint32_t> count;                 // frames observing v
+  std::uint32_t min_count = 2;                      // observations that constrain a pose: of vertices seen this often
 };
 
 // C(v): the mean of v's observations at this level under the current poses.
 Observations observe(const PositionsView& positions, const FacesView& faces, const FaceChunks& chunks,
                      std::span<const Camera> full, const std::vector<LevelImage>& level,
-                     const std::vector<Eigen::Matrix4d>& poses, const ColorMapOptions& options, tbb::task_arena& arena) {
+                     const std::vector<Eigen::Matrix4d>& poses, const ColorMapOptions& options, tbb::task_arena& arena,
+                     std::span<const float> anchor) {
   Observations o;
   const std::size_t n = full.size();
   o.visible.resize(n);
@@ -164,6 +172,10 @@ Observations observe(const PositionsView& positions, const FacesView& faces, con
     }
   for (std::size_t v = 0; v < nv; ++v)
     if (o.count[v]) o.intensity[v] /= o.count[v];
+  if (!anchor.empty()) {  // the mesh's colours: fixed, and one observation is information enough
+    for (std::size_t v = 0; v < nv; ++v) o.intensity[v] = anchor[v];
+    o.min_count = 1;
+  }
   return o;
 }
 
@@ -175,7 +187,7 @@ std::pair<double, std::size_t> cost(const PositionsView& positions, const Observ
   std::size_t n = 0;
   for (std::size_t i = 0; i < o.visible.size(); ++i)
     for (const std::uint32_t v : o.visible[i]) {
-      if (o.count[v] < 2) continue;
+      if (o.count[v] < o.min_count) continue;
       Eigen::Vector3d c;
       double u = 0, w = 0;
       if (!project(level[i].camera, poses[i], positions.row(v).transpose().cast<double>(), options.near, c, u, w)) continue;
@@ -189,15 +201,18 @@ std::pair<double, std::size_t> cost(const PositionsView& positions, const Observ
 Eigen::Matrix4d solve_frame(const PositionsView& positions, const Observations& o, std::size_t i, const LevelImage& image,
                             const Eigen::Matrix4d& pose, const ColorMapOptions& options) {
   double rotation[3] = {0, 0, 0}, translation[3] = {0, 0, 0};
-  ceres::Problem problem;
+  ceres::HuberLoss loss(options.huber);  // one for all residuals, owned here
+  ceres::Problem::Options problem_options;
+  problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  ceres::Problem problem(problem_options);
   const Camera& k = image.camera;
   std::size_t residuals = 0;
   for (const std::uint32_t v : o.visible[i]) {
-    if (o.count[v] < 2) continue;  // a vertex only this frame sees says nothing about its pose
+    if (o.count[v] < o.min_count) continue;  // without an anchor, a vertex only this frame sees says nothing
     const Eigen::Vector3d p = pose.topLeftCorner<3, 3>() * positions.row(v).transpose().cast<double>() + pose.topRightCorner<3, 1>();
     auto* f = new ceres::AutoDiffCostFunction<PhotometricResidual, 1, 3, 3>(
-        new PhotometricResidual{p, o.intensity[v], k.fx, k.fy, k.cx, k.cy, image.interpolator.get()});
-    problem.AddResidualBlock(f, new ceres::HuberLoss(options.huber), rotation, translation);
+        new PhotometricResidual{p, o.intensity[v], k.fx, k.fy, k.cx, k.cy, k.width, k.height, image.interpolator.get()});
+    problem.AddResidualBlock(f, &loss, rotation, translation);
     ++residuals;
   }
   if (residuals < 6) return pose;
@@ -227,6 +242,8 @@ std::string ColorMapOptions::validate() const {
   if (!(huber > 0) || !std::isfinite(huber)) return "the Huber scale must be positive";
   if (!(depth_tolerance >= 0) || !std::isfinite(depth_tolerance)) return "depth tolerance must be >= 0";
   if (!(near > 0) || !std::isfinite(near)) return "near must be positive";
+  if (!(max_rotation_degrees > 0) || !(max_translation > 0) || !std::isfinite(max_translation))
+    return "the pose bound must be positive";
   if (threads < 0) return "threads must be >= 0";
   return {};
 }
@@ -239,8 +256,11 @@ GreyImage grey_of(const std::uint8_t* rgb, int width, int height) {
 }
 
 ColorMapResult optimize_color_map(const PositionsView& positions, const FacesView& faces, std::span<const GreyImage> images,
-                                  std::span<const Camera> cameras, const ColorMapOptions& options) {
+                                  std::span<const Camera> cameras, const ColorMapOptions& options,
+                                  std::span<const float> anchor) {
   if (auto e = options.validate(); !e.empty()) throw std::invalid_argument("ColorMapOptions: " + e);
+  if (!anchor.empty() && anchor.size() != static_cast<std::size_t>(positions.rows()))
+    throw std::invalid_argument("optimize_color_map: the anchor needs one grey level per vertex");
   if (images.size() != cameras.size()) throw std::invalid_argument("optimize_color_map: one image per camera");
   for (std::size_t i = 0; i < images.size(); ++i)
     if (images[i].width != cameras[i].width || images[i].height != cameras[i].height ||
@@ -272,21 +292,34 @@ ColorMapResult optimize_color_map(const PositionsView& positions, const FacesVie
 
   auto& poses = result.world_to_camera;
   {
-    const auto o = observe(positions, faces, chunks, cameras, pyramid[0], poses, options, arena);
+    const auto o = observe(positions, faces, chunks, cameras, pyramid[0], poses, options, arena, anchor);
     result.initial_cost = cost(positions, o, pyramid[0], poses, options).first;
   }
   for (int l = options.pyramid_levels - 1; l >= 0; --l) {
     const auto& level = pyramid[static_cast<std::size_t>(l)];
     for (int it = 0; it < options.outer_iterations; ++it) {
-      const auto o = observe(positions, faces, chunks, cameras, level, poses, options, arena);
+      const auto o = observe(positions, faces, chunks, cameras, level, poses, options, arena, anchor);
       std::vector<Eigen::Matrix4d> next(poses);
       arena.execute([&] {
-        tbb::parallel_for(std::size_t{0}, n, [&](std::size_t i) { next[i] = solve_frame(positions, o, i, level[i], poses[i], options); });
+        // Without an anchor the first frame holds the world frame still (the gauge).
+        tbb::parallel_for(anchor.empty() ? std::size_t{1} : std::size_t{0}, n,
+                          [&](std::size_t i) { next[i] = solve_frame(positions, o, i, level[i], poses[i], options); });
       });
       poses.swap(next);
     }
   }
-  const auto o = observe(positions, faces, chunks, cameras, pyramid[0], poses, options, arena);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Eigen::Matrix4d change = poses[i] * cameras[i].world_to_camera.inverse();
+    const double angle = Eigen::AngleAxisd(Eigen::Matrix3d(change.topLeftCorner<3, 3>())).angle() * 180.0 / 3.14159265358979323846;
+    // The camera centre's move: −Rᵀt of each pose.
+    const Eigen::Vector3d before = -cameras[i].world_to_camera.topLeftCorner<3, 3>().transpose() * cameras[i].world_to_camera.topRightCorner<3, 1>();
+    const Eigen::Vector3d after = -poses[i].topLeftCorner<3, 3>().transpose() * poses[i].topRightCorner<3, 1>();
+    if (angle > options.max_rotation_degrees || (after - before).norm() > options.max_translation) {
+      poses[i] = cameras[i].world_to_camera;
+      ++result.kept_frames;
+    }
+  }
+  const auto o = observe(positions, faces, chunks, cameras, pyramid[0], poses, options, arena, anchor);
   std::tie(result.final_cost, result.observations) = cost(positions, o, pyramid[0], poses, options);
   return result;
 }

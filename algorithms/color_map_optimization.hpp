@@ -12,7 +12,11 @@
 // resolution, a few times wider at a quarter.
 //
 // Visibility is depth-tested against the mesh rendered from the current pose (as the median
-// colours, REC-5). The mesh fixes the world frame, so there is no gauge to fix.
+// colours, REC-5). Photometric consistency alone does not fix the world frame: all cameras
+// turning together keep it (the colours slide over the surface). So either the mesh's own
+// colours anchor C(v) (a mesh made elsewhere, with colours: C is fixed to them and every
+// observation counts), or, without them, the first frame's pose is held fixed and C(v)
+// alternates with the other poses, counting vertices seen by two frames or more.
 
 #include <Eigen/Core>
 
@@ -39,6 +43,10 @@ struct ColorMapOptions {
   double huber = 0.1;             // intensity units (images are in [0, 1])
   double depth_tolerance = 0.02;  // metres (+ 1 % of the depth), the visibility test
   double near = 0.05;
+  // A frame whose refined pose leaves this bound around its initial pose (a view of plain walls
+  // lets the photometric term slide) keeps its initial pose and is counted in `kept_frames`.
+  double max_rotation_degrees = 3.0;
+  double max_translation = 0.1;   // metres
   int threads = 0;                // 0: as many as the machine has
 
   std::string validate() const;  // empty when valid
@@ -48,13 +56,16 @@ struct ColorMapResult {
   std::vector<Eigen::Matrix4d> world_to_camera;  // per frame, refined
   double initial_cost = 0, final_cost = 0;       // mean squared intensity residual over observations (full resolution)
   std::size_t observations = 0;                  // at full resolution, after refinement
+  std::size_t kept_frames = 0;                   // frames that ran out of the bound and kept their initial pose
 };
 
 // cameras[i] (intrinsics and initial world_to_camera) sees images[i], of the camera's size.
+// anchor: empty, or #V grey levels in [0, 1] (the mesh's colours) that C(v) is fixed to.
 // Throws std::invalid_argument when the options are invalid or sizes disagree (a caller's bug:
 // ops checks its input first).
 ColorMapResult optimize_color_map(const PositionsView& positions, const FacesView& faces, std::span<const GreyImage> images,
-                                  std::span<const Camera> cameras, const ColorMapOptions& options);
+                                  std::span<const Camera> cameras, const ColorMapOptions& options,
+                                  std::span<const float> anchor = {});
 
 // The luma of an RGB image (Rec. 601), in [0, 1].
 GreyImage grey_of(const std::uint8_t* rgb, int width, int height);

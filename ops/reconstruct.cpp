@@ -109,7 +109,11 @@ Result<Reconstruction> colour_and_record(model::MeshData data, std::vector<Recon
       grey.push_back(algo::grey_of(image->pixels.data(), image->width, image->height));
       cameras.push_back(camera_of(frames[i].frame.intrinsics, frames[i].frame.camera_to_world));
     }
-    const auto refined = algo::optimize_color_map(positions, faces, grey, cameras, options.refine);
+    // A mesh that came with colours anchors the photometric frame (REC-30).
+    std::vector<float> anchor;
+    if (data.colors.size() == nv)
+      for (const auto& c : data.colors) anchor.push_back(algo::grey_of(c.data(), 1, 1).pixels[0]);
+    const auto refined = algo::optimize_color_map(positions, faces, grey, cameras, options.refine, anchor);
     for (std::size_t i = 0; i < frames.size(); ++i) {
       Eigen::Matrix4d pose = refined.world_to_camera[i].inverse();
       // Re-orthonormalise: the stored pose must stay a rigid transform to the last bit.
@@ -120,6 +124,7 @@ Result<Reconstruction> colour_and_record(model::MeshData data, std::vector<Recon
     }
     stats.refine_initial_cost = refined.initial_cost;
     stats.refine_final_cost = refined.final_cost;
+    stats.refine_kept_frames = refined.kept_frames;
     stats.refine_seconds = seconds_since(refine_start);
   }
   std::vector<std::array<std::uint8_t, 3>> vertex_colors;

@@ -64,6 +64,7 @@ struct ReconstructStats {
   std::size_t frames = 0, blocks = 0, vertices = 0, faces = 0, unseen_vertices = 0;
   double fuse_seconds = 0, mesh_seconds = 0, color_seconds = 0, refine_seconds = 0;
   double refine_initial_cost = 0, refine_final_cost = 0;  // mean squared intensity residual (REC-30)
+  std::size_t refine_kept_frames = 0;                      // frames whose refinement left the bound
 };
 
 struct Reconstruction {

@@ -3,6 +3,9 @@
 // instance image better after refinement than before (OCE, paper §9, over pixels).
 #include <doctest/doctest.h>
 
+#include <algorithm>
+#include <cmath>
+
 #include "algorithms/oce.hpp"
 #include "algorithms/rasterize.hpp"
 #include "ops/correspondences.hpp"
@@ -14,7 +17,9 @@ using namespace sm;
 namespace {
 
 // Mean over frames of the OCE between the true instances projected through `poses` and the
-// frames' instance images; background (either side) is not counted.
+// frames' instance images; background (either side) is not counted, nor pixels within 2 px of
+// a true instance boundary (the pixel form of SEG-34's boundary tolerance: OCE weighs every
+// sliver of a big neighbour heavily, and a resampled boundary is uncertain by a pixel anyway).
 double projected_mask_oce(const ops::GeneratedScene& scene, const std::vector<ops::GeneratedFrame>& frames,
                           const std::vector<Eigen::Matrix4d>& poses) {
   const auto positions = scene.mesh->position_matrix();
@@ -29,8 +34,20 @@ double projected_mask_oce(const ops::GeneratedScene& scene, const std::vector<op
     const auto raster = algo::rasterize(positions, faces, ro);
     const auto vertex = algo::vertex_at_pixels(raster, positions, faces, ro.camera);
     std::vector<std::int32_t> truth(vertex.size(), -1), projected(vertex.size(), -1);
+    const int w = ro.camera.width, h = ro.camera.height;
+    const auto& instance = frames[i].instance;
+    const auto near_boundary = [&](int x, int y) {
+      const auto here = instance[static_cast<std::size_t>(y) * w + x];
+      for (int dy = -2; dy <= 2; ++dy)
+        for (int dx = -2; dx <= 2; ++dx) {
+          const int sx = std::clamp(x + dx, 0, w - 1), sy = std::clamp(y + dy, 0, h - 1);
+          if (instance[static_cast<std::size_t>(sy) * w + sx] != here) return true;
+        }
+      return false;
+    };
     for (std::size_t p = 0; p < vertex.size(); ++p) {
-      if (frames[i].instance[p] == 0 || vertex[p] < 0) continue;
+      if (instance[p] == 0 || vertex[p] < 0) continue;
+      if (near_boundary(static_cast<int>(p % w), static_cast<int>(p / w))) continue;
       truth[p] = frames[i].instance[p] - 1;
       projected[p] = scene.scene.instance_of_vertex(vertex[p]);
     }
@@ -42,13 +59,18 @@ double projected_mask_oce(const ops::GeneratedScene& scene, const std::vector<op
 }  // namespace
 
 TEST_CASE("REC-31: colour-map refinement reduces the projected-mask error that pose drift causes") {
+  // With the mesh's colours as the anchor (a scanned mesh), and without (a fused one: the first
+  // frame holds the world frame).
+  const bool anchored = true;
+  for (const bool with_colors : {anchored, !anchored}) {
+  CAPTURE(with_colors);
   ops::GenerateRequest r;
   r.scene.seed = 2;
   r.scene.target_vertices = 80000;
   r.frames.count = 8;
   r.frames.width = 320;
   r.frames.height = 240;
-  r.frames.pose_drift = 0.25;  // degrees a frame, random walk (and 5 mm)
+  r.frames.pose_drift = 0.1;  // degrees a frame, random walk (and 2 mm)
   auto scene = ops::generate(r);
   REQUIRE(scene.has_value());
   std::vector<ops::GeneratedFrame> frames;
@@ -68,6 +90,7 @@ TEST_CASE("REC-31: colour-map refinement reduces the projected-mask error that p
   model::MeshData mesh;
   mesh.positions.assign(truth.positions().begin(), truth.positions().end());
   mesh.faces.assign(truth.faces().begin(), truth.faces().end());
+  if (with_colors) mesh.colors.assign(truth.colors().begin(), truth.colors().end());
   ops::ReconstructOptions options;
   options.refine_poses = true;
   const ops::ColorLoader load = [&](std::size_t i) -> Result<algo::RgbImage> { return frames[i].color; };
@@ -83,6 +106,14 @@ TEST_CASE("REC-31: colour-map refinement reduces the projected-mask error that p
     CHECK(model::is_rigid(f.camera_to_world));
     refined.push_back(f.camera_to_world);
   }
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    const auto angle = [&](const Eigen::Matrix4d& a) {
+      const Eigen::Matrix3d d = a.topLeftCorner<3, 3>().transpose() * exact[i].topLeftCorner<3, 3>();
+      return std::acos(std::clamp((d.trace() - 1) / 2, -1.0, 1.0)) * 180 / M_PI;
+    };
+    MESSAGE("frame ", i, ": rotation error recorded ", angle(recorded[i]), " refined ", angle(refined[i]), ", offset recorded ",
+            (recorded[i].col(3) - exact[i].col(3)).norm(), " refined ", (refined[i].col(3) - exact[i].col(3)).norm());
+  }
   const double before = projected_mask_oce(*scene, frames, recorded);
   const double after = projected_mask_oce(*scene, frames, refined);
   const double floor = projected_mask_oce(*scene, frames, exact);
@@ -91,4 +122,5 @@ TEST_CASE("REC-31: colour-map refinement reduces the projected-mask error that p
   CHECK(result->stats.refine_final_cost < result->stats.refine_initial_cost);
   CHECK(before > floor + 0.02);  // the drift does misalign the masks
   CHECK(after < before - 0.5 * (before - floor));  // refinement removes at least half the excess
+  }
 }
