@@ -5,9 +5,11 @@
 // frames that see it. Computed once for all frames, so that switching between 3D and 2D, painting
 // in a frame, and projecting 3D labels into frames look pixels up instead of rendering again.
 //
-// Stored compactly: each row of a frame as runs of one vertex (a vertex covers a few pixels, so
-// a run averages several pixels; empty background is one run). At 640×480 a frame of a room
-// costs a few hundred KiB, against 1.2 MiB for a dense int32 map. The cache is recomputable
+// Stored compactly: each row of a frame as runs of one vertex (a vertex covers a pixel or more;
+// background is one run), each run two variable-length integers — the vertex as the zigzag
+// difference from the previous run's (neighbouring surface has neighbouring vertex ids, from
+// marching cubes' block order), and the run's length — so most runs take 2–3 bytes against
+// 4 bytes a pixel for a dense int32 map. A lookup decodes one row. The cache is recomputable
 // from mesh and cameras and is not saved in the document (REC-21).
 
 #include <cstddef>
@@ -34,14 +36,20 @@ class FrameCorrespondence {
   std::vector<std::int32_t> decode() const;
   // Every vertex seen at some pixel, ascending, each once.
   std::vector<std::uint32_t> visible_vertices() const;
-  std::size_t run_count() const { return run_vertex_.size(); }
+  // Row y's pixels, x = 0 … width − 1, into `out` (width entries).
+  void decode_row(int y, std::span<std::int32_t> out) const;
+  std::size_t run_count() const { return runs_; }
   std::size_t bytes() const;
 
  private:
+  // Calls fn(first column, length, vertex) for each run of row y.
+  template <typename Fn>
+  void for_each_run(int y, Fn&& fn) const;
+
   int width_ = 0, height_ = 0;
-  std::vector<std::uint32_t> row_begin_;  // height + 1: row y's runs are [row_begin[y], row_begin[y + 1])
-  std::vector<std::uint16_t> run_start_;  // a run's first column (sides ≤ 16384, model::kMaxImageSide)
-  std::vector<std::int32_t> run_vertex_;  // the vertex along the run, −1: nothing
+  std::size_t runs_ = 0;
+  std::vector<std::uint32_t> row_begin_;  // height + 1 byte offsets into bytes_
+  std::vector<std::uint8_t> bytes_;       // per run: varint zigzag(vertex − previous), varint length
 };
 
 struct CorrespondenceOptions {

@@ -41,7 +41,7 @@ TEST_CASE("REC-20: on a generated scene the cache gives each pixel the vertex of
   REQUIRE(cache.frame_count() == 6);
   REQUIRE(built->frames.size() == 6);
 
-  std::size_t frame = 0, agree = 0, covered = 0;
+  std::size_t frame = 0, agree = 0, covered = 0, bytes = 0;
   REQUIRE(ops::render_frames(*scene, r.frames, [&](const ops::GeneratedFrame& f) -> Status {
             const auto& c = cache.frame(frame);
             CHECK(c.width() == 320);
@@ -53,8 +53,13 @@ TEST_CASE("REC-20: on a generated scene the cache gives each pixel the vertex of
                 ++covered;
                 agree += static_cast<std::uint16_t>(scene->scene.instance_of_vertex(v) + 1) == truth;
               }
-            // Compact: well under half of a dense int32 map.
-            CHECK(c.bytes() < 320u * 240u * 4u / 2u);
+            // Compact: under a quarter of a dense int32 map (measured about a fifth here).
+            CHECK(c.bytes() < 320u * 240u * 4u / 4u);
+            bytes += c.bytes();
+            // decode() agrees with the lookups.
+            const auto dense = c.decode();
+            for (int y = 0; y < c.height(); y += 7)
+              for (int x = 0; x < c.width(); x += 5) CHECK(dense[static_cast<std::size_t>(y) * 320 + x] == c.vertex_at(x, y));
             // Per vertex, the frames: this frame is among those of every vertex it shows.
             for (const auto v : c.visible_vertices()) {
               const auto seeing = cache.frames_seeing(v);
@@ -64,7 +69,8 @@ TEST_CASE("REC-20: on a generated scene the cache gives each pixel the vertex of
             return {};
           }).ok());
   REQUIRE(covered > 100000);
-  MESSAGE("pixels whose cached vertex has the pixel's true instance: ", static_cast<double>(agree) / covered);
+  MESSAGE("pixels whose cached vertex has the pixel's true instance: ", static_cast<double>(agree) / covered,
+          "; bytes a frame ", bytes / 6, " (dense int32: ", 320 * 240 * 4, ")");
   CHECK(static_cast<double>(agree) / covered > 0.99);
 }
 
