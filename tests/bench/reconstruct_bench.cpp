@@ -112,7 +112,9 @@ int main(int argc, char** argv) {
   // Target: faster than Open3D's ScalableTSDFVolume on the same frames (about 170 ms a frame here).
 #ifdef SM_HAVE_OPEN3D
   if (baseline_wanted) {
-  const double baseline = median(theirs) * 1e3;
+  // The target is Open3D's better mode here (without colour it should do less work, yet it
+  // measures slower on this machine: it runs first in each pass and meets fresh pages).
+  const double baseline = std::min(median(theirs), median(theirs_color)) * 1e3;
   report.figure("integrate_640x480_1cm_per_frame_median", median(ours) * 1e3, "ms", baseline);
   report.figure("open3d_scalable_tsdf_per_frame_median", baseline, "ms");
   report.figure("open3d_scalable_tsdf_rgb8_per_frame_median", median(theirs_color) * 1e3, "ms");
