@@ -251,7 +251,7 @@ std::string ColorMapOptions::validate() const {
 GreyImage grey_of(const std::uint8_t* rgb, int width, int height) {
   GreyImage g{width, height, std::vector<float>(static_cast<std::size_t>(width) * height)};
   for (std::size_t p = 0; p < g.pixels.size(); ++p)
-    g.pixels[p] = (0.299f * rgb[3 * p] + 0.587f * rgb[3 * p + 1] + 0.114f * rgb[3 * p + 2]) / 255.0f;
+    g.pixels[p] = grey_level(rgb + 3 * p);
   return g;
 }
 

@@ -67,7 +67,8 @@ ColorMapResult optimize_color_map(const PositionsView& positions, const FacesVie
                                   std::span<const Camera> cameras, const ColorMapOptions& options,
                                   std::span<const float> anchor = {});
 
-// The luma of an RGB image (Rec. 601), in [0, 1].
+// The luma of an RGB colour (Rec. 601), in [0, 1]; of every pixel of an RGB image.
+inline float grey_level(const std::uint8_t* rgb) { return (0.299f * rgb[0] + 0.587f * rgb[1] + 0.114f * rgb[2]) / 255.0f; }
 GreyImage grey_of(const std::uint8_t* rgb, int width, int height);
 
 }  // namespace sm::algo

@@ -112,7 +112,7 @@ Result<Reconstruction> colour_and_record(model::MeshData data, std::vector<Recon
     // A mesh that came with colours anchors the photometric frame (REC-30).
     std::vector<float> anchor;
     if (data.colors.size() == nv)
-      for (const auto& c : data.colors) anchor.push_back(algo::grey_of(c.data(), 1, 1).pixels[0]);
+      for (const auto& c : data.colors) anchor.push_back(algo::grey_level(c.data()));
     const auto refined = algo::optimize_color_map(positions, faces, grey, cameras, options.refine, anchor);
     for (std::size_t i = 0; i < frames.size(); ++i) {
       Eigen::Matrix4d pose = refined.world_to_camera[i].inverse();
