@@ -85,13 +85,14 @@ TEST_CASE("REC-13: a trajectory with a non-finite pose exits non-zero and writes
   CHECK(!fs::exists(out));
 }
 
-TEST_CASE("REC-22: reconstruct --mesh colours a given mesh from the frames, without depth, and stores the frames") {
+TEST_CASE("REC-22: reconstruct --mesh colours a given mesh from the frames, without depth, and stores the frames (poses refined)") {
   GeneratedFolder g;
   fs::remove_all(g.scene / "depth");  // a mesh and colour frames are all it needs
   const fs::path out = g.scene / "coloured.smk";
   auto r = scenemark({"reconstruct", g.scene.string(), "--trajectory", (g.scene / "trajectory.log").string(), "--mesh",
-                      (g.scene / "scene.ply").string(), "-o", out.string()});
+                      (g.scene / "scene.ply").string(), "--refine-poses", "-o", out.string()});
   REQUIRE_MESSAGE(r.exit_code == 0, r.err);
+  CHECK(r.err.find("poses refined") != std::string::npos);  // REC-30: the flag reaches the command
   auto store = format::DocumentStore::open(out, format::OpenMode::read);
   REQUIRE(store.has_value());
   const auto& doc = store->history().current();
