@@ -116,7 +116,7 @@ int main(int argc, char** argv) {
   // measures slower on this machine: it runs first in each pass and meets fresh pages).
   const double baseline = std::min(median(theirs), median(theirs_color)) * 1e3;
   report.figure("integrate_640x480_1cm_per_frame_median", median(ours) * 1e3, "ms", baseline);
-  report.figure("open3d_scalable_tsdf_per_frame_median", baseline, "ms");
+  report.figure("open3d_scalable_tsdf_per_frame_median", median(theirs) * 1e3, "ms");
   report.figure("open3d_scalable_tsdf_rgb8_per_frame_median", median(theirs_color) * 1e3, "ms");
   report.figure("marching_cubes_room_1cm", median(ours_mc), "s", 0.3);
   report.figure("open3d_extract_triangle_mesh", median(theirs_mc), "s");
