@@ -19,6 +19,7 @@ add_library(sm_ops STATIC
   op.cpp
   refine.cpp
   reconstruct.cpp
+  correspondences.cpp
   region_table.cpp
   render.cpp
   scannet_categories.cpp
