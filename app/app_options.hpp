@@ -9,14 +9,14 @@
 namespace sm::app {
 
 struct AppOptions {
-  std::string document;     // .smk to open, or a .ply/.obj mesh to import beside itself
+  std::string document;     // .smk to open, or a .ply/.obj mesh or ScanNet scan folder to import beside itself
   std::string self_test;    // a script of input events to play (tests, docs screenshots)
   std::string bench_out;    // --bench FILE: measure and write "metric value" lines to FILE
   long long bench_launch_ns = 0;  // --bench-launch NS: steady clock when the bench driver forked
   int width = 1280, height = 860;  // initial window size
 
   static constexpr const char* kUsage =
-      "usage: scenemark-app [DOC.smk | MESH.ply | MESH.obj] [--size WxH] [--self-test SCRIPT]\n"
+      "usage: scenemark-app [DOC.smk | MESH.ply | MESH.obj | SCANNET_DIR] [--size WxH] [--self-test SCRIPT]\n"
       "                     [--bench FILE [--bench-launch NS]]\n";
 };
 

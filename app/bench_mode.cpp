@@ -34,6 +34,12 @@ void run_bench(MainFrame& frame, const std::string& out_path, long long launch_n
                           std::chrono::steady_clock::now().time_since_epoch()).count();
   if (launch_ns > 0) std::fprintf(out, "start_open %.6f s\n", static_cast<double>(now_ns - launch_ns) * 1e-9);
   std::fprintf(out, "open %.6f s\n", open_seconds);
+  if (!frame.session().is_open()) {
+    // No document: the start alone (window, GL context, first frame), the baseline of start_open.
+    std::fclose(out);
+    frame.Close(true);
+    return;
+  }
   std::fprintf(out, "vertices %zu count\n", frame.session().document().mesh().vertex_count());
   std::fprintf(out, "coarse_faces %zu count\n", view.coarse_faces());
 

@@ -2,6 +2,7 @@
 // --bench FILE: timings of the live app on the document it opened, written as
 // "metric value unit" lines for tests/bench/app_bench to report. Measures:
 //   start_open     launch (the driver's clock) → first frame of the opened document drawn
+//                  (without a document: → first frame of the empty view, the baseline)
 //   open           DocumentStore::open plus GPU upload, inside the app
 //   redraw_moving  one navigation step drawn (coarse level while the camera moves)
 //   redraw_still   one frame at full detail (after the camera settles)

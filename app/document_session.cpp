@@ -3,7 +3,6 @@
 #include <algorithm>
 
 #include "app/change_meta.hpp"
-#include "format/mesh_io.hpp"
 
 namespace sm::app {
 
@@ -29,6 +28,8 @@ Status DocumentSession::notify(Status status) {
 }
 
 Status DocumentSession::open(const std::filesystem::path& path) {
+  import_warnings_.clear();
+  if (std::filesystem::is_directory(path)) return import_scannet(path, document_path_for(path));
   const std::string ext = lower_extension(path);
   if (ext == ".ply" || ext == ".obj") return import_mesh(path, document_path_for(path));
   if (!std::filesystem::exists(path)) return Error(ErrorCode::io, "no such file", path.string());
@@ -36,24 +37,29 @@ Status DocumentSession::open(const std::filesystem::path& path) {
   return adopt(format::DocumentStore::open(path, format::OpenMode::write));
 }
 
-Status DocumentSession::import_mesh(const std::filesystem::path& mesh_path, const std::filesystem::path& document) {
-  auto data = format::read_mesh(mesh_path);
-  if (!data) return data.error();
-  auto mesh = model::Mesh::create(std::move(*data));
-  if (!mesh) return mesh.error().within(mesh_path.string());
-  ops::History history{model::Document(*mesh)};
-  const std::string source = mesh_path.filename().string();
-  auto recorded = history.edit(change_meta("Import " + source),
-                               [&](ops::ChangeBuilder& b) -> Status { return b.set_metadata("source", source); });
-  if (!recorded) return recorded.error();
-  return adopt(format::DocumentStore::create(document, std::move(history)));
+Status DocumentSession::create(const std::filesystem::path& document, Result<format::SceneImport> scene) {
+  if (!scene) return scene.error();
+  import_warnings_ = scene->warnings;
+  return adopt(format::create_document(document, *scene, change_meta("")));
 }
 
-std::filesystem::path DocumentSession::document_path_for(const std::filesystem::path& mesh) {
-  std::filesystem::path candidate = mesh;
-  candidate.replace_extension(".smk");
+Status DocumentSession::import_mesh(const std::filesystem::path& mesh, const std::filesystem::path& document) {
+  return create(document, format::read_mesh_import(mesh));
+}
+
+Status DocumentSession::import_scannet(const std::filesystem::path& folder, const std::filesystem::path& document) {
+  // Label classes from the built-in ScanNet table; a label it lacks is a warning (IO-6).
+  return create(document, format::read_scannet_import(folder, {}));
+}
+
+std::filesystem::path DocumentSession::document_path_for(const std::filesystem::path& source) {
+  std::filesystem::path bare = source.lexically_normal();
+  if (!bare.has_filename()) bare = bare.parent_path();  // "scan/" names the folder "scan"
+  const bool folder = std::filesystem::is_directory(source);
+  const std::string stem = folder ? bare.filename().string() : bare.stem().string();
+  std::filesystem::path candidate = bare.parent_path() / (stem + ".smk");
   for (int n = 2; std::filesystem::exists(candidate); ++n)
-    candidate = mesh.parent_path() / (mesh.stem().string() + "-" + std::to_string(n) + ".smk");
+    candidate = bare.parent_path() / (stem + "-" + std::to_string(n) + ".smk");
   return candidate;
 }
 
@@ -106,6 +112,18 @@ Status DocumentSession::redo() {
   auto done = store_->redo(change_meta(""));
   if (!done) return done.error();
   return notify({});
+}
+
+}  // namespace sm::app
+
+namespace sm::app {
+
+Result<std::size_t> DocumentSession::go_to(std::size_t point) {
+  if (!store_) return Error(ErrorCode::precondition, "no document is open");
+  auto steps = store_->go_to(point, change_meta(""));
+  // Steps taken before a failure are real changes: the views must show them either way.
+  if (listener_) listener_();
+  return steps;
 }
 
 }  // namespace sm::app

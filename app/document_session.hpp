@@ -7,8 +7,10 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "format/document_store.hpp"
+#include "format/scene_import.hpp"
 
 namespace sm::app {
 
@@ -27,9 +29,14 @@ class DocumentSession {
   // Unsaved changes live in the journal (durable, but not yet folded into the file).
   bool dirty() const { return store_ && store_->journaled_changes() > 0; }
 
-  // Opens a .smk (replaying its journal), or imports a .ply/.obj into a new .smk beside it.
+  // Opens a .smk (replaying its journal), or imports a .ply/.obj mesh or a ScanNet scan folder
+  // into a new .smk beside it.
   Status open(const std::filesystem::path& path);
+  // The same code path as `scenemark import MESH` / `import scannet` (format/scene_import.hpp).
   Status import_mesh(const std::filesystem::path& mesh, const std::filesystem::path& document);
+  Status import_scannet(const std::filesystem::path& folder, const std::filesystem::path& document);
+  // What the last import warned about (each names the file and the entry).
+  const std::vector<std::string>& import_warnings() const { return import_warnings_; }
   Status save();
   Status save_as(const std::filesystem::path& path);
   void close();
@@ -41,16 +48,22 @@ class DocumentSession {
   Status commit(ops::Change change);
   Status undo();
   Status redo();
+  // Undo or redo step by step to a point of the history (ops::History::go_to), each step
+  // journaled; listeners hear once, at the end. Returns the number of steps.
+  Result<std::size_t> go_to(std::size_t point);
 
-  // Where importing `mesh` puts its document: MESH.smk, or MESH-2.smk … when that is taken.
-  static std::filesystem::path document_path_for(const std::filesystem::path& mesh);
+  // Where importing `source` puts its document: MESH.smk for a mesh, FOLDER.smk beside a scan
+  // folder, or NAME-2.smk … when that is taken.
+  static std::filesystem::path document_path_for(const std::filesystem::path& source);
 
  private:
   Status adopt(Result<format::DocumentStore> store);
   Status notify(Status status);
+  Status create(const std::filesystem::path& document, Result<format::SceneImport> scene);
 
   std::optional<format::DocumentStore> store_;
   Listener listener_;
+  std::vector<std::string> import_warnings_;
 };
 
 }  // namespace sm::app

@@ -14,7 +14,17 @@ std::function<void(const std::string&)>& observer() {
   static std::function<void(const std::string&)> o;
   return o;
 }
+wxDialog* open_dialog = nullptr;  // the one being shown (modal: at most one at a time)
 }  // namespace
+
+bool error_dialog_open() { return open_dialog != nullptr; }
+
+bool error_dialog_has_focus() {
+  if (!open_dialog || !open_dialog->IsShownOnScreen()) return false;
+  for (wxWindow* w = wxWindow::FindFocus(); w; w = w->GetParent())
+    if (w == open_dialog) return true;
+  return false;
+}
 
 void set_error_observer(std::function<void(const std::string&)> o) { observer() = std::move(o); }
 
@@ -35,7 +45,9 @@ void show_error(wxWindow* parent, const std::string& what, const Error& error) {
   dialog.CentreOnParent();
   ok->SetFocus();
   if (observer()) observer()(text);
+  open_dialog = &dialog;
   dialog.ShowModal();
+  open_dialog = nullptr;
 }
 
 }  // namespace sm::app

@@ -16,5 +16,9 @@ void show_error(wxWindow* parent, const std::string& what, const Error& error);
 
 // Told of every error dialog as it opens (the self-test answers it with real key presses).
 void set_error_observer(std::function<void(const std::string& text)> observer);
+// Whether an error dialog is open, and whether it is on screen with the keyboard focus (a key
+// pressed before that would go to the window behind it).
+bool error_dialog_open();
+bool error_dialog_has_focus();
 
 }  // namespace sm::app

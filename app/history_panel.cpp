@@ -1,21 +1,37 @@
 #include "app/history_panel.hpp"
 
 #include <wx/datetime.h>
+#include <wx/settings.h>
+
+#include "app/ui_text.hpp"
 
 namespace sm::app {
 
-HistoryPanel::HistoryPanel(wxWindow* parent, const DocumentSession& session)
+namespace {
+enum Column { number, mark, title, author, time };
+}
+
+HistoryPanel::HistoryPanel(wxWindow* parent, const DocumentSession& session, std::function<void(std::size_t)> jump)
     : wxListCtrl(parent, wxID_ANY, wxDefaultPosition, wxDefaultSize, wxLC_REPORT | wxLC_VIRTUAL | wxLC_SINGLE_SEL),
       session_(session) {
   AppendColumn("#", wxLIST_FORMAT_RIGHT, 36);
-  AppendColumn("Change", wxLIST_FORMAT_LEFT, 170);
+  AppendColumn("", wxLIST_FORMAT_CENTER, 22);
+  AppendColumn("Change", wxLIST_FORMAT_LEFT, 160);
   AppendColumn("Author", wxLIST_FORMAT_LEFT, 70);
   AppendColumn("Time", wxLIST_FORMAT_LEFT, 120);
+  unreachable_.SetTextColour(wxSystemSettings::GetColour(wxSYS_COLOUR_GRAYTEXT));
+  SetToolTip(ui("Double-click a change to go back (or forward) to the document as it was right after it"));
+  Bind(wxEVT_LIST_ITEM_ACTIVATED, [jump = std::move(jump)](wxListEvent& e) {
+    if (e.GetIndex() >= 0) jump(static_cast<std::size_t>(e.GetIndex()));
+  });
 }
 
 void HistoryPanel::document_changed() {
-  // Virtual: rows are read on demand, so a history of thousands of changes costs nothing here.
-  const long n = session_.is_open() ? static_cast<long>(session_.history().changes().size()) : 0;
+  // Virtual: rows are read on demand, so a history of thousands of changes costs nothing here
+  // beyond the one pass that finds each row's point.
+  points_ = session_.is_open() ? session_.history().change_points() : std::vector<std::optional<std::size_t>>{};
+  current_point_ = session_.is_open() ? session_.history().current_point() : 0;
+  const long n = static_cast<long>(points_.size());
   SetItemCount(n);
   Refresh();
   if (n > 0) EnsureVisible(n - 1);
@@ -27,12 +43,17 @@ wxString HistoryPanel::OnGetItemText(long item, long column) const {
   if (item < 0 || static_cast<std::size_t>(item) >= changes.size()) return {};
   const ops::Change& c = changes[static_cast<std::size_t>(item)];
   switch (column) {
-    case 0: return wxString::Format("%ld", item + 1);
-    case 1: return wxString::FromUTF8(c.title);
-    case 2: return wxString::FromUTF8(c.author);
-    case 3: return wxDateTime(static_cast<wxLongLong>(c.time_ms)).Format("%Y-%m-%d %H:%M:%S");
+    case number: return wxString::Format("%ld", item + 1);
+    case mark: return point_of(static_cast<std::size_t>(item)) == current_point_ ? ui("▶") : wxString();
+    case title: return wxString::FromUTF8(c.title);
+    case author: return wxString::FromUTF8(c.author);
+    case time: return wxDateTime(static_cast<wxLongLong>(c.time_ms)).Format("%Y-%m-%d %H:%M:%S");
     default: return {};
   }
+}
+
+wxItemAttr* HistoryPanel::OnGetItemAttr(long item) const {
+  return item >= 0 && point_of(static_cast<std::size_t>(item)) ? nullptr : &unreachable_;
 }
 
 }  // namespace sm::app

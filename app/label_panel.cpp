@@ -3,6 +3,7 @@
 #include <wx/bitmap.h>
 #include <wx/button.h>
 #include <wx/colordlg.h>
+#include <wx/filedlg.h>
 #include <wx/dcmemory.h>
 #include <wx/imaglist.h>
 #include <wx/sizer.h>
@@ -11,6 +12,7 @@
 #include <algorithm>
 
 #include "app/ui_text.hpp"
+#include "format/label_specs.hpp"
 #include "ops/label_set.hpp"
 
 namespace sm::app {
@@ -36,8 +38,9 @@ std::string lower(std::string s) {
 }  // namespace
 
 LabelPanel::LabelPanel(wxWindow* parent, DocumentSession& session, std::function<void(model::LabelId)> assign,
-                       std::function<void(const std::string&, const Error&)> failed)
-    : wxPanel(parent), session_(session), assign_(std::move(assign)), failed_(std::move(failed)) {
+                       std::function<void(const std::string&, const Error&)> failed,
+                       std::function<void(const std::string&)> said)
+    : wxPanel(parent), session_(session), assign_(std::move(assign)), failed_(std::move(failed)), loaded_(std::move(said)) {
   auto* sizer = new wxBoxSizer(wxVERTICAL);
   search_ = new wxSearchCtrl(this, wxID_ANY);
   search_->SetDescriptiveText("Search labels");
@@ -46,7 +49,7 @@ LabelPanel::LabelPanel(wxWindow* parent, DocumentSession& session, std::function
   list_->AppendColumn("Key", wxLIST_FORMAT_LEFT, 40);
   list_->AppendColumn("Label", wxLIST_FORMAT_LEFT, 180);
   sizer->Add(list_, 1, wxEXPAND | wxLEFT | wxRIGHT, 4);
-  auto* buttons = new wxGridSizer(2, 3, 2, 2);
+  auto* buttons = new wxGridSizer(0, 3, 2, 2);
   auto button = [&](const wxString& text, std::function<void()> action) {
     auto* b = new wxButton(this, wxID_ANY, text, wxDefaultPosition, wxDefaultSize, wxBU_EXACTFIT);
     b->Bind(wxEVT_BUTTON, [action](wxCommandEvent&) { action(); });
@@ -60,6 +63,7 @@ LabelPanel::LabelPanel(wxWindow* parent, DocumentSession& session, std::function
   button(ui("Colour…"), [this] { recolor_label(); });
   button(ui("Delete"), [this] { delete_label(); });
   button(ui("Clear"), [this] { assign_(model::LabelId::none); });
+  button(ui("Load TSV…"), [this] { load_labels(); });
   sizer->Add(buttons, 0, wxEXPAND | wxALL, 4);
   SetSizer(sizer);
   search_->Bind(wxEVT_TEXT, [this](wxCommandEvent&) { refill(); });
@@ -149,6 +153,32 @@ void LabelPanel::delete_label() {
   if (!id || !session_.is_open()) return;
   const std::string name = session_.document().label(*id)->name;
   run("Delete label " + name, [&](ops::ChangeBuilder& b) { return b.delete_label(*id); });
+}
+
+void LabelPanel::load_labels() {
+  if (!session_.is_open()) return;
+  wxFileDialog ask(this, "Load a label table", wxString::FromUTF8(session_.folder().string()), "",
+                   "Label tables (*.tsv;*.txt)|*.tsv;*.txt|All files|*", wxFD_OPEN | wxFD_FILE_MUST_EXIST);
+  if (ask.ShowModal() == wxID_OK) load_labels(ask.GetPath().utf8_string());
+}
+
+void LabelPanel::load_labels(const std::filesystem::path& path) {
+  if (!session_.is_open()) return;
+  auto table = format::read_label_table(path);
+  if (!table) return failed_("Cannot load labels from " + path.filename().string(), table.error());
+  const std::vector<ops::LabelSpec> specs = format::label_specs(*table);
+  ops::LabelImport outcome;
+  const std::string title = "Load labels from " + path.filename().string();
+  if (Status s = session_.edit(title, [&](ops::ChangeBuilder& b) -> Status {
+        auto r = ops::import_labels(b, specs);
+        if (!r) return r.error();
+        outcome = *r;
+        return {};
+      });
+      !s)
+    return failed_("Cannot load labels from " + path.filename().string(), s.error());
+  loaded_(title + " (" + format::to_string(table->kind()) + "): " + std::to_string(outcome.created) + " created, " +
+          std::to_string(outcome.updated) + " updated, " + std::to_string(outcome.unchanged) + " unchanged");
 }
 
 }  // namespace sm::app

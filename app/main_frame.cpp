@@ -44,9 +44,12 @@ MainFrame::MainFrame(wxSize size) : wxFrame(nullptr, wxID_ANY, "scenemark", wxDe
   };
   labels_ = section("Labels", [&](wxWindow* p) {
     return new LabelPanel(p, session_, [this](model::LabelId l) { assign_label(l); },
-                          [this](const std::string& what, const Error& e) { command_failed(what, e); });
+                          [this](const std::string& what, const Error& e) { command_failed(what, e); },
+                          [this](const std::string& said) { status(said); });
   }, 3);
-  history_ = section("History", [&](wxWindow* p) { return new HistoryPanel(p, session_); }, 2);
+  history_ = section("History", [&](wxWindow* p) {
+    return new HistoryPanel(p, session_, [this](std::size_t row) { go_to_change(row); });
+  }, 2);
   frames_ = section("Frame", [&](wxWindow* p) {
     return new FramePanel(p, session_, [this](std::optional<std::size_t> f) { view_->set_frame(f); });
   }, 2);
@@ -90,10 +93,20 @@ bool MainFrame::open_path(const std::string& path) {
     status("Restored " + std::to_string(journal.replayed) + " unsaved changes from the journal");
   else
     status("Opened " + session_.path().filename().string());
+  report_import_warnings();
   if (!journal.problem.empty())
     show_error(this, "The journal of " + session_.path().filename().string() + " ends early",
                Error(ErrorCode::corrupt_data, journal.problem));
   return true;
+}
+
+void MainFrame::report_import_warnings() {
+  const auto& warnings = session_.import_warnings();
+  if (warnings.empty()) return;
+  // Warnings are about the data, not failures: the status bar says how many, stderr lists them.
+  for (const auto& w : warnings) std::fprintf(stderr, "scenemark-app: warning: %s\n", w.c_str());
+  status("Imported " + session_.path().filename().string() + " with " + std::to_string(warnings.size()) +
+         (warnings.size() == 1 ? " warning: " : " warnings, the first: ") + warnings.front());
 }
 
 bool MainFrame::save() {
@@ -118,6 +131,25 @@ void MainFrame::redo() {
   const std::string title = session_.history().redo_title();
   if (Status s = session_.redo(); !s) return command_failed("Cannot redo " + title, s.error());
   status("Redid " + title);
+}
+
+void MainFrame::go_to_change(std::size_t row) {
+  if (!session_.is_open() || segmenting() || row >= session_.history().changes().size()) return;
+  const std::string title = session_.history().changes()[row].title;
+  const std::string name = "#" + std::to_string(row + 1) + " " + title;
+  const auto point = history_->point_of(row);
+  if (!point) {
+    // Undone, then replaced by a newer change: redo no longer reaches it, but it stays listed.
+    status("Change " + name + " is not on the undo / redo path any more (a later change replaced it)");
+    wxBell();
+    return;
+  }
+  const bool back = *point < session_.history().current_point();
+  auto steps = session_.go_to(*point);
+  if (!steps) return command_failed("Cannot go to change " + name, steps.error());
+  if (*steps == 0) return status("The document is already as it was after " + name);
+  status(std::string(back ? "Went back" : "Went forward") + " to " + name + " (" + std::to_string(*steps) +
+         (back ? " undo" : " redo") + (*steps == 1 ? " step" : " steps") + ", each in the history)");
 }
 
 void MainFrame::document_changed() {

@@ -28,6 +28,8 @@ class MainFrame : public wxFrame {
   bool save();
   void undo();
   void redo();
+  // Goes back (or forward) to the document as it was right after change `row` (History panel).
+  void go_to_change(std::size_t row);
   void assign_label(model::LabelId label);
   void start_segmentation();
   bool segmenting() const { return segment_ != nullptr; }
@@ -36,6 +38,7 @@ class MainFrame : public wxFrame {
   SceneView& view() { return *view_; }
   LabelPanel& labels() { return *labels_; }
   FramePanel& frames() { return *frames_; }
+  HistoryPanel& history() { return *history_; }
   void status(const std::string& text);
   // Unattended runs (self-test, bench) also print the status line to stderr, for their logs.
   void echo_status(bool on) { echo_status_ = on; }
@@ -47,6 +50,8 @@ class MainFrame : public wxFrame {
   void update_menus();
   void update_title();
   void update_coverage();
+  void report_import_warnings();
+  void import_dialog(bool scannet);
   void stroke(StrokeTool tool, std::vector<model::VertexIndex> vertices);
   void pick(std::optional<model::RegionId> region);
   void command_failed(const std::string& what, const Error& error);

@@ -2,6 +2,7 @@
 // will revert ("Undo Merge 2 regions"), read from the history.
 #include <wx/aboutdlg.h>
 #include <wx/config.h>
+#include <wx/dirdlg.h>
 #include <wx/filedlg.h>
 #include <wx/menu.h>
 #include <wx/msgdlg.h>
@@ -18,6 +19,8 @@ namespace sm::app {
 namespace {
 enum MenuId {
   id_import = wxID_HIGHEST + 1,
+  id_import_scannet,
+  id_label_load,
   id_color_rgb,
   id_color_supervertex,
   id_color_region,
@@ -49,6 +52,8 @@ void MainFrame::build_menus() {
   auto* file = new wxMenu;
   file->Append(wxID_OPEN, ui("&Open…\tCtrl+O"), "Open a document (.smk) or a mesh (imported beside itself)");
   file->Append(id_import, ui("&Import mesh…\tCtrl+I"), "Create a new document from a PLY or OBJ mesh");
+  file->Append(id_import_scannet, ui("Import &ScanNet scan…\tCtrl+Shift+I"),
+               "Create a new document from a ScanNet scan folder (mesh, segments, aggregation)");
   recent_menu_ = new wxMenu;
   file->AppendSubMenu(recent_menu_, "Open &recent");
   file->AppendSeparator();
@@ -91,6 +96,7 @@ void MainFrame::build_menus() {
   labels->Append(id_label_rename, ui("&Rename label…"));
   labels->Append(id_label_recolor, ui("Re&colour label…"));
   labels->Append(id_label_delete, "&Delete label");
+  labels->Append(id_label_load, ui("&Load label table (ScanNet TSV)…"));
   labels->AppendSeparator();
   labels->Append(id_label_clear, "&Clear the selected region's label\tDelete");
 
@@ -115,6 +121,32 @@ void MainFrame::build_menus() {
   }, wxID_FILE1, wxID_FILE9);
 }
 
+void MainFrame::import_dialog(bool scannet) {
+  std::filesystem::path source;
+  if (scannet) {
+    wxDirDialog folder(this, "Import a ScanNet scan folder", "", wxDD_DEFAULT_STYLE | wxDD_DIR_MUST_EXIST);
+    if (folder.ShowModal() != wxID_OK) return;
+    source = folder.GetPath().utf8_string();
+  } else {
+    wxFileDialog mesh(this, "Import a mesh", "", "", kMeshFilter, wxFD_OPEN | wxFD_FILE_MUST_EXIST);
+    if (mesh.ShowModal() != wxID_OK) return;
+    source = mesh.GetPath().utf8_string();
+  }
+  const auto suggested = DocumentSession::document_path_for(source);
+  wxFileDialog target(this, "Create the document", wxString::FromUTF8(suggested.parent_path().string()),
+                      wxString::FromUTF8(suggested.filename().string()), "scenemark documents (*.smk)|*.smk",
+                      wxFD_SAVE | wxFD_OVERWRITE_PROMPT);
+  if (target.ShowModal() != wxID_OK) return;
+  wxBusyCursor busy;
+  const std::filesystem::path document = target.GetPath().utf8_string();
+  Status s = scannet ? session_.import_scannet(source, document) : session_.import_mesh(source, document);
+  if (!s) return show_error(this, "Cannot import " + source.string(), s.error());
+  recent_.AddFileToHistory(wxString::FromUTF8(session_.path().string()));
+  status("Imported " + source.filename().string() +
+         (session_.document().is_segmented() ? "" : " — Tools ▸ Segment automatically to start"));
+  report_import_warnings();
+}
+
 void MainFrame::update_menus() {
   wxMenuBar* bar = GetMenuBar();
   const bool open = session_.is_open();
@@ -127,7 +159,7 @@ void MainFrame::update_menus() {
   bar->Enable(wxID_REDO, can_redo);
   for (int id : {int(wxID_SAVE), int(wxID_SAVEAS), int(id_segment), int(id_fit), int(id_view_top), int(id_view_front),
                  int(id_view_side), int(id_view_iso), int(id_largest_unlabelled), int(id_label_new), int(id_label_rename),
-                 int(id_label_recolor), int(id_label_delete), int(id_label_clear)})
+                 int(id_label_recolor), int(id_label_delete), int(id_label_clear), int(id_label_load)})
     bar->Enable(id, open);
   const bool frames = open && !session_.document().frames().empty();
   bar->Enable(id_frame_previous, frames);
@@ -141,22 +173,8 @@ void MainFrame::on_menu(wxCommandEvent& event) {
       if (ask.ShowModal() == wxID_OK) open_path(ask.GetPath().utf8_string());
       return;
     }
-    case id_import: {
-      wxFileDialog mesh(this, "Import a mesh", "", "", kMeshFilter, wxFD_OPEN | wxFD_FILE_MUST_EXIST);
-      if (mesh.ShowModal() != wxID_OK) return;
-      const std::filesystem::path source = mesh.GetPath().utf8_string();
-      const auto suggested = DocumentSession::document_path_for(source);
-      wxFileDialog target(this, "Create the document", wxString::FromUTF8(suggested.parent_path().string()),
-                          wxString::FromUTF8(suggested.filename().string()), "scenemark documents (*.smk)|*.smk",
-                          wxFD_SAVE | wxFD_OVERWRITE_PROMPT);
-      if (target.ShowModal() != wxID_OK) return;
-      wxBusyCursor busy;
-      if (Status s = session_.import_mesh(source, target.GetPath().utf8_string()); !s)
-        return show_error(this, "Cannot import " + source.string(), s.error());
-      recent_.AddFileToHistory(wxString::FromUTF8(session_.path().string()));
-      status("Imported " + source.filename().string() + " — Tools ▸ Segment automatically to start");
-      return;
-    }
+    case id_import: import_dialog(false); return;
+    case id_import_scannet: import_dialog(true); return;
     case wxID_SAVE: save(); return;
     case wxID_SAVEAS: {
       if (!session_.is_open()) return;
@@ -209,6 +227,7 @@ void MainFrame::on_menu(wxCommandEvent& event) {
     case id_label_rename: labels_->rename_label(); return;
     case id_label_recolor: labels_->recolor_label(); return;
     case id_label_delete: labels_->delete_label(); return;
+    case id_label_load: labels_->load_labels(); return;
     case id_label_clear: assign_label(model::LabelId::none); return;
     case id_controls:
       wxMessageBox(

@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <set>
 
 namespace sm::app {
 
@@ -270,8 +271,8 @@ void SceneView::on_size(wxSizeEvent& event) {
 
 SceneView::Timing SceneView::draw_now(bool coarse) {
   Timing t;
+  if (!make_current()) return t;  // (the renderer exists only once GL is up)
   t.coarse = coarse && renderer_->coarse_faces() > 0;
-  if (!make_current()) return t;
   const auto start = std::chrono::steady_clock::now();
   renderer_->draw(request(coarse));
   glFinish();
@@ -329,6 +330,41 @@ std::optional<std::pair<wxPoint, wxPoint>> SceneView::boundary_stroke() {
         for (int k = 1; k <= kRun && clean; ++k)
           clean = region_at({x - k, y}) == left && region_at({x + 1 + k, y}) == right;
         if (clean) return std::pair{wxPoint(x - kRun + 2, y), wxPoint(x + kRun - 1, y)};
+      }
+    }
+  }
+  return std::nullopt;
+}
+
+std::optional<model::SupervertexIndex> SceneView::supervertex_at(wxPoint window_point) {
+  if (!session_.is_open() || !session_.document().is_segmented()) return std::nullopt;
+  const wxPoint p = to_pixels(window_point);
+  const auto v = vertex_at(ids(), session_.document().mesh(), p.x, p.y);
+  if (!v) return std::nullopt;
+  return session_.document().segmentation()->supervertex_of(*v);
+}
+
+std::optional<std::pair<wxPoint, wxPoint>> SceneView::region_stroke() {
+  const wxSize size = GetClientSize();
+  constexpr int kMargin = 3, kShortest = 16;  // pixels kept off the region's edge; shortest stroke
+  for (int dy = 0; dy < size.y / 3; dy += 7) {
+    for (int sign : {1, -1}) {
+      const int y = size.y / 2 + sign * dy;
+      // Runs of one region along the row; try each long enough one.
+      for (int x = size.x / 4; x < 3 * size.x / 4;) {
+        const auto region = region_at({x, y});
+        int end = x + 1;
+        while (end < 3 * size.x / 4 && region_at({end, y}) == region) ++end;
+        const int from = x + kMargin, to = end - 1 - kMargin;
+        x = end;
+        if (!region || to - from < kShortest) continue;
+        const auto first = supervertex_at({from, y}), last = supervertex_at({to, y});
+        if (!first || !last || *first == *last) continue;
+        std::set<model::SupervertexIndex> touched;
+        for (int k = from; k <= to; ++k)
+          if (auto s = supervertex_at({k, y})) touched.insert(*s);
+        if (touched.size() < session_.document().region(*region)->supervertices.size())
+          return std::pair{wxPoint(from, y), wxPoint(to, y)};
       }
     }
   }

@@ -64,8 +64,12 @@ class SceneView : public wxGLCanvas {
   // Screen (window) positions of the vertices of two neighbouring regions, near the centre of
   // the view: where a test's stroke across one boundary starts and ends.
   std::optional<std::pair<wxPoint, wxPoint>> boundary_stroke();
+  // A stroke inside one region, its ends on different supervertices, touching some but not all
+  // of the region's supervertices: where a test's extract or split stroke goes.
+  std::optional<std::pair<wxPoint, wxPoint>> region_stroke();
   // The region under a window position (through the id buffer).
   std::optional<model::RegionId> region_at(wxPoint window_point);
+  std::optional<model::SupervertexIndex> supervertex_at(wxPoint window_point);
   std::size_t last_color_upload_vertices() const { return last_upload_vertices_; }
 
  private:

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "app/error_dialog.hpp"
+#include "app/history_panel.hpp"
 #include "app/main_frame.hpp"
 #include "format/image_io.hpp"
 
@@ -15,7 +16,12 @@ namespace sm::app {
 
 namespace {
 constexpr int kTickMs = 60;
-constexpr double kExpectTimeout = 20;  // seconds an expect-* may wait (llvmpipe can be slow)
+constexpr double kExpectTimeout = 40;  // seconds an expect-* may wait (llvmpipe under load is slow)
+constexpr int kStableTicks = 3;        // a view size unchanged this many ticks has settled
+
+double seconds_since(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+}
 
 bool parse_key(const std::string& spec, int& code, int& modifiers) {
   modifiers = wxMOD_NONE;
@@ -33,7 +39,8 @@ bool parse_key(const std::string& spec, int& code, int& modifiers) {
 }  // namespace
 
 SelfTest::SelfTest(MainFrame& frame, std::vector<std::string> lines)
-    : frame_(frame), lines_(std::move(lines)), timer_(this) {
+    : frame_(frame), lines_(std::move(lines)), started_(std::chrono::steady_clock::now()),
+      step_started_(started_), timer_(this) {
   set_error_observer([this](const std::string& text) { errors_seen_.push_back(text); });
   Bind(wxEVT_TIMER, &SelfTest::on_tick, this);
   timer_.Start(kTickMs);
@@ -58,8 +65,11 @@ void SelfTest::on_tick(wxTimerEvent&) {
 }
 
 void SelfTest::tick() {
-  elapsed_ += kTickMs / 1000.0;
-  if (elapsed_ > kTimeoutSeconds) return fail("the script took longer than its timeout");
+  if (seconds_since(started_) > kTimeoutSeconds) return fail("the script took longer than its timeout");
+  // The view's size, tick by tick: strokes wait until it has settled (window mapped, laid out).
+  const wxSize size = frame_.view().GetClientSize();
+  stable_ticks_ = size == last_view_size_ ? stable_ticks_ + 1 : 0;
+  last_view_size_ = size;
   while (line_ < lines_.size()) {
     std::string line = lines_[line_];
     if (auto hash = line.find('#'); hash != std::string::npos) line.erase(hash);
@@ -73,7 +83,8 @@ void SelfTest::tick() {
     std::fprintf(stderr, "self-test: ok: %s\n", line.c_str());
     ++line_;
     phase_ = 0;
-    waited_ = 0;
+    waited_ms_ = 0;
+    step_started_ = std::chrono::steady_clock::now();
     return;  // one command per tick: let the events it caused be handled first
   }
   finished_ = true;
@@ -88,8 +99,7 @@ SelfTest::Step SelfTest::run(const std::string& line) {
   SceneView& view = frame_.view();
   const auto waiting = [&](bool done, const std::string& what) {
     if (done) return Step::next;
-    waited_ += kTickMs / 1000.0;
-    if (waited_ > kExpectTimeout) {
+    if (seconds_since(step_started_) > kExpectTimeout) {
       fail("timed out waiting for " + what);
       return Step::failed;
     }
@@ -97,22 +107,32 @@ SelfTest::Step SelfTest::run(const std::string& line) {
   };
 
   if (command == "wait") {
-    waited_ += kTickMs;
-    return waited_ >= std::atof(arg.c_str()) ? Step::next : Step::again;
+    return seconds_since(step_started_) * 1000 >= std::atof(arg.c_str()) ? Step::next : Step::again;
   }
   if (command == "open") {
     // After this tick returns: an error dialog's modal loop must not run inside the tick.
     frame_.CallAfter([this, arg] { frame_.open_path(arg); });
     return Step::next;
   }
+  // Up, showing the open document, laid out: what any gesture on the view needs first.
+  const auto view_ready = [&] {
+    return view.gl_ready() && view.IsShownOnScreen() && frame_.session().is_open() && stable_ticks_ >= kStableTicks;
+  };
+  if (command == "expect-view-ready") return waiting(view_ready(), "the 3D view to show the document");
   if (command == "stroke") {
     const int modifier = arg == "shift" ? WXK_SHIFT : arg == "alt" ? WXK_ALT : arg == "ctrl" ? WXK_CONTROL : 0;
     if (!modifier) return fail("stroke wants shift, alt or ctrl"), Step::failed;
     switch (phase_++) {
       case 0: {
-        if (!view.gl_ready()) return waiting(false, "the 3D view");
-        auto ends = view.boundary_stroke();
-        if (!ends) return fail("no region boundary near the centre of the view"), Step::failed;
+        if (!view_ready()) {
+          phase_ = 0;
+          return waiting(false, "the 3D view");
+        }
+        auto ends = modifier == WXK_SHIFT ? view.boundary_stroke() : view.region_stroke();
+        if (!ends)
+          return fail(modifier == WXK_SHIFT ? "no region boundary near the centre of the view"
+                                            : "no region with several supervertices near the centre of the view"),
+                 Step::failed;
         stroke_from_ = view.ClientToScreen(ends->first);
         stroke_to_ = view.ClientToScreen(ends->second);
         sim_.MouseMove(stroke_from_);
@@ -138,6 +158,30 @@ SelfTest::Step SelfTest::run(const std::string& line) {
     sim_.Char(code, modifiers);
     return Step::next;
   }
+  if (command == "history-activate") {
+    HistoryPanel& history = frame_.history();
+    const long row = std::atol(arg.c_str()) - 1;
+    if (row < 0 || row >= history.GetItemCount()) return waiting(false, "history row " + arg);
+    switch (phase_++) {
+      case 0: history.EnsureVisible(row); return Step::again;  // scrolls: positions next tick
+      case 1: {
+        wxRect rect;
+        if (!history.GetItemRect(row, rect)) return fail("history row " + arg + " has no place on screen"), Step::failed;
+        sim_.MouseMove(history.ClientToScreen(wxPoint(rect.x + rect.width / 2, rect.y + rect.height / 2)));
+        return Step::again;
+      }
+      default: sim_.MouseDblClick(); return Step::next;
+    }
+  }
+  if (command == "load-labels") {
+    frame_.CallAfter([this, arg] { frame_.labels().load_labels(arg); });
+    return Step::next;
+  }
+  if (command == "expect-labels") {
+    const std::size_t n = static_cast<std::size_t>(std::atol(arg.c_str()));
+    const std::size_t have = frame_.session().is_open() ? frame_.session().document().labels().size() : 0;
+    return waiting(have == n, std::to_string(n) + " labels (have " + std::to_string(have) + ")");
+  }
   if (command == "expect-changes") {
     const std::size_t n = static_cast<std::size_t>(std::atol(arg.c_str()));
     const std::size_t have = frame_.session().is_open() ? frame_.session().history().changes().size() : 0;
@@ -160,10 +204,20 @@ SelfTest::Step SelfTest::run(const std::string& line) {
       phase_ = 1;
       return Step::again;
     }
-    // Enter on the dialog's default OK button, as a user would.
-    sim_.Char(WXK_RETURN);
-    return Step::next;
+    if (phase_ == 1) {
+      // Enter on the dialog's default OK button, as a user would — once the dialog has the
+      // keyboard (before that the key would go to the window behind it).
+      if (!error_dialog_has_focus()) return waiting(false, "the error dialog to take the keyboard");
+      sim_.Char(WXK_RETURN);
+      phase_ = 2;
+      enter_sent_ = std::chrono::steady_clock::now();
+      return Step::again;
+    }
+    if (!error_dialog_open()) return Step::next;
+    if (seconds_since(enter_sent_) > 3) phase_ = 1;  // the key went astray: press it again
+    return waiting(false, "the error dialog to close");
   }
+  if (command == "expect-no-dialog") return waiting(!error_dialog_open(), "the error dialog to close");
   if (command == "color-by") {
     auto by = ops::parse_color_by(arg);
     if (!by) return fail("unknown colouring " + arg), Step::failed;
@@ -171,6 +225,7 @@ SelfTest::Step SelfTest::run(const std::string& line) {
     return Step::next;
   }
   if (command == "screenshot") {
+    if (!view_ready()) return waiting(false, "the 3D view to show the document");
     int w = 0, h = 0;
     auto pixels = view.screenshot(w, h);
     if (pixels.empty()) return fail("the 3D view has nothing to read"), Step::failed;

@@ -2,16 +2,28 @@
 // --self-test SCRIPT: plays a script of real input events (wxUIActionSimulator: X11 XTest
 // under Xvfb) against the running app, for the ctest suite and for the docs' screenshots.
 // One command a line; '#' starts a comment:
-//   wait MS                      pause
+// Every expect-* waits for its condition (llvmpipe under load can be slow), never a fixed time.
+//   wait MS                      pause (docs screenshots only; tests wait for conditions)
 //   open PATH                    open a document (as File ▸ Open does, without the file dialog)
-//   stroke shift|alt|ctrl        drag across one region boundary near the view's centre
+//   expect-view-ready            wait until the 3D view is up, shows the document, and its size has
+//                                stopped changing (where strokes and screenshots go depends on it)
+//   stroke shift                 drag across one region boundary near the view's centre (merge)
+//   stroke alt|ctrl              drag inside one region, over some of its supervertices (extract,
+//                                split)
 //   click-stroke-start           click where the last stroke started (picks that region)
 //   key SPEC                     a key press: "1", "ctrl+z", "ctrl+shift+z", "ctrl+y", "ctrl+s"
+//   history-activate N           double-click row N (1-based, as the "#" column shows) of the
+//                                History panel
+//   load-labels PATH             load a label table (as Labels ▸ Load label table does, without
+//                                the file dialog)
+//   expect-labels N              wait until the label set holds N labels
 //   expect-changes N             wait until the history holds N changes
 //   expect-selected              wait until a region is selected
 //   expect-title-dirty yes|no    the window title shows (or not) unsaved changes
 //   expect-undo TEXT             the Edit menu's undo item reads "Undo TEXT…"
-//   expect-error TEXT            wait for an error dialog containing TEXT, then press Enter on it
+//   expect-error TEXT            wait for an error dialog containing TEXT, press Enter on it once it
+//                                has the keyboard, and wait until it has closed
+//   expect-no-dialog             wait until no error dialog is open
 //   color-by rgb|supervertex|region|label
 //   screenshot PATH              the 3D view's pixels as PNG
 //   ready PATH                   write PATH (tells a test the edits are done)
@@ -21,6 +33,7 @@
 #include <wx/timer.h>
 #include <wx/uiaction.h>
 
+#include <chrono>
 #include <string>
 #include <vector>
 
@@ -31,7 +44,8 @@ class MainFrame;
 class SelfTest : public wxEvtHandler {
  public:
   SelfTest(MainFrame& frame, std::vector<std::string> lines);
-  static constexpr double kTimeoutSeconds = 50;
+  // Measured on the clock, not in ticks: under load ticks come late.
+  static constexpr double kTimeoutSeconds = 100;
   int exit_code() const { return exit_code_; }
 
  private:
@@ -45,7 +59,10 @@ class SelfTest : public wxEvtHandler {
   std::vector<std::string> lines_;
   std::size_t line_ = 0;
   int phase_ = 0;              // sub-step of a multi-tick command (a drag)
-  double waited_ = 0, elapsed_ = 0;
+  std::chrono::steady_clock::time_point started_, step_started_, enter_sent_;
+  double waited_ms_ = 0;  // of a `wait` step
+  wxSize last_view_size_;
+  int stable_ticks_ = 0;  // ticks the view's size has stayed the same
   wxPoint stroke_from_, stroke_to_;
   std::vector<std::string> errors_seen_;
   int exit_code_ = 0;

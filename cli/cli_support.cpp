@@ -4,6 +4,7 @@
 #include <cstdlib>
 
 #include "format/document_store.hpp"
+#include "format/scene_import.hpp"
 
 namespace sm::cli {
 
@@ -83,11 +84,8 @@ VerbResult record_change(const std::string& document, const GlobalOptions& optio
 VerbResult create_document(const std::string& output, bool force, const GlobalOptions& options,
                            std::shared_ptr<const model::Mesh> mesh, const std::string& title,
                            const std::function<Status(ops::ChangeBuilder&)>& edit) {
-  ops::History history{model::Document(std::move(mesh))};
-  auto recorded = history.edit(change_meta(options, title), edit);
-  if (!recorded) return report(recorded.error());
   Progress writing(options, "writing " + output);
-  auto store = format::DocumentStore::create(output, std::move(history), force);
+  auto store = format::create_document(output, std::move(mesh), change_meta(options, title), edit, force);
   if (!store) return report(store.error());
   writing.done();
   return ok;

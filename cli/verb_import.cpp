@@ -4,7 +4,7 @@
 
 #include "cli/interop_verbs.hpp"
 #include "format/document_store.hpp"
-#include "format/mesh_io.hpp"
+#include "format/scene_import.hpp"
 
 namespace sm::cli {
 
@@ -35,16 +35,10 @@ Verb add_import(CLI::App& app, const GlobalOptions& options) {
               return usage;
             }
             Progress reading(options, "reading " + args->mesh);
-            auto data = format::read_mesh(args->mesh);
-            if (!data) return report(data.error());
-            auto mesh = model::Mesh::create(std::move(*data));
-            if (!mesh) return report(mesh.error().within(args->mesh));
-            reading.done(std::to_string((*mesh)->vertex_count()) + " vertices, " +
-                         std::to_string((*mesh)->face_count()) + " faces");
-
-            const std::string source = std::filesystem::path(args->mesh).filename().string();
-            return create_document(args->output, args->force, options, *mesh, "Import " + source,
-                                   [&](ops::ChangeBuilder& b) { return b.set_metadata("source", source); });
+            auto scene = format::read_mesh_import(args->mesh);
+            if (!scene) return report(scene.error());
+            reading.done(scene->summary);
+            return create_document(args->output, args->force, options, scene->mesh, scene->title, scene->first_change);
           }};
 }
 

@@ -4,6 +4,7 @@
 
 #include "cli/cli_support.hpp"
 #include "format/document_store.hpp"
+#include "format/label_specs.hpp"
 #include "format/label_table.hpp"
 #include "format/report_json.hpp"
 #include "ops/label_set.hpp"
@@ -90,12 +91,7 @@ Verb add_labels(CLI::App& app, const GlobalOptions& options) {
             if (load->parsed()) {
               auto table = format::read_label_table(args->table);
               if (!table) return report(table.error());
-              // REF-33: the table's classes; a plain list names labels only.
-              std::vector<ops::LabelSpec> specs;
-              const bool classes = table->kind() != format::LabelTableKind::plain_list;
-              for (const auto& row : table->rows())
-                specs.push_back({row.name, std::nullopt, classes ? row.nyu40_id : std::nullopt,
-                                 classes ? std::optional(row.scannet_id) : std::nullopt, classes});
+              const std::vector<ops::LabelSpec> specs = format::label_specs(*table);  // REF-33
               return record_change(args->document, options, "Load labels from " + args->table,
                                    [&](ops::ChangeBuilder& b) -> Result<std::string> {
                                      auto r = ops::import_labels(b, specs);

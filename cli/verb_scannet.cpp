@@ -3,6 +3,7 @@
 #include "cli/interop_verbs.hpp"
 #include "format/document_store.hpp"
 #include "format/scannet_interop.hpp"
+#include "format/scene_import.hpp"
 
 namespace sm::cli {
 
@@ -34,17 +35,11 @@ Verb add_import_scannet(CLI::App& import, const GlobalOptions& options) {
             auto table = read_optional_label_table(args->tsv);
             if (!table) return report(table.error());
             Progress reading(options, "reading " + args->folder);
-            auto scene = format::read_scannet_scene(args->folder, {*table ? &**table : nullptr, args->allow_unknown_labels});
+            auto scene = format::read_scannet_import(args->folder, {*table ? &**table : nullptr, args->allow_unknown_labels});
             if (!scene) return report(scene.error());
-            reading.done(std::to_string(scene->mesh->vertex_count()) + " vertices, " +
-                         std::to_string(scene->annotation.source_ids.size()) + " segments, " +
-                         std::to_string(scene->annotation.labels.size()) + " labels");
+            reading.done(scene->summary);
             if (int stop = report_warnings(scene->warnings, args->strict); stop != ok) return stop;
-
-            const std::string title = "Import ScanNet " + std::filesystem::path(args->folder).filename().string();
-            return create_document(args->output, args->force, options, scene->mesh, title, [&](ops::ChangeBuilder& b) {
-              return format::record_annotation(b, std::move(scene->annotation));
-            });
+            return create_document(args->output, args->force, options, scene->mesh, scene->title, scene->first_change);
           }};
 }
 

@@ -32,11 +32,13 @@ add_library(sm_format STATIC
   json_dom.cpp
   label_png.cpp
   label_table.cpp
+  label_specs.cpp
   labelled_ply.cpp
   scannet_files.cpp
   nyu40_classes.cpp
   scannet_export.cpp
   scannet_import.cpp
+  scene_import.cpp
   scenenn_interop.cpp
   staged_folder.cpp
 )

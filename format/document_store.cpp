@@ -162,6 +162,15 @@ Result<const ops::Change*> DocumentStore::redo(const ops::ChangeMeta& meta) {
   return journal(history_.redo(meta));
 }
 
+Result<std::size_t> DocumentStore::go_to(std::size_t point, const ops::ChangeMeta& meta) {
+  SM_ASSERT(mode_ == OpenMode::write, "editing a document opened for reading");
+  return history_.go_to(point, meta, [this](const ops::Change& change) -> Status {
+    auto journaled = journal(&change);
+    if (!journaled) return journaled.error();
+    return {};
+  });
+}
+
 Status DocumentStore::save(const SaveOptions& options) {
   SM_ASSERT(mode_ == OpenMode::write, "saving a document opened for reading");
   SM_TRY(save_document(path_, history_, options));

@@ -45,6 +45,8 @@ class DocumentStore {
   Result<const ops::Change*> commit(ops::Change change);
   Result<const ops::Change*> undo(const ops::ChangeMeta& meta);
   Result<const ops::Change*> redo(const ops::ChangeMeta& meta);
+  // History::go_to, each undo or redo journaled as it is appended.
+  Result<std::size_t> go_to(std::size_t point, const ops::ChangeMeta& meta);
 
   // Writes the file atomically with every change, then drops the journal.
   Status save(const SaveOptions& options = {});

@@ -1,6 +1,8 @@
 #include "ops/history.hpp"
 
+#include <algorithm>
 #include <string>
+#include <unordered_map>
 
 namespace sm::ops {
 
@@ -156,6 +158,53 @@ Result<const Change*> History::redo(const ChangeMeta& meta) {
   ChangeMeta m = meta;
   if (m.title.empty()) m.title = redo_title();
   return revert_step(m, redo_stack_);
+}
+
+std::vector<std::optional<std::size_t>> History::change_points() const {
+  // Node i + 1 stands for the document right after change i, node 0 for the base. An undo or
+  // redo change leads back to the document right before the first change it reverts, so those
+  // two nodes are one document: union them, then every row of a point's class leads there.
+  const std::size_t n = changes_.size();
+  std::vector<std::size_t> parent(n + 1);
+  for (std::size_t i = 0; i <= n; ++i) parent[i] = i;
+  const auto find = [&](std::size_t x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  };
+  std::unordered_map<Uuid, std::size_t> index_of;
+  for (std::size_t i = 0; i < n; ++i) index_of.emplace(changes_[i].id, i);
+  for (std::size_t i = 0; i < n; ++i) {
+    std::size_t first = n;
+    for (const Uuid& id : changes_[i].undoes)
+      if (auto it = index_of.find(id); it != index_of.end() && it->second < i) first = std::min(first, it->second);
+    if (first < n) parent[find(i + 1)] = find(first);  // node `first` = right after change first − 1
+  }
+  // The points, each as the node of a document right after one change.
+  std::unordered_map<std::size_t, std::size_t> point_of_class;
+  const auto mark = [&](std::size_t node, std::size_t point) { point_of_class.emplace(find(node), point); };
+  mark(n, current_point());
+  for (std::size_t p = 1; p <= undo_stack_.size(); ++p) mark(undo_stack_[p - 1].back() + 1, p);
+  if (!undo_stack_.empty()) mark(undo_stack_.front().front(), 0);
+  for (std::size_t k = 1; k <= redo_stack_.size(); ++k) mark(redo_stack_[redo_stack_.size() - k].front(), current_point() + k);
+  std::vector<std::optional<std::size_t>> points(n);
+  for (std::size_t i = 0; i < n; ++i)
+    if (auto it = point_of_class.find(find(i + 1)); it != point_of_class.end()) points[i] = it->second;
+  return points;
+}
+
+Result<std::size_t> History::go_to(std::size_t point, const ChangeMeta& meta,
+                                   const std::function<Status(const Change&)>& recorded) {
+  if (point >= point_count())
+    return Error(ErrorCode::out_of_range, "point " + std::to_string(point) + " is beyond the " +
+                                              std::to_string(point_count()) + " points undo and redo reach");
+  std::size_t appended = 0;
+  while (current_point() != point) {
+    auto step = current_point() > point ? undo(meta) : redo(meta);
+    if (!step) return step.error().within("step " + std::to_string(appended + 1) + " towards point " + std::to_string(point));
+    ++appended;
+    if (recorded) SM_TRY(recorded(**step));
+  }
+  return appended;
 }
 
 Result<model::Document> History::state_at(std::size_t version) const {

@@ -5,6 +5,7 @@
 
 #include <functional>
 #include <map>
+#include <optional>
 #include <unordered_set>
 #include <vector>
 
@@ -52,6 +53,22 @@ class History {
   std::string redo_title() const;
   Result<const Change*> undo(const ChangeMeta& meta);
   Result<const Change*> redo(const ChangeMeta& meta);
+
+  // HIST-8: the points undo and redo lead through, numbered 0 … point_count() − 1: point p ≤
+  // current_point() is the document with every undo step above the p-th undone; the points beyond
+  // come from the redo stack, the next redo first. Each point is the document as it was right
+  // after one change (or the base): `change_points()` says which change rows lead where.
+  std::size_t current_point() const { return undo_stack_.size(); }
+  std::size_t point_count() const { return undo_stack_.size() + redo_stack_.size() + 1; }
+  // For every change (by index), the point whose document is the one right after it, when undo
+  // and redo reach it; changes left behind (undone, then a new change cleared redo) have none.
+  std::vector<std::optional<std::size_t>> change_points() const;
+  // Undoes or redoes step by step until `point` is current; each step is an ordinary undo or
+  // redo change (default titles when `meta.title` is empty), so nothing is lost and the jump
+  // itself can be undone. `recorded` hears each appended change (the store journals it); if it
+  // fails, the jump stops there. Returns the number of changes appended.
+  Result<std::size_t> go_to(std::size_t point, const ChangeMeta& meta,
+                            const std::function<Status(const Change&)>& recorded = {});
 
   // The document after the first `version` changes (seeks from the nearest checkpoint).
   Result<model::Document> state_at(std::size_t version) const;

@@ -28,6 +28,7 @@ sm_test_suite(sm_ops_tests
   ops/test_change.cpp
   ops/test_history.cpp
   ops/test_history_property.cpp
+  ops/test_history_points.cpp
   ops/test_generate.cpp
   ops/test_refine.cpp
   ops/test_merge.cpp

@@ -1,7 +1,9 @@
 // app_bench: the desktop app under Xvfb + llvmpipe on a generated scene (1.5M vertices; --quick:
 // 200k): start and open, redraw while navigating (coarse level) and still (full detail), and
-// the view's update after a merge. Targets from issue 9: ≤ 2 s, ≤ 100 ms, ≤ 50 ms.
+// the view's update after a merge. Targets from issue 9: ≤ 2 s, ≤ 100 ms, ≤ 50 ms. Every figure
+// is the median over several launches; the baseline is the app started without a document.
 // Usage: app_bench [--quick] [--keep DIR]   (DIR keeps the generated scene between runs)
+#include <algorithm>
 #include <chrono>
 #include <cstring>
 #include <fstream>
@@ -35,27 +37,58 @@ int main(int argc, char** argv) {
     if (s.exit_code != 0) return std::fprintf(stderr, "segment failed: %s\n", s.err.c_str()), 1;
   }
   testing::VirtualDisplay display;
-  const auto out = dir / "bench.txt";
-  std::filesystem::remove(out);
-  const auto launch = std::chrono::duration_cast<std::chrono::nanoseconds>(
-                          std::chrono::steady_clock::now().time_since_epoch()).count();
-  testing::Child app(SM_APP_PATH, {doc.string(), "--bench", out.string(), "--bench-launch", std::to_string(launch)},
-                     testing::gui_environment(display), dir / "bench.log");
-  const auto outcome = app.wait(180s);
-  if (outcome.exit_code != 0) return std::fprintf(stderr, "scenemark-app --bench failed:\n%s\n", outcome.err.c_str()), 1;
-  std::map<std::string, double> m;
-  std::ifstream in(out);
-  for (std::string line; std::getline(in, line);) {
-    std::istringstream row(line);
-    std::string name;
-    double value = 0;
-    if (row >> name >> value) m[name] = value;
+  // One launch of the app in bench mode; its "metric value unit" lines (empty map: it failed).
+  const auto launch_app = [&](const std::vector<std::string>& document) {
+    const auto out = dir / "bench.txt";
+    std::filesystem::remove(out);
+    const auto launch = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                            std::chrono::steady_clock::now().time_since_epoch()).count();
+    std::vector<std::string> args = document;
+    args.insert(args.end(), {"--bench", out.string(), "--bench-launch", std::to_string(launch)});
+    testing::Child app(SM_APP_PATH, args, testing::gui_environment(display), dir / "bench.log");
+    const auto outcome = app.wait(180s);
+    std::map<std::string, double> m;
+    if (outcome.exit_code != 0) {
+      std::fprintf(stderr, "scenemark-app --bench failed:\n%s\n", outcome.err.c_str());
+      return m;
+    }
+    std::ifstream in(out);
+    for (std::string line; std::getline(in, line);) {
+      std::istringstream row(line);
+      std::string name;
+      double value = 0;
+      if (row >> name >> value) m[name] = value;
+    }
+    return m;
+  };
+  // Launches vary (page cache, the other sessions on the machine): medians of several, and the
+  // app started without a document in between (the baseline: window, GL context, first frame).
+  const int launches = quick ? 3 : 5;
+  std::map<std::string, std::vector<double>> runs, baseline_runs;
+  for (int i = 0; i < launches; ++i) {
+    auto m = launch_app({doc.string()});
+    if (m.empty()) return 1;
+    for (const auto& [k, v] : m) runs[k].push_back(v);
+    auto b = launch_app({});
+    if (b.empty()) return 1;
+    baseline_runs["start_open"].push_back(b["start_open"]);
   }
+  const auto median_of = [](std::vector<double> v) {
+    if (v.empty()) return 0.0;
+    std::sort(v.begin(), v.end());
+    return v[v.size() / 2];
+  };
+  std::map<std::string, double> m;
+  for (const auto& [k, v] : runs) m[k] = median_of(v);
+  std::printf("start_open of each launch:");
+  for (double v : runs["start_open"]) std::printf(" %.3f", v);
+  std::printf(" s\n");
   const std::string scale = quick ? "200k" : "1500k";
   bench::Report report("app");
   report.figure("vertices_" + scale, m["vertices"], "count");
   report.figure("coarse_faces_" + scale, m["coarse_faces"], "count");
   report.figure("start_open_" + scale, m["start_open"], "s", 2.0);
+  report.figure("baseline_start_without_document", median_of(baseline_runs["start_open"]), "s");
   report.figure("open_in_app_" + scale, m["open"], "s");
   report.figure("redraw_moving_" + scale, m["redraw_moving"] * 1e3, "ms", 100.0);
   report.figure("redraw_moving_max_" + scale, m["redraw_moving_max"] * 1e3, "ms");
