@@ -11,6 +11,7 @@ add_executable(scenemark-app
   app_options.cpp
   change_meta.cpp
   coverage.cpp
+  document_preload.cpp
   document_session.cpp
   error_dialog.cpp
   frame_panel.cpp

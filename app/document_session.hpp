@@ -32,6 +32,11 @@ class DocumentSession {
   // Opens a .smk (replaying its journal), or imports a .ply/.obj mesh or a ScanNet scan folder
   // into a new .smk beside it.
   Status open(const std::filesystem::path& path);
+  // A store opened elsewhere (app/document_preload.hpp) becomes the session's document.
+  Status open_store(Result<format::DocumentStore> store) {
+    import_warnings_.clear();
+    return adopt(std::move(store));
+  }
   // The same code path as `scenemark import MESH` / `import scannet` (format/scene_import.hpp).
   Status import_mesh(const std::filesystem::path& mesh, const std::filesystem::path& document);
   Status import_scannet(const std::filesystem::path& folder, const std::filesystem::path& document);

@@ -4,17 +4,33 @@
 #include <wx/config.h>
 #include <wx/memconf.h>
 
+#include <cctype>
 #include <chrono>
+#include <filesystem>
+#include <memory>
 #include <cstdio>
 #include <fstream>
 
 #include "app/app_options.hpp"
 #include "app/bench_mode.hpp"
+#include "app/document_preload.hpp"
 #include "app/error_dialog.hpp"
 #include "app/main_frame.hpp"
 #include "app/self_test.hpp"
 
 namespace sm::app {
+
+namespace {
+// Started by main() before wxWidgets is: the document opens while the window and GL start.
+std::unique_ptr<DocumentPreload> preload;
+
+bool is_document_file(const std::string& path) {
+  std::error_code ec;
+  std::string ext = std::filesystem::path(path).extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ext == ".smk" && std::filesystem::is_regular_file(path, ec);
+}
+}  // namespace
 
 class App : public wxApp {
  public:
@@ -57,7 +73,9 @@ class App : public wxApp {
       double open_seconds = 0;
       if (!options_.document.empty()) {
         const auto start = std::chrono::steady_clock::now();
-        const bool opened = frame_->open_path(options_.document);
+        const bool opened =
+            preload ? frame_->open_preloaded(preload->take()) : frame_->open_path(options_.document);
+        preload.reset();
         open_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         if (!opened && !options_.bench_out.empty()) {
           exit_code_ = 3;
@@ -97,9 +115,14 @@ int main(int argc, char** argv) {
   // The exit code says how it went: 0 fine, 1 a self-test step failed, 2 bad arguments,
   // 3 (bench) the document did not open. Arguments are checked before any window exists.
   std::vector<std::string> args(argv + 1, argv + argc);
-  if (auto parsed = sm::app::parse_app_options(args); !parsed) {
+  auto parsed = sm::app::parse_app_options(args);
+  if (!parsed) {
     std::fprintf(stderr, "scenemark-app: %s\n%s", parsed.error().what().c_str(), sm::app::AppOptions::kUsage);
     return 2;
   }
-  return wxEntry(argc, argv);
+  if (sm::app::is_document_file(parsed->document))
+    sm::app::preload = std::make_unique<sm::app::DocumentPreload>(parsed->document);
+  const int code = wxEntry(argc, argv);
+  sm::app::preload.reset();  // (when the app never came to open it) before static destruction
+  return code;
 }

@@ -87,6 +87,23 @@ bool MainFrame::open_path(const std::string& path) {
     show_error(this, "Cannot open " + path, s.error());
     return false;
   }
+  opened();
+  return true;
+}
+
+bool MainFrame::open_preloaded(PreloadedDocument loaded) {
+  if (segmenting()) return false;
+  wxBusyCursor busy;
+  if (loaded.store) view_->set_prepared_mesh(std::move(loaded.upload));
+  if (Status s = session_.open_store(std::move(loaded.store)); !s) {
+    show_error(this, "Cannot open " + loaded.path.string(), s.error());
+    return false;
+  }
+  opened();
+  return true;
+}
+
+void MainFrame::opened() {
   recent_.AddFileToHistory(wxString::FromUTF8(session_.path().string()));
   const auto& journal = session_.store().journal_report();
   if (journal.replayed > 0)
@@ -97,7 +114,6 @@ bool MainFrame::open_path(const std::string& path) {
   if (!journal.problem.empty())
     show_error(this, "The journal of " + session_.path().filename().string() + " ends early",
                Error(ErrorCode::corrupt_data, journal.problem));
-  return true;
 }
 
 void MainFrame::report_import_warnings() {

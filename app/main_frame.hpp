@@ -9,6 +9,7 @@
 
 #include <memory>
 
+#include "app/document_preload.hpp"
 #include "app/document_session.hpp"
 #include "app/frame_panel.hpp"
 #include "app/history_panel.hpp"
@@ -25,6 +26,8 @@ class MainFrame : public wxFrame {
 
   // Opens a document or imports a mesh; an error shows a dialog and leaves the current document.
   bool open_path(const std::string& path);
+  // The same for a document a worker opened while the window started (app/document_preload.hpp).
+  bool open_preloaded(PreloadedDocument loaded);
   bool save();
   void undo();
   void redo();
@@ -51,6 +54,7 @@ class MainFrame : public wxFrame {
   void update_title();
   void update_coverage();
   void report_import_warnings();
+  void opened();  // after any successful open: recent files, status, journal problems
   void import_dialog(bool scannet);
   void stroke(StrokeTool tool, std::vector<model::VertexIndex> vertices);
   void pick(std::optional<model::RegionId> region);

@@ -118,7 +118,16 @@ Status SceneRenderer::init() {
   return {};
 }
 
-void SceneRenderer::set_mesh(const model::Mesh& mesh, std::size_t coarse_faces_target) {
+MeshUpload prepare_mesh_upload(const model::Mesh& mesh, std::size_t coarse_faces_target) {
+  MeshUpload u;
+  u.mesh = &mesh;
+  if (!mesh.has_normals()) u.normals = area_weighted_normals(mesh);
+  u.coarse = app::coarse_faces(mesh, coarse_faces_target);
+  return u;
+}
+
+void SceneRenderer::set_mesh(const MeshUpload& upload) {
+  const model::Mesh& mesh = *upload.mesh;
   for (GLuint* b : {&position_vbo_, &normal_vbo_, &color_vbo_, &supervertex_vbo_, &full_ibo_, &coarse_ibo_})
     delete_buffer(*b);
   vertex_count_ = mesh.vertex_count();
@@ -127,12 +136,11 @@ void SceneRenderer::set_mesh(const model::Mesh& mesh, std::size_t coarse_faces_t
   position_vbo_ = make_buffer(GL_ARRAY_BUFFER, positions.size_bytes(), positions.data(), GL_STATIC_DRAW);
   glVertexAttribPointer(kPosition, 3, GL_FLOAT, GL_FALSE, sizeof(model::Vec3f), nullptr);
   glEnableVertexAttribArray(kPosition);
-  if (mesh.has_normals()) {
+  if (upload.normals.empty())
     normal_vbo_ = make_buffer(GL_ARRAY_BUFFER, mesh.normals().size_bytes(), mesh.normals().data(), GL_STATIC_DRAW);
-  } else {
-    const auto normals = area_weighted_normals(mesh);
-    normal_vbo_ = make_buffer(GL_ARRAY_BUFFER, normals.size() * sizeof(Eigen::Vector3f), normals.data(), GL_STATIC_DRAW);
-  }
+  else
+    normal_vbo_ = make_buffer(GL_ARRAY_BUFFER, upload.normals.size() * sizeof(Eigen::Vector3f), upload.normals.data(),
+                              GL_STATIC_DRAW);
   glVertexAttribPointer(kNormal, 3, GL_FLOAT, GL_FALSE, sizeof(model::Vec3f), nullptr);
   glEnableVertexAttribArray(kNormal);
   color_vbo_ = make_buffer(GL_ARRAY_BUFFER, vertex_count_ * sizeof(model::Rgb8), nullptr, GL_DYNAMIC_DRAW);
@@ -142,10 +150,10 @@ void SceneRenderer::set_mesh(const model::Mesh& mesh, std::size_t coarse_faces_t
   full_ibo_ = make_buffer(GL_ELEMENT_ARRAY_BUFFER, faces.size_bytes(), faces.data(), GL_STATIC_DRAW);
   full_index_count_ = faces.size() * 3;
   glBindVertexArray(0);
-  const auto coarse = app::coarse_faces(mesh, coarse_faces_target);
-  coarse_index_count_ = coarse.size();
-  if (!coarse.empty())
-    coarse_ibo_ = make_buffer(GL_ELEMENT_ARRAY_BUFFER, coarse.size() * sizeof(std::uint32_t), coarse.data(), GL_STATIC_DRAW);
+  coarse_index_count_ = upload.coarse.size();
+  if (!upload.coarse.empty())
+    coarse_ibo_ = make_buffer(GL_ELEMENT_ARRAY_BUFFER, upload.coarse.size() * sizeof(std::uint32_t), upload.coarse.data(),
+                              GL_STATIC_DRAW);
   set_segmentation(nullptr, vertex_count_);
 }
 

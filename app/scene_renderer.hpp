@@ -32,6 +32,16 @@ struct DrawRequest {
   bool coarse = false;  // draw the coarse level (when there is one)
 };
 
+// The CPU half of SceneRenderer::set_mesh — normals when the mesh has none, the coarse level —
+// computed apart from any OpenGL context, so that it can run on another thread while the
+// window and the context start (app/document_preload.hpp).
+struct MeshUpload {
+  const model::Mesh* mesh = nullptr;
+  std::vector<Eigen::Vector3f> normals;  // empty: the mesh's own
+  std::vector<std::uint32_t> coarse;     // coarse level faces; empty: the mesh is small enough
+};
+MeshUpload prepare_mesh_upload(const model::Mesh& mesh, std::size_t coarse_faces_target = 150'000);
+
 class SceneRenderer {
  public:
   SceneRenderer() = default;
@@ -44,7 +54,10 @@ class SceneRenderer {
 
   // New mesh: uploads positions, normals (area-weighted when the mesh has none), faces, and the
   // coarse level (built here when the mesh has more than `coarse_above` faces).
-  void set_mesh(const model::Mesh& mesh, std::size_t coarse_faces_target = 150'000);
+  void set_mesh(const model::Mesh& mesh, std::size_t coarse_faces_target = 150'000) {
+    set_mesh(prepare_mesh_upload(mesh, coarse_faces_target));
+  }
+  void set_mesh(const MeshUpload& upload);
   // Supervertex of every vertex (null: unsegmented, everything is supervertex 0).
   void set_segmentation(const model::Segmentation* segmentation, std::size_t vertex_count);
   void upload_colors(const std::vector<model::Rgb8>& colors, const std::vector<VertexRange>& runs);

@@ -117,7 +117,11 @@ void SceneView::document_changed() {
   }
   const model::Document& doc = session_.document();
   if (mesh_ != &doc.mesh()) {
-    renderer_->set_mesh(doc.mesh());
+    if (prepared_ && prepared_->mesh == &doc.mesh())
+      renderer_->set_mesh(*prepared_);
+    else
+      renderer_->set_mesh(doc.mesh());
+    prepared_.reset();
     mesh_ = &doc.mesh();
     segmentation_ = nullptr;
     colors_.invalidate();

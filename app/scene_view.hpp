@@ -38,6 +38,9 @@ class SceneView : public wxGLCanvas {
 
   // Picks up whatever changed in the document: mesh, segmentation, colours, visibility.
   void document_changed();
+  // The CPU half of the next mesh upload, computed elsewhere ahead of time (used when the
+  // document's mesh is `upload.mesh`).
+  void set_prepared_mesh(MeshUpload upload) { prepared_ = std::move(upload); }
 
   void set_color_by(ops::ColorBy by);
   ops::ColorBy color_by() const { return color_by_; }
@@ -101,6 +104,7 @@ class SceneView : public wxGLCanvas {
   IdBuffer ids_;
   bool ids_valid_ = false;
 
+  std::optional<MeshUpload> prepared_;
   const model::Mesh* mesh_ = nullptr;                  // what the GPU buffers hold
   const model::Segmentation* segmentation_ = nullptr;  // (identity only, never dereferenced stale)
   ops::ColorBy color_by_ = ops::ColorBy::region;

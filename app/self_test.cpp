@@ -4,6 +4,7 @@
 #include <wx/menu.h>
 
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -239,6 +240,11 @@ SelfTest::Step SelfTest::run(const std::string& line) {
   if (command == "ready") {
     std::ofstream(arg) << "ready\n";
     return Step::next;
+  }
+  if (command == "wait-file") {
+    // Another program (scripts/docs-images.sh taking a screenshot) says it is done.
+    if (std::filesystem::exists(arg)) return Step::next;
+    return waiting(false, "the file " + arg);
   }
   if (command == "hold") return Step::again;
   if (command == "quit") {

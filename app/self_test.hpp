@@ -27,6 +27,7 @@
 //   color-by rgb|supervertex|region|label
 //   screenshot PATH              the 3D view's pixels as PNG
 //   ready PATH                   write PATH (tells a test the edits are done)
+//   wait-file PATH               wait until PATH exists (another program is done with the window)
 //   hold                         idle until killed
 //   quit                         close the window (exit code 0 when every step passed)
 

@@ -22,3 +22,47 @@ $sm -q label "$work/scene.smk" wall --screen "300,150" --view iso --size 800x600
 $sm -q label "$work/scene.smk" wall --screen "700,200" --view iso --size 800x600
 $sm -q render "$work/scene.smk" --view iso --color-by label --width 800 --height 600 -o docs/images/refined_labels.png
 
+# The desktop app (docs/walkthrough.md §9, README) on the refined scene, under its own Xvfb, driven by
+# a --self-test script of real input events (app/self_test.hpp); `import` (ImageMagick) grabs
+# the window while the script waits for it.
+app=build/app/scenemark-app
+if [ -x "$app" ] && command -v Xvfb >/dev/null && command -v import >/dev/null; then
+  display=:97
+  Xvfb "$display" -screen 0 1280x860x24 -nolisten tcp &
+  xvfb=$!
+  trap 'kill "$xvfb"; rm -rf "$work"' EXIT
+  for i in 1 2 3 4 5 6 7 8 9 10; do [ -e "/tmp/.X11-unix/X${display#:}" ] && break; sleep 0.3; done
+  $sm -q save "$work/scene.smk"
+  n=$($sm log "$work/scene.smk" | grep -c '^ *[0-9]')
+  cat > "$work/app.txt" <<SCRIPT
+expect-changes $n
+expect-view-ready
+stroke shift
+expect-changes $((n + 1))
+click-stroke-start
+expect-selected
+key 2
+expect-changes $((n + 2))
+ready $work/shot-regions
+wait-file $work/shot-regions-done
+color-by label
+ready $work/shot-labels
+wait-file $work/shot-labels-done
+history-activate $n
+expect-changes $((n + 4))
+color-by region
+ready $work/shot-history
+wait-file $work/shot-history-done
+quit
+SCRIPT
+  DISPLAY=$display LIBGL_ALWAYS_SOFTWARE=1 GDK_BACKEND=x11 NO_AT_BRIDGE=1 \
+    "$app" "$work/scene.smk" --size 1280x860 --self-test "$work/app.txt" &
+  pid=$!
+  for shot in regions labels history; do
+    while [ ! -e "$work/shot-$shot" ]; do kill -0 "$pid" || exit 1; sleep 0.2; done
+    sleep 0.5  # the last repaint
+    DISPLAY=$display import -window root "docs/images/app_$shot.png"
+    touch "$work/shot-$shot-done"
+  done
+  wait "$pid"
+fi
