@@ -29,7 +29,8 @@ Status DocumentSession::notify(Status status) {
 
 Status DocumentSession::open(const std::filesystem::path& path) {
   import_warnings_.clear();
-  if (std::filesystem::is_directory(path)) return import_scannet(path, document_path_for(path));
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) return import_scannet(path, document_path_for(path));
   const std::string ext = lower_extension(path);
   if (ext == ".ply" || ext == ".obj") return import_mesh(path, document_path_for(path));
   if (!std::filesystem::exists(path)) return Error(ErrorCode::io, "no such file", path.string());
@@ -55,7 +56,8 @@ Status DocumentSession::import_scannet(const std::filesystem::path& folder, cons
 std::filesystem::path DocumentSession::document_path_for(const std::filesystem::path& source) {
   std::filesystem::path bare = source.lexically_normal();
   if (!bare.has_filename()) bare = bare.parent_path();  // "scan/" names the folder "scan"
-  const bool folder = std::filesystem::is_directory(source);
+  std::error_code ec;
+  const bool folder = std::filesystem::is_directory(source, ec);
   const std::string stem = folder ? bare.filename().string() : bare.stem().string();
   std::filesystem::path candidate = bare.parent_path() / (stem + ".smk");
   for (int n = 2; std::filesystem::exists(candidate); ++n)

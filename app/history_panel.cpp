@@ -8,7 +8,7 @@
 namespace sm::app {
 
 namespace {
-enum Column { number, mark, title, author, time };
+enum Column { column_number, column_mark, column_title, column_author, column_time };
 }
 
 HistoryPanel::HistoryPanel(wxWindow* parent, const DocumentSession& session, std::function<void(std::size_t)> jump)
@@ -20,7 +20,6 @@ HistoryPanel::HistoryPanel(wxWindow* parent, const DocumentSession& session, std
   AppendColumn("Author", wxLIST_FORMAT_LEFT, 70);
   AppendColumn("Time", wxLIST_FORMAT_LEFT, 120);
   unreachable_.SetTextColour(wxSystemSettings::GetColour(wxSYS_COLOUR_GRAYTEXT));
-  SetToolTip(ui("Double-click a change to go back (or forward) to the document as it was right after it"));
   Bind(wxEVT_LIST_ITEM_ACTIVATED, [jump = std::move(jump)](wxListEvent& e) {
     if (e.GetIndex() >= 0) jump(static_cast<std::size_t>(e.GetIndex()));
   });
@@ -43,11 +42,11 @@ wxString HistoryPanel::OnGetItemText(long item, long column) const {
   if (item < 0 || static_cast<std::size_t>(item) >= changes.size()) return {};
   const ops::Change& c = changes[static_cast<std::size_t>(item)];
   switch (column) {
-    case number: return wxString::Format("%ld", item + 1);
-    case mark: return point_of(static_cast<std::size_t>(item)) == current_point_ ? ui("▶") : wxString();
-    case title: return wxString::FromUTF8(c.title);
-    case author: return wxString::FromUTF8(c.author);
-    case time: return wxDateTime(static_cast<wxLongLong>(c.time_ms)).Format("%Y-%m-%d %H:%M:%S");
+    case column_number: return wxString::Format("%ld", item + 1);
+    case column_mark: return point_of(static_cast<std::size_t>(item)) == current_point_ ? ui("▶") : wxString();
+    case column_title: return wxString::FromUTF8(c.title);
+    case column_author: return wxString::FromUTF8(c.author);
+    case column_time: return wxDateTime(static_cast<wxLongLong>(c.time_ms)).Format("%Y-%m-%d %H:%M:%S");
     default: return {};
   }
 }

@@ -47,7 +47,7 @@ MainFrame::MainFrame(wxSize size) : wxFrame(nullptr, wxID_ANY, "scenemark", wxDe
                           [this](const std::string& what, const Error& e) { command_failed(what, e); },
                           [this](const std::string& said) { status(said); });
   }, 3);
-  history_ = section("History", [&](wxWindow* p) {
+  history_ = section("History (double-click a change to go back to it)", [&](wxWindow* p) {
     return new HistoryPanel(p, session_, [this](std::size_t row) { go_to_change(row); });
   }, 2);
   frames_ = section("Frame", [&](wxWindow* p) {
