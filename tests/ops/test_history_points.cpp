@@ -112,16 +112,18 @@ TEST_CASE("HIST-8: after random edits, undos, redos and jumps every row with a p
   std::mt19937 rng(8);
   for (int trial = 0; trial < 6; ++trial) {
     auto h = testing::ops_fixture();
+    // Never below the fixture's own changes: notes need its regions.
+    const std::size_t floor = h.current_point();
     for (int step = 0; step < 24; ++step) {
       const int what = std::uniform_int_distribution<int>(0, 9)(rng);
       if (what < 4) {
         REQUIRE(note(h, "n" + std::to_string(step), what == 0 ? "g" : ""));
-      } else if (what < 6 && h.can_undo()) {
+      } else if (what < 6 && h.current_point() > floor) {
         REQUIRE(h.undo(testing::meta("")));
       } else if (what < 8 && h.can_redo()) {
         REQUIRE(h.redo(testing::meta("")));
       } else {
-        const auto p = std::uniform_int_distribution<std::size_t>(0, h.point_count() - 1)(rng);
+        const auto p = std::uniform_int_distribution<std::size_t>(floor, h.point_count() - 1)(rng);
         REQUIRE(h.go_to(p, testing::meta("")));
         CHECK(h.current_point() == p);
       }
