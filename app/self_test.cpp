@@ -2,7 +2,9 @@
 
 #include <wx/app.h>
 #include <wx/menu.h>
+#include <wx/settings.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -92,6 +94,12 @@ void SelfTest::tick() {
   timer_.Stop();
 }
 
+bool SelfTest::click_allowed() const {
+  const int dclick_ms = std::max(wxSystemSettings::GetMetric(wxSYS_DCLICK_MSEC), 500);
+  // GDK makes a press a triple click up to twice the double-click time after a double click.
+  return seconds_since(last_click_) * 1000 > 2 * dclick_ms + 100;
+}
+
 SelfTest::Step SelfTest::run(const std::string& line) {
   std::istringstream in(line);
   std::string command, arg;
@@ -150,7 +158,11 @@ SelfTest::Step SelfTest::run(const std::string& line) {
   if (command == "click-stroke-start") {
     switch (phase_++) {
       case 0: sim_.MouseMove(stroke_from_); return Step::again;
-      default: sim_.MouseClick(); return Step::next;
+      default:
+        if (!click_allowed()) return Step::again;
+        sim_.MouseClick();
+        last_click_ = std::chrono::steady_clock::now();
+        return Step::next;
     }
   }
   if (command == "key") {
@@ -168,10 +180,19 @@ SelfTest::Step SelfTest::run(const std::string& line) {
       case 1: {
         wxRect rect;
         if (!history.GetItemRect(row, rect)) return fail("history row " + arg + " has no place on screen"), Step::failed;
-        sim_.MouseMove(history.ClientToScreen(wxPoint(rect.x + rect.width / 2, rect.y + rect.height / 2)));
+        const wxPoint at = history.ClientToScreen(wxPoint(rect.x + rect.width / 2, rect.y + rect.height / 2));
+        std::fprintf(stderr, "self-test: history row %ld at (%d, %d) of a %dx%d list\n", row + 1, at.x, at.y,
+                     history.GetClientSize().x, history.GetClientSize().y);
+        sim_.MouseMove(at);
         return Step::again;
       }
-      default: sim_.MouseDblClick(); return Step::next;
+      default:
+        // Two double-clicks on one spot closer than the double-click time are a triple click,
+        // which GTK reports as such (and wx ignores): wait as long as a user's hand would.
+        if (!click_allowed()) return Step::again;
+        sim_.MouseDblClick();
+        last_click_ = std::chrono::steady_clock::now();
+        return Step::next;
     }
   }
   if (command == "load-labels") {

@@ -55,12 +55,13 @@ class SelfTest : public wxEvtHandler {
   void tick();
   Step run(const std::string& line);
   void fail(const std::string& why);
+  bool click_allowed() const;  // long enough after the last click that a new one is not a double
 
   MainFrame& frame_;
   std::vector<std::string> lines_;
   std::size_t line_ = 0;
   int phase_ = 0;              // sub-step of a multi-tick command (a drag)
-  std::chrono::steady_clock::time_point started_, step_started_, enter_sent_;
+  std::chrono::steady_clock::time_point started_, step_started_, enter_sent_, last_click_;
   double waited_ms_ = 0;  // of a `wait` step
   wxSize last_view_size_;
   int stable_ticks_ = 0;  // ticks the view's size has stayed the same
