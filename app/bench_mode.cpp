@@ -21,7 +21,8 @@ double seconds_since(std::chrono::steady_clock::time_point t) {
 }
 }  // namespace
 
-void run_bench(MainFrame& frame, const std::string& out_path, long long launch_ns, double open_seconds) {
+void run_bench(MainFrame& frame, const std::string& out_path, long long launch_ns, double open_seconds,
+               double open_wait_seconds) {
   std::FILE* out = std::fopen(out_path.c_str(), "w");
   if (!out) {
     std::fprintf(stderr, "scenemark-app: cannot write %s\n", out_path.c_str());
@@ -34,6 +35,7 @@ void run_bench(MainFrame& frame, const std::string& out_path, long long launch_n
                           std::chrono::steady_clock::now().time_since_epoch()).count();
   if (launch_ns > 0) std::fprintf(out, "start_open %.6f s\n", static_cast<double>(now_ns - launch_ns) * 1e-9);
   std::fprintf(out, "open %.6f s\n", open_seconds);
+  std::fprintf(out, "open_wait %.6f s\n", open_wait_seconds);
   if (!frame.session().is_open()) {
     // No document: the start alone (window, GL context, first frame), the baseline of start_open.
     std::fclose(out);

@@ -73,8 +73,14 @@ class App : public wxApp {
       double open_seconds = 0;
       if (!options_.document.empty()) {
         const auto start = std::chrono::steady_clock::now();
-        const bool opened =
-            preload ? frame_->open_preloaded(preload->take()) : frame_->open_path(options_.document);
+        bool opened = false;
+        if (preload) {
+          auto loaded = preload->take();  // waits for the worker, if it is still at it
+          wait_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+          opened = frame_->open_preloaded(std::move(loaded));
+        } else {
+          opened = frame_->open_path(options_.document);
+        }
         preload.reset();
         open_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         if (!opened && !options_.bench_out.empty()) {
@@ -87,7 +93,7 @@ class App : public wxApp {
         const std::string out = options_.bench_out;
         const long long launch = options_.bench_launch_ns;
         // Let the window map and the first paint happen before measuring.
-        CallAfter([this, out, launch, open_seconds] { run_bench(*frame_, out, launch, open_seconds); });
+        CallAfter([this, out, launch, open_seconds] { run_bench(*frame_, out, launch, open_seconds, wait_seconds_); });
       }
     });
     return true;
@@ -105,6 +111,7 @@ class App : public wxApp {
   MainFrame* frame_ = nullptr;
   std::unique_ptr<SelfTest> self_test_;
   int exit_code_ = 0;
+  double wait_seconds_ = 0;  // of the open, spent waiting for the preloading worker
 };
 
 }  // namespace sm::app

@@ -8,7 +8,7 @@
 
 namespace sm::app {
 
-std::vector<std::uint32_t> coarse_faces(const model::Mesh& mesh, std::size_t target_faces) {
+model::HugeVector<std::uint32_t> coarse_faces(const model::Mesh& mesh, std::size_t target_faces) {
   if (mesh.face_count() <= target_faces || target_faces == 0) return {};
   const auto positions = mesh.positions();
   const auto faces = mesh.faces();
@@ -28,10 +28,10 @@ std::vector<std::uint32_t> coarse_faces(const model::Mesh& mesh, std::size_t tar
   };
   std::unordered_map<std::uint64_t, std::uint32_t> representative;
   representative.reserve(target_faces);
-  std::vector<std::uint32_t> rep(positions.size());
+  model::HugeVector<std::uint32_t> rep(positions.size());  // huge pages: first touch is the cost here
   for (std::uint32_t v = 0; v < positions.size(); ++v)
     rep[v] = representative.try_emplace(key_of(positions[v]), v).first->second;
-  std::vector<std::uint32_t> out;
+  model::HugeVector<std::uint32_t> out;
   out.reserve(target_faces * 3 + target_faces / 2);
   for (const auto& f : faces) {
     const std::uint32_t a = rep[f[0]], b = rep[f[1]], c = rep[f[2]];

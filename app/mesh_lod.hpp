@@ -8,12 +8,13 @@
 #include <cstdint>
 #include <vector>
 
+#include "model/huge_allocator.hpp"
 #include "model/mesh.hpp"
 
 namespace sm::app {
 
 // Faces (3 indices each) of a coarse version with about `target_faces` faces; empty when the
 // mesh is already that small (draw it whole).
-std::vector<std::uint32_t> coarse_faces(const model::Mesh& mesh, std::size_t target_faces);
+model::HugeVector<std::uint32_t> coarse_faces(const model::Mesh& mesh, std::size_t target_faces);
 
 }  // namespace sm::app

@@ -69,9 +69,9 @@ out vec4 frag;
 void main() { frag = vec4(1.0, 0.35, 0.1, 1.0); }
 )";
 
-std::vector<Eigen::Vector3f> area_weighted_normals(const model::Mesh& mesh) {
+model::HugeVector<Eigen::Vector3f> area_weighted_normals(const model::Mesh& mesh) {
   const auto p = mesh.positions();
-  std::vector<Eigen::Vector3f> n(p.size(), Eigen::Vector3f::Zero());
+  model::HugeVector<Eigen::Vector3f> n(p.size(), Eigen::Vector3f::Zero());
   for (const auto& f : mesh.faces()) {
     const Eigen::Vector3f fn = (p[f[1]] - p[f[0]]).cross(p[f[2]] - p[f[0]]);  // length = 2 × area
     for (auto v : f) n[v] += fn;
@@ -154,7 +154,8 @@ void SceneRenderer::set_mesh(const MeshUpload& upload) {
   if (!upload.coarse.empty())
     coarse_ibo_ = make_buffer(GL_ELEMENT_ARRAY_BUFFER, upload.coarse.size() * sizeof(std::uint32_t), upload.coarse.data(),
                               GL_STATIC_DRAW);
-  set_segmentation(nullptr, vertex_count_);
+  // The supervertex buffer comes with set_segmentation, which must follow (SceneView does): an
+  // upload of zeros here first would cost a pass over the vertices for nothing.
 }
 
 void SceneRenderer::set_segmentation(const model::Segmentation* segmentation, std::size_t vertex_count) {

@@ -17,6 +17,7 @@
 #include "app/gl_program.hpp"
 #include "app/vertex_color_cache.hpp"
 #include "model/document.hpp"
+#include "model/huge_allocator.hpp"
 
 namespace sm::app {
 
@@ -37,8 +38,9 @@ struct DrawRequest {
 // window and the context start (app/document_preload.hpp).
 struct MeshUpload {
   const model::Mesh* mesh = nullptr;
-  std::vector<Eigen::Vector3f> normals;  // empty: the mesh's own
-  std::vector<std::uint32_t> coarse;     // coarse level faces; empty: the mesh is small enough
+  // Huge-page arrays: on these machines the first touch of fresh pages costs more than filling them.
+  model::HugeVector<Eigen::Vector3f> normals;  // empty: the mesh's own
+  model::HugeVector<std::uint32_t> coarse;     // coarse level faces; empty: the mesh is small enough
 };
 MeshUpload prepare_mesh_upload(const model::Mesh& mesh, std::size_t coarse_faces_target = 150'000);
 
@@ -58,7 +60,8 @@ class SceneRenderer {
     set_mesh(prepare_mesh_upload(mesh, coarse_faces_target));
   }
   void set_mesh(const MeshUpload& upload);
-  // Supervertex of every vertex (null: unsegmented, everything is supervertex 0).
+  // Supervertex of every vertex (null: unsegmented, everything is supervertex 0). Must follow
+  // every set_mesh.
   void set_segmentation(const model::Segmentation* segmentation, std::size_t vertex_count);
   void upload_colors(const std::vector<model::Rgb8>& colors, const std::vector<VertexRange>& runs);
   void upload_flags(const std::vector<std::uint8_t>& flags);
@@ -72,6 +75,7 @@ class SceneRenderer {
   std::vector<std::uint8_t> read_rgb(int width, int height);
 
   bool has_mesh() const { return full_index_count_ > 0; }
+  bool has_supervertices() const { return supervertex_vbo_ != 0; }
   std::size_t full_faces() const { return full_index_count_ / 3; }
   std::size_t coarse_faces() const { return coarse_index_count_ / 3; }
 

@@ -131,7 +131,7 @@ void SceneView::document_changed() {
     // The first frame of a new scene comes at the coarse level (fast), full detail once settled.
     navigated();
   }
-  if (segmentation_ != doc.segmentation().get()) {
+  if (segmentation_ != doc.segmentation().get() || !renderer_->has_supervertices()) {
     renderer_->set_segmentation(doc.segmentation().get(), doc.mesh().vertex_count());
     segmentation_ = doc.segmentation().get();
   }

@@ -90,6 +90,7 @@ int main(int argc, char** argv) {
   report.figure("start_open_" + scale, m["start_open"], "s", 2.0);
   report.figure("baseline_start_without_document", median_of(baseline_runs["start_open"]), "s");
   report.figure("open_in_app_" + scale, m["open"], "s");
+  report.figure("open_waiting_for_worker_" + scale, m["open_wait"], "s");
   report.figure("redraw_moving_" + scale, m["redraw_moving"] * 1e3, "ms", 100.0);
   report.figure("redraw_moving_max_" + scale, m["redraw_moving_max"] * 1e3, "ms");
   report.figure("redraw_still_" + scale, m["redraw_still"] * 1e3, "ms");
