@@ -65,8 +65,13 @@ int main(int argc, char** argv) {
   // app started without a document in between (the baseline: window, GL context, first frame).
   const int launches = quick ? 3 : 5;
   std::map<std::string, std::vector<double>> runs, baseline_runs;
+  // Each launch opens a fresh copy: the bench's merge is journaled, and a journal growing from
+  // launch to launch would make every open replay more.
+  const auto copy = dir / "bench-copy.smk";
   for (int i = 0; i < launches; ++i) {
-    auto m = launch_app({doc.string()});
+    std::filesystem::remove(copy.string() + ".journal");
+    std::filesystem::copy_file(doc, copy, std::filesystem::copy_options::overwrite_existing);
+    auto m = launch_app({copy.string()});
     if (m.empty()) return 1;
     for (const auto& [k, v] : m) runs[k].push_back(v);
     auto b = launch_app({});
