@@ -4,17 +4,33 @@
 #include <wx/config.h>
 #include <wx/memconf.h>
 
+#include <cctype>
 #include <chrono>
+#include <filesystem>
+#include <memory>
 #include <cstdio>
 #include <fstream>
 
 #include "app/app_options.hpp"
 #include "app/bench_mode.hpp"
+#include "app/document_preload.hpp"
 #include "app/error_dialog.hpp"
 #include "app/main_frame.hpp"
 #include "app/self_test.hpp"
 
 namespace sm::app {
+
+namespace {
+// Started by main() before wxWidgets is: the document opens while the window and GL start.
+std::unique_ptr<DocumentPreload> preload;
+
+bool is_document_file(const std::string& path) {
+  std::error_code ec;
+  std::string ext = std::filesystem::path(path).extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ext == ".smk" && std::filesystem::is_regular_file(path, ec);
+}
+}  // namespace
 
 class App : public wxApp {
  public:
@@ -57,7 +73,15 @@ class App : public wxApp {
       double open_seconds = 0;
       if (!options_.document.empty()) {
         const auto start = std::chrono::steady_clock::now();
-        const bool opened = frame_->open_path(options_.document);
+        bool opened = false;
+        if (preload) {
+          auto loaded = preload->take();  // waits for the worker, if it is still at it
+          wait_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+          opened = frame_->open_preloaded(std::move(loaded));
+        } else {
+          opened = frame_->open_path(options_.document);
+        }
+        preload.reset();
         open_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         if (!opened && !options_.bench_out.empty()) {
           exit_code_ = 3;
@@ -69,7 +93,7 @@ class App : public wxApp {
         const std::string out = options_.bench_out;
         const long long launch = options_.bench_launch_ns;
         // Let the window map and the first paint happen before measuring.
-        CallAfter([this, out, launch, open_seconds] { run_bench(*frame_, out, launch, open_seconds); });
+        CallAfter([this, out, launch, open_seconds] { run_bench(*frame_, out, launch, open_seconds, wait_seconds_); });
       }
     });
     return true;
@@ -87,6 +111,7 @@ class App : public wxApp {
   MainFrame* frame_ = nullptr;
   std::unique_ptr<SelfTest> self_test_;
   int exit_code_ = 0;
+  double wait_seconds_ = 0;  // of the open, spent waiting for the preloading worker
 };
 
 }  // namespace sm::app
@@ -97,9 +122,14 @@ int main(int argc, char** argv) {
   // The exit code says how it went: 0 fine, 1 a self-test step failed, 2 bad arguments,
   // 3 (bench) the document did not open. Arguments are checked before any window exists.
   std::vector<std::string> args(argv + 1, argv + argc);
-  if (auto parsed = sm::app::parse_app_options(args); !parsed) {
+  auto parsed = sm::app::parse_app_options(args);
+  if (!parsed) {
     std::fprintf(stderr, "scenemark-app: %s\n%s", parsed.error().what().c_str(), sm::app::AppOptions::kUsage);
     return 2;
   }
-  return wxEntry(argc, argv);
+  if (sm::app::is_document_file(parsed->document))
+    sm::app::preload = std::make_unique<sm::app::DocumentPreload>(parsed->document);
+  const int code = wxEntry(argc, argv);
+  sm::app::preload.reset();  // (when the app never came to open it) before static destruction
+  return code;
 }

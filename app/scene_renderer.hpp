@@ -17,6 +17,7 @@
 #include "app/gl_program.hpp"
 #include "app/vertex_color_cache.hpp"
 #include "model/document.hpp"
+#include "model/huge_allocator.hpp"
 
 namespace sm::app {
 
@@ -32,6 +33,17 @@ struct DrawRequest {
   bool coarse = false;  // draw the coarse level (when there is one)
 };
 
+// The CPU half of SceneRenderer::set_mesh — normals when the mesh has none, the coarse level —
+// computed apart from any OpenGL context, so that it can run on another thread while the
+// window and the context start (app/document_preload.hpp).
+struct MeshUpload {
+  const model::Mesh* mesh = nullptr;
+  // Huge-page arrays: on these machines the first touch of fresh pages costs more than filling them.
+  model::HugeVector<Eigen::Vector3f> normals;  // empty: the mesh's own
+  model::HugeVector<std::uint32_t> coarse;     // coarse level faces; empty: the mesh is small enough
+};
+MeshUpload prepare_mesh_upload(const model::Mesh& mesh, std::size_t coarse_faces_target = 150'000);
+
 class SceneRenderer {
  public:
   SceneRenderer() = default;
@@ -44,8 +56,12 @@ class SceneRenderer {
 
   // New mesh: uploads positions, normals (area-weighted when the mesh has none), faces, and the
   // coarse level (built here when the mesh has more than `coarse_above` faces).
-  void set_mesh(const model::Mesh& mesh, std::size_t coarse_faces_target = 150'000);
-  // Supervertex of every vertex (null: unsegmented, everything is supervertex 0).
+  void set_mesh(const model::Mesh& mesh, std::size_t coarse_faces_target = 150'000) {
+    set_mesh(prepare_mesh_upload(mesh, coarse_faces_target));
+  }
+  void set_mesh(const MeshUpload& upload);
+  // Supervertex of every vertex (null: unsegmented, everything is supervertex 0). Must follow
+  // every set_mesh.
   void set_segmentation(const model::Segmentation* segmentation, std::size_t vertex_count);
   void upload_colors(const std::vector<model::Rgb8>& colors, const std::vector<VertexRange>& runs);
   void upload_flags(const std::vector<std::uint8_t>& flags);
@@ -59,6 +75,7 @@ class SceneRenderer {
   std::vector<std::uint8_t> read_rgb(int width, int height);
 
   bool has_mesh() const { return full_index_count_ > 0; }
+  bool has_supervertices() const { return supervertex_vbo_ != 0; }
   std::size_t full_faces() const { return full_index_count_ / 3; }
   std::size_t coarse_faces() const { return coarse_index_count_ / 3; }
 

@@ -38,6 +38,9 @@ class SceneView : public wxGLCanvas {
 
   // Picks up whatever changed in the document: mesh, segmentation, colours, visibility.
   void document_changed();
+  // The CPU half of the next mesh upload, computed elsewhere ahead of time (used when the
+  // document's mesh is `upload.mesh`).
+  void set_prepared_mesh(MeshUpload upload) { prepared_ = std::move(upload); }
 
   void set_color_by(ops::ColorBy by);
   ops::ColorBy color_by() const { return color_by_; }
@@ -64,8 +67,12 @@ class SceneView : public wxGLCanvas {
   // Screen (window) positions of the vertices of two neighbouring regions, near the centre of
   // the view: where a test's stroke across one boundary starts and ends.
   std::optional<std::pair<wxPoint, wxPoint>> boundary_stroke();
+  // A stroke inside one region, its ends on different supervertices, touching some but not all
+  // of the region's supervertices: where a test's extract or split stroke goes.
+  std::optional<std::pair<wxPoint, wxPoint>> region_stroke();
   // The region under a window position (through the id buffer).
   std::optional<model::RegionId> region_at(wxPoint window_point);
+  std::optional<model::SupervertexIndex> supervertex_at(wxPoint window_point);
   std::size_t last_color_upload_vertices() const { return last_upload_vertices_; }
 
  private:
@@ -97,6 +104,7 @@ class SceneView : public wxGLCanvas {
   IdBuffer ids_;
   bool ids_valid_ = false;
 
+  std::optional<MeshUpload> prepared_;
   const model::Mesh* mesh_ = nullptr;                  // what the GPU buffers hold
   const model::Segmentation* segmentation_ = nullptr;  // (identity only, never dereferenced stale)
   ops::ColorBy color_by_ = ops::ColorBy::region;
