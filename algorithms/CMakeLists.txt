@@ -23,6 +23,15 @@ add_library(sm_algorithms STATIC
   mrf_grouping.cpp
   nearest_vertex.cpp
   oce.cpp
+  # -- 2D segmentation of the frames (spec/frames2d.md) --
+  project_labels.cpp
+  projection_filters.cpp
+  contour_trace.cpp
+  canny_edges.cpp
+  orientation_histogram.cpp
+  contour_alignment_dp.cpp
+  contour_alignment.cpp
+  polygon_fill.cpp
 )
 target_include_directories(sm_algorithms PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sm_algorithms PUBLIC Eigen3::Eigen ${OpenCV_LIBS} TBB::tbb)

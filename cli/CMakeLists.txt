@@ -8,6 +8,7 @@ add_executable(scenemark
   verb_diff.cpp
   verb_export.cpp
   verb_frames.cpp
+  verb_frames2d.cpp
   verb_generate.cpp
   verb_history.cpp
   verb_import.cpp

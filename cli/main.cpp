@@ -2,6 +2,7 @@
 #include <cstdio>
 #include <vector>
 
+#include "cli/frames2d_verbs.hpp"
 #include "cli/interop_verbs.hpp"
 
 int main(int argc, char** argv) {
@@ -21,7 +22,8 @@ int main(int argc, char** argv) {
                           add_merge(app, options),   add_extract(app, options), add_split(app, options),
                           add_label(app, options),   add_labels(app, options),  add_diff(app, options),
                           add_blame(app, options),   add_frames(app, options),
-                          add_reconstruct(app, options)};
+                          add_reconstruct(app, options),
+                          add_project(app, options), add_mask(app, options)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,5 +1,6 @@
 // scenemark export ply DOC --color-by … -o OUT: the mesh with colours showing one level;
 // `export scannet` and `export scenenn` write annotated scans (verb_scannet.cpp, verb_scenenn.cpp).
+#include "cli/frames2d_verbs.hpp"
 #include "cli/interop_verbs.hpp"
 #include "format/document_store.hpp"
 #include "format/mesh_io.hpp"
@@ -22,7 +23,8 @@ Verb add_export(CLI::App& app, const GlobalOptions& options) {
   ply->add_option("--color-by", args->color_by, "rgb | supervertex | region | label")
       ->check(CLI::IsMember({"rgb", "supervertex", "region", "label"}));
   ply->add_option("-o,--output", args->output, "PLY file to write")->required();
-  const std::vector<Verb> forms{add_export_scannet(*cmd, options), add_export_scenenn(*cmd, options)};
+  const std::vector<Verb> forms{add_export_scannet(*cmd, options), add_export_scenenn(*cmd, options),
+                               add_export_masks(*cmd, options)};
   return {cmd, [forms, args, &options]() -> VerbResult {
             for (const auto& form : forms)
               if (form.command->parsed()) return form.run();

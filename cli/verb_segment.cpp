@@ -3,6 +3,7 @@
 #include <cstdio>
 
 #include "cli/cli_support.hpp"
+#include "cli/frames2d_verbs.hpp"
 #include "format/document_store.hpp"
 #include "ops/effort.hpp"
 #include "ops/evaluate.hpp"
@@ -94,7 +95,7 @@ Verb add_segment(CLI::App& app, const GlobalOptions& options) {
           }};
 }
 
-Verb add_eval(CLI::App& app, const GlobalOptions&) {
+Verb add_eval(CLI::App& app, const GlobalOptions& options) {
   auto args = std::make_shared<OceArgs>();
   CLI::App* cmd = app.add_subcommand("eval", "The paper's evaluations");
   cmd->require_subcommand(1);
@@ -113,8 +114,10 @@ Verb add_eval(CLI::App& app, const GlobalOptions&) {
   effort->add_option("document", effort_args->document, "Segmented document (.smk); not changed")->required();
   effort->add_option("--truth", effort_args->truth, "Ground-truth document over the same mesh")->required();
   effort->add_flag("--json", effort_args->json, "Print one JSON object");
-  return {cmd, [args, effort, effort_args]() -> VerbResult {
+  const Verb oce2d = add_eval_oce2d(*cmd, options);
+  return {cmd, [args, effort, effort_args, oce2d]() -> VerbResult {
             if (effort->parsed()) return run_effort(*effort_args);
+            if (oce2d.command->parsed()) return oce2d.run();
             auto doc = format::DocumentStore::open(args->document, format::OpenMode::read);
             if (!doc) return report(doc.error());
             auto truth = format::DocumentStore::open(args->truth, format::OpenMode::read);

@@ -39,6 +39,9 @@ add_library(sm_format STATIC
   scannet_import.cpp
   scenenn_interop.cpp
   staged_folder.cpp
+  # -- 2D masks of the frames (spec/frames2d.md) --
+  frame_images.cpp
+  mask_export.cpp
 )
 target_link_libraries(sm_format
   PUBLIC sm_model sm_ops

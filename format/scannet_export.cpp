@@ -5,6 +5,7 @@
 #include "format/camera_poses.hpp"
 #include "format/image_io.hpp"
 #include "format/label_png.hpp"
+#include "format/mask_export.hpp"
 #include "format/labelled_ply.hpp"
 #include "format/mesh_io.hpp"
 #include "format/scannet_files.hpp"
@@ -20,25 +21,7 @@ using namespace scannet_names;
 
 namespace {
 
-struct ExportClasses {
-  std::optional<int> nyu40, scannet;
-};
-
-ExportClasses classes_of(const model::Label& label, const LabelTable* table) {
-  ExportClasses c{label.nyu40_id, label.scannet_id};
-  if (c.nyu40 && c.scannet) return c;
-  if (table)
-    if (const auto* row = table->find(label.name)) {
-      if (!c.nyu40) c.nyu40 = row->nyu40_id;
-      if (!c.scannet) c.scannet = row->scannet_id;
-    }
-  if (const auto builtin = ops::scannet_category(label.name)) {
-    if (!c.nyu40) c.nyu40 = builtin->nyu40_id;
-    if (!c.scannet) c.scannet = builtin->scannet_id;
-  }
-  return c;
-}
-
+using ExportClasses = LabelClasses;
 
 }  // namespace
 
@@ -78,28 +61,21 @@ Result<ScannetExportReport> write_scannet_scene(const std::filesystem::path& dir
 
   // One segGroup per labelled region, ordered by the region's smallest vertex (ids are not
   // stable across imports, vertices are), numbered 0 … n-1 in id and objectId (IO-22).
-  std::vector<std::pair<model::VertexIndex, model::RegionId>> labelled;
-  for (const auto& [id, entry] : doc.regions()) {
-    if (entry.annotation.label == model::LabelId::none || entry.supervertices.empty()) continue;
-    model::VertexIndex first = kNone;
-    for (const auto s : entry.supervertices) first = std::min(first, seg.vertices_of(s).front());
-    labelled.emplace_back(first, id);
-  }
-  std::sort(labelled.begin(), labelled.end());
+  const auto object_of = export_object_ids(doc);
+  std::vector<model::RegionId> labelled(object_of.size());
+  for (const auto& [region, object] : object_of) labelled[static_cast<std::size_t>(object)] = region;
   ScannetAggregation aggregation;
   aggregation.scene_id = report.scene;
   aggregation.app_id = kept && !meta(kScannetAppIdKey).empty() ? meta(kScannetAppIdKey) : "scenemark";
   aggregation.segments_file = report.scene + kSegsSuffix;
-  std::map<model::RegionId, std::int64_t> object_of;
   for (std::size_t i = 0; i < labelled.size(); ++i) {
-    const auto& entry = *doc.region(labelled[i].second);
+    const auto& entry = *doc.region(labelled[i]);
     ScannetSegGroup group;
     group.id = static_cast<std::int64_t>(i);
     group.object_id = static_cast<std::int64_t>(i);
     group.label = doc.label(entry.annotation.label)->name;
     for (const auto s : entry.supervertices) group.segments.push_back(ids[s]);
     std::sort(group.segments.begin(), group.segments.end());
-    object_of[labelled[i].second] = group.id;
     aggregation.groups.push_back(std::move(group));
   }
   report.groups = aggregation.groups.size();
@@ -110,7 +86,7 @@ Result<ScannetExportReport> write_scannet_scene(const std::filesystem::path& dir
                                                                          : LabelsPlyIds::nyu40;
   std::map<model::LabelId, ExportClasses> classes;
   for (const auto& [id, label] : doc.labels()) {
-    classes[id] = classes_of(label, options.table);
+    classes[id] = label_classes(label, options.table);
     const auto& c = classes[id];
     if (!(mode == LabelsPlyIds::nyu40 ? c.nyu40 : c.scannet))
       warnings.add("label without class", "label " + in_quotes(label.name) + " has no " +
@@ -157,30 +133,10 @@ Result<ScannetExportReport> write_scannet_scene(const std::filesystem::path& dir
       SM_TRY(write_scannet_scan_info(out / (report.scene + ".txt"), frames[0].intrinsics, frames.size()));
       report.poses = frames.size();
     }
-    if (doc.masks().empty()) return {};
-    // 2D: label/<i>.png 16-bit ScanNet label id, instance/<i>.png 8-bit objectId + 1, 0 = none,
-    // i = the frame's position in capture order (IO-24).
-    std::filesystem::create_directories(out / "label");
-    std::filesystem::create_directories(out / "instance");
-    for (const auto& [frame, mask] : doc.masks()) {
-      const std::size_t position = *doc.frame_position(frame);
-      const auto pixels = mask.to_pixels();
-      std::vector<std::uint16_t> label(pixels.size(), 0);
-      std::vector<std::uint8_t> instance(pixels.size(), 0);
-      for (std::size_t p = 0; p < pixels.size(); ++p) {
-        const auto object = object_of.find(pixels[p]);
-        if (object == object_of.end()) continue;  // void, stale, or an unlabelled region
-        const auto& c = classes[doc.region(pixels[p])->annotation.label];
-        label[p] = static_cast<std::uint16_t>(std::min(c.scannet.value_or(0), 0xFFFF));
-        if (object->second < 254) instance[p] = static_cast<std::uint8_t>(object->second + 1);
-        else warnings.add("instance beyond 254", "frame " + std::to_string(position) + ": segGroup " + std::to_string(object->second) +
-                                                     " is beyond the 254 objects an 8-bit instance PNG holds; written as 0");
-      }
-      const std::string name = std::to_string(position) + ".png";
-      SM_TRY(write_png16(out / "label" / name, static_cast<int>(mask.width()), static_cast<int>(mask.height()), label));
-      SM_TRY(write_png8(out / "instance" / name, static_cast<int>(mask.width()), static_cast<int>(mask.height()), instance));
-      ++report.frames;
-    }
+    // 2D: label/<i>.png and instance/<i>.png of every frame with a mask (IO-24).
+    auto frames = write_scannet_masks(out, doc, object_of, options.table, warnings);
+    if (!frames) return frames.error();
+    report.frames = *frames;
     return {};
   });
   if (!written) return written.error();

@@ -27,6 +27,11 @@ add_library(sm_ops STATIC
   uuid_generator.cpp
   validate.cpp
   vertex_colors.cpp
+  # -- 2D segmentation of the frames (spec/frames2d.md) --
+  project_masks.cpp
+  mask_edit.cpp
+  evaluate_2d.cpp
+  mask_overlay.cpp
 )
 target_link_libraries(sm_ops PUBLIC sm_model sm_algorithms PRIVATE PkgConfig::XXHASH)
 sm_target_warnings(sm_ops)

@@ -163,25 +163,24 @@ Status render_frames(const GeneratedScene& scene, const FrameOptions& options,
       const double noisy = z + (options.depth_noise > 0 ? options.depth_noise * sigma * gauss(rng) : 0.0);
       frame.depth_mm[p] = static_cast<std::uint16_t>(std::clamp(std::lround(noisy * 1000.0), 0l, 65535l));
     }
-    // Ground-truth instances: the instance of the vertex nearest each pixel's surface point.
-    const auto vertex = algo::vertex_at_pixels(raster, positions, faces, raster_options.camera);
-    frame.instance.assign(pixels, 0);
-    for (std::size_t p = 0; p < pixels; ++p)
-      if (vertex[p] >= 0) frame.instance[p] = static_cast<std::uint16_t>(scene.scene.instance_of_vertex(vertex[p]) + 1);
-
     // Colour, from a camera shifted by the misregistration (the colour sensor's own view).
     algo::ShadeOptions shading;
     shading.lighting = 0.0;  // the vertex colours carry their shading already
     shading.background = {0, 0, 0};
-    if (options.misregistration > 0) {
-      algo::RasterOptions shifted = raster_options;
-      shifted.camera.cx += options.misregistration;
-      shifted.camera.cy += options.misregistration;
-      const auto color_raster = algo::rasterize(positions, faces, shifted, &chunks);
-      frame.color = algo::shade(color_raster, positions, faces, colors, shifted.camera, shading);
-    } else {
-      frame.color = algo::shade(raster, positions, faces, colors, raster_options.camera, shading);
-    }
+    algo::RasterOptions color_options = raster_options;
+    color_options.camera.cx += options.misregistration;
+    color_options.camera.cy += options.misregistration;
+    algo::RasterResult shifted;
+    if (options.misregistration > 0) shifted = algo::rasterize(positions, faces, color_options, &chunks);
+    const algo::RasterResult& color_raster = options.misregistration > 0 ? shifted : raster;
+    frame.color = algo::shade(color_raster, positions, faces, colors, color_options.camera, shading);
+    // Ground-truth instances label the colour image, as an annotator labels what it shows
+    // (GEN-F3): the instance of the vertex nearest each pixel's surface point, seen by the
+    // colour camera.
+    const auto vertex = algo::vertex_at_pixels(color_raster, positions, faces, color_options.camera);
+    frame.instance.assign(pixels, 0);
+    for (std::size_t p = 0; p < pixels; ++p)
+      if (vertex[p] >= 0) frame.instance[p] = static_cast<std::uint16_t>(scene.scene.instance_of_vertex(vertex[p]) + 1);
     SM_TRY(sink(frame));
   }
   return {};

@@ -106,3 +106,15 @@ endif()
 if(SM_BUILD_FUZZERS)
   add_subdirectory(fuzz)
 endif()
+
+# 2D segmentation of the frames (spec/frames2d.md): projection, contour alignment, masks, 2D OCE.
+sm_test_suite(sm_frames_tests
+  frames/test_contour_trace.cpp
+  frames/test_contour_alignment_dp.cpp
+  frames/test_contour_alignment.cpp
+  frames/test_project_masks.cpp
+)
+sm_test_suite(sm_frames_cli_tests cli/test_cli_frames2d.cpp)
+target_link_libraries(sm_frames_cli_tests PRIVATE sm_format nlohmann_json::nlohmann_json)
+target_compile_definitions(sm_frames_cli_tests PRIVATE SM_CLI_PATH="$<TARGET_FILE:scenemark>")
+add_dependencies(sm_frames_cli_tests scenemark)

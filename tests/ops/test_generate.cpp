@@ -150,8 +150,14 @@ TEST_CASE("GEN-6: sensor defects: noisy depth, drifting recorded poses, colour s
   auto clean = ops::generate(clean_request);
   const auto noisy = frames_of(*scene, request.frames), exact = frames_of(*clean, clean_request.frames);
   CHECK(noisy[3].depth_mm != exact[3].depth_mm);
-  CHECK(noisy[3].instance == exact[3].instance);  // ground truth is rendered from the true pose
   CHECK(noisy[3].color.pixels != exact[3].color.pixels);
+  // Ground truth labels the colour image (from the true pose): shifted with it, not drifted.
+  CHECK(noisy[3].instance != exact[3].instance);
+  auto drift_only = small_request(11, 8);
+  drift_only.frames.pose_drift = 0.1;
+  auto drifted = ops::generate(drift_only);
+  REQUIRE(drifted);
+  CHECK(frames_of(*drifted, drift_only.frames)[3].instance == exact[3].instance);
 }
 
 TEST_CASE("GEN-7: bad generator options are refused with a message") {

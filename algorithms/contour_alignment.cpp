@@ -1,0 +1,272 @@
+#include "algorithms/contour_alignment.hpp"
+
+#include <opencv2/imgproc.hpp>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+#include "algorithms/contour_alignment_dp.hpp"
+#include "algorithms/contour_trace.hpp"
+#include "algorithms/orientation_histogram.hpp"
+
+namespace sm::algo {
+
+namespace {
+
+struct Offset {
+  int dx, dy;
+};
+
+// Offsets within `radius`, nearest first (ties in a fixed order), so that scanning them and
+// stopping at the k-th edge pixel finds the k nearest edge points.
+std::vector<Offset> offsets_by_distance(double radius) {
+  const int r = static_cast<int>(std::floor(radius));
+  std::vector<std::pair<int, Offset>> all;
+  for (int dy = -r; dy <= r; ++dy)
+    for (int dx = -r; dx <= r; ++dx)
+      if (dx * dx + dy * dy <= radius * radius) all.push_back({dx * dx + dy * dy, {dx, dy}});
+  std::stable_sort(all.begin(), all.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::vector<Offset> out;
+  out.reserve(all.size());
+  for (const auto& [d, o] : all) out.push_back(o);
+  return out;
+}
+
+struct Object {
+  std::int32_t label = -1;
+  int x0 = 0, y0 = 0, x1 = -1, y1 = -1;  // bounding box of its projected pixels
+  std::size_t pixels = 0;
+};
+
+// What one object claims after alignment: a box of the frame and a byte per pixel of it.
+struct Claim {
+  int x0 = 0, y0 = 0, w = 0, h = 0;
+  std::vector<std::uint8_t> in;
+  std::vector<std::uint8_t> hole;  // inside its projected outline but projected as another object
+  std::size_t area = 0;  // claimed pixels: the smaller claim wins an overlap
+  std::size_t contours = 0, points = 0;
+};
+
+}  // namespace
+
+std::string ContourAlignmentOptions::validate() const {
+  if (!(kappa1 >= 0 && kappa2 >= 0 && std::isfinite(kappa1) && std::isfinite(kappa2))) return "κ₁ and κ₂ must be finite and ≥ 0";
+  if (candidates < 1 || candidates > 1000) return "candidates (k) must be 1 … 1000";
+  if (!(search_radius_fraction > 0 && search_radius_fraction <= 0.5)) return "the search radius δ must be 0 … 50 % of the image";
+  if (window < 3 || window > 201 || window % 2 == 0) return "the histogram window must be odd, 3 … 201 pixels";
+  if (bins < 2 || bins > 360) return "histogram bins must be 2 … 360";
+  if (contour_step < 1 || contour_step > 64) return "the contour step must be 1 … 64 pixels";
+  return canny.validate();
+}
+
+ContourAlignmentResult align_contours(int width, int height, std::span<const std::int32_t> labels,
+                                      std::span<const std::uint8_t> edges, const ContourAlignmentOptions& o) {
+  ContourAlignmentResult result;
+  const std::size_t npix = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
+  result.labels.assign(labels.begin(), labels.end());
+  if (width <= 0 || height <= 0 || labels.size() != npix || edges.size() != npix)
+    return result;
+  const auto at = [&](int x, int y) { return static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x); };
+
+  // Scale: the paper's numbers are for 640 × 480 (NOTES §8).
+  const double side = std::max(width, height);
+  const double scale = side / 640.0;
+  const int half_window = std::max(1, static_cast<int>(std::lround((o.window / 2) * scale)));
+  const double radius = o.search_radius_fraction * side;
+  const int step = std::max(1, static_cast<int>(std::lround(o.contour_step * scale)));
+  const float k1 = o.continuity ? static_cast<float>(o.kappa1 / scale) : 0.0f;  // per 640-scale pixel
+  const float k2 = o.smoothness ? static_cast<float>(o.kappa2) : 0.0f;
+  const OrientationHistograms histograms(half_window, o.bins);
+  const auto offsets = offsets_by_distance(radius);
+
+  // Edge histograms, once per edge pixel (the set E is the frame's whole edge map).
+  std::vector<std::int32_t> edge_index(npix, -1);
+  std::vector<std::size_t> edge_pixels;
+  for (std::size_t p = 0; p < npix; ++p)
+    if (edges[p]) {
+      edge_index[p] = static_cast<std::int32_t>(edge_pixels.size());
+      edge_pixels.push_back(p);
+    }
+  const auto bins = static_cast<std::size_t>(o.bins);
+  std::vector<float> edge_hist(o.local_shape ? edge_pixels.size() * bins : 0);
+  if (o.local_shape)
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, edge_pixels.size(), 512), [&](const auto& r) {
+      for (std::size_t e = r.begin(); e != r.end(); ++e)
+        histograms.at(edges, width, height, static_cast<int>(edge_pixels[e] % static_cast<std::size_t>(width)),
+                      static_cast<int>(edge_pixels[e] / static_cast<std::size_t>(width)), edge_hist.data() + e * bins);
+    });
+
+  // The objects and their boxes.
+  std::map<std::int32_t, Object> by_label;
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; ++x) {
+      const std::int32_t l = labels[at(x, y)];
+      if (l < 0) continue;
+      auto [it, fresh] = by_label.try_emplace(l);
+      Object& ob = it->second;
+      if (fresh) ob = {l, x, y, x, y, 0};
+      ob.x0 = std::min(ob.x0, x), ob.y0 = std::min(ob.y0, y), ob.x1 = std::max(ob.x1, x), ob.y1 = std::max(ob.y1, y);
+      ++ob.pixels;
+    }
+  std::vector<Object> objects;
+  for (auto& [l, ob] : by_label) objects.push_back(ob);
+  result.objects = objects.size();
+  std::vector<Claim> claims(objects.size());
+  tbb::parallel_for(std::size_t{0}, objects.size(), [&](std::size_t oi) {
+    const Object& ob = objects[oi];
+    // The object's own pixels in its box, padded by one so tracing sees the outside.
+    const int bw = ob.x1 - ob.x0 + 1, bh = ob.y1 - ob.y0 + 1;
+    std::vector<std::uint8_t> inside(static_cast<std::size_t>(bw + 2) * static_cast<std::size_t>(bh + 2), 0);
+    for (int y = ob.y0; y <= ob.y1; ++y)
+      for (int x = ob.x0; x <= ob.x1; ++x)
+        if (labels[at(x, y)] == ob.label)
+          inside[static_cast<std::size_t>(y - ob.y0 + 1) * static_cast<std::size_t>(bw + 2) + static_cast<std::size_t>(x - ob.x0 + 1)] = 1;
+    auto contours = trace_outer_contours(bw + 2, bh + 2, inside, 1);
+    for (auto& c : contours)
+      for (auto& q : c) q.x += ob.x0 - 1, q.y += ob.y0 - 1;
+
+    Claim& claim = claims[oi];
+    claim.x0 = std::max(0, ob.x0 - static_cast<int>(std::ceil(radius)) - 1);
+    claim.y0 = std::max(0, ob.y0 - static_cast<int>(std::ceil(radius)) - 1);
+    claim.w = std::min(width, ob.x1 + static_cast<int>(std::ceil(radius)) + 2) - claim.x0;
+    claim.h = std::min(height, ob.y1 + static_cast<int>(std::ceil(radius)) + 2) - claim.y0;
+    claim.in.assign(static_cast<std::size_t>(claim.w) * static_cast<std::size_t>(claim.h), 0);
+    claim.hole.assign(claim.in.size(), 0);
+    cv::Mat canvas(claim.h, claim.w, CV_8UC1, claim.in.data());
+
+    // U: every contour point of this object, for its histograms.
+    std::vector<std::uint8_t> on_contour(o.local_shape ? npix : 0, 0);
+    if (o.local_shape)
+      for (const auto& c : contours)
+        for (const auto& q : c) on_contour[at(q.x, q.y)] = 1;
+
+    // The object's holes: inside its projected outline, projected as something else.
+    cv::Mat outer = cv::Mat::zeros(claim.h, claim.w, CV_8UC1);
+    std::vector<float> hu(bins);
+    for (const auto& contour : contours) {
+      std::vector<PixelPoint> pts;
+      for (std::size_t i = 0; i < contour.size(); i += static_cast<std::size_t>(step)) pts.push_back(contour[i]);
+      // A component's size, from its traced extent, decides whether it is aligned: count its
+      // pixels by filling its contour.
+      cv::Mat part = cv::Mat::zeros(claim.h, claim.w, CV_8UC1);
+      {
+        std::vector<cv::Point> poly;
+        for (const auto& q : contour) poly.emplace_back(q.x - claim.x0, q.y - claim.y0);
+        cv::fillPoly(part, std::vector<std::vector<cv::Point>>{poly}, cv::Scalar(1), cv::LINE_8);
+      }
+      outer |= part;
+      const std::size_t area = static_cast<std::size_t>(cv::countNonZero(part));
+      // Parts too small to align keep their projected pixels.
+      if (area < o.min_component_pixels || pts.size() < 4) {
+        for (int y = 0; y < claim.h; ++y)
+          for (int x = 0; x < claim.w; ++x)
+            if (part.at<std::uint8_t>(y, x) && labels[at(x + claim.x0, y + claim.y0)] == ob.label)
+              claim.in[static_cast<std::size_t>(y) * static_cast<std::size_t>(claim.w) + static_cast<std::size_t>(x)] = 1;
+        continue;
+      }
+      ContourDpProblem problem;
+      problem.continuity = k1;
+      problem.smoothness = k2;
+      problem.closed = true;
+      problem.first.push_back(0);
+      for (const auto& u : pts) {
+        const bool border = u.x == 0 || u.y == 0 || u.x == width - 1 || u.y == height - 1;
+        std::size_t found = 0;
+        if (!border) {
+          if (o.local_shape) histograms.at(on_contour, width, height, u.x, u.y, hu.data());
+          for (const Offset& d : offsets) {
+            const int ex = u.x + d.dx, ey = u.y + d.dy;
+            if (ex < 0 || ey < 0 || ex >= width || ey >= height) continue;
+            const std::int32_t e = edge_index[at(ex, ey)];
+            if (e < 0) continue;
+            problem.x.push_back(static_cast<float>(ex));
+            problem.y.push_back(static_cast<float>(ey));
+            problem.cost.push_back(o.local_shape ? chi_square(hu.data(), edge_hist.data() + static_cast<std::size_t>(e) * bins, o.bins) : 0.0f);
+            if (++found == static_cast<std::size_t>(o.candidates)) break;
+          }
+        }
+        // On the image border (the frame cuts the object, there is no edge to find) or with no
+        // edge within δ, the point stays where it is.
+        if (found == 0) {
+          problem.x.push_back(static_cast<float>(u.x));
+          problem.y.push_back(static_cast<float>(u.y));
+          problem.cost.push_back(0.0f);
+        }
+        problem.first.push_back(static_cast<std::uint32_t>(problem.cost.size()));
+      }
+      const ContourDpResult solved = solve_contour_dp(problem);
+      std::vector<cv::Point> poly;
+      poly.reserve(solved.choice.size());
+      for (const std::uint32_t c : solved.choice) {
+        const cv::Point q(static_cast<int>(problem.x[c]) - claim.x0, static_cast<int>(problem.y[c]) - claim.y0);
+        if (poly.empty() || poly.back() != q) poly.push_back(q);
+      }
+      cv::fillPoly(canvas, std::vector<std::vector<cv::Point>>{poly}, cv::Scalar(1), cv::LINE_8);
+      ++claim.contours;
+      claim.points += pts.size();
+    }
+    for (int y = 0; y < claim.h; ++y)
+      for (int x = 0; x < claim.w; ++x) {
+        const std::size_t i = static_cast<std::size_t>(y) * static_cast<std::size_t>(claim.w) + static_cast<std::size_t>(x);
+        claim.hole[i] = outer.at<std::uint8_t>(y, x) && labels[at(x + claim.x0, y + claim.y0)] != ob.label;
+        claim.area += claim.in[i];
+      }
+  });
+
+  // Disjoint neighbours: where claims overlap, the smaller claim wins — an object inside
+  // another's outline (a chair before a wall) is always the smaller; side by side, both were
+  // moved onto the same edge and overlap little. A winner's holes (a wall seen through a chair's
+  // back) go back to the object projected there when that object claims them too: alignment
+  // moves outlines, not what shows through them. Pixels nobody claims keep their projected object.
+  std::vector<std::uint32_t> order(objects.size());
+  for (std::uint32_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
+    if (claims[a].area != claims[b].area) return claims[a].area < claims[b].area;
+    return objects[a].label < objects[b].label;
+  });
+  std::vector<std::uint32_t> rank(objects.size());
+  for (std::uint32_t r = 0; r < order.size(); ++r) rank[order[r]] = r;
+  std::vector<std::int32_t> owner(npix, -1);  // object index
+  for (std::size_t oi = 0; oi < objects.size(); ++oi) {
+    const Claim& c = claims[oi];
+    result.contours += c.contours;
+    result.contour_points += c.points;
+    for (int y = 0; y < c.h; ++y)
+      for (int x = 0; x < c.w; ++x) {
+        if (!c.in[static_cast<std::size_t>(y) * static_cast<std::size_t>(c.w) + static_cast<std::size_t>(x)]) continue;
+        const std::size_t p = at(x + c.x0, y + c.y0);
+        std::int32_t& cur = owner[p];
+        if (cur < 0) {
+          cur = static_cast<std::int32_t>(oi);
+          continue;
+        }
+        if (rank[oi] < rank[static_cast<std::size_t>(cur)]) cur = static_cast<std::int32_t>(oi);
+      }
+  }
+  std::map<std::int32_t, std::size_t> object_of_label;
+  for (std::size_t oi = 0; oi < objects.size(); ++oi) object_of_label[objects[oi].label] = oi;
+  const auto box_index = [&](const Claim& c, std::size_t p) -> std::ptrdiff_t {
+    const int x = static_cast<int>(p % static_cast<std::size_t>(width)) - c.x0, y = static_cast<int>(p / static_cast<std::size_t>(width)) - c.y0;
+    if (x < 0 || y < 0 || x >= c.w || y >= c.h) return -1;
+    return static_cast<std::ptrdiff_t>(y) * c.w + x;
+  };
+  for (std::size_t p = 0; p < npix; ++p) {
+    if (owner[p] < 0) continue;
+    std::size_t winner = static_cast<std::size_t>(owner[p]);
+    const Claim& c = claims[winner];
+    if (labels[p] >= 0 && labels[p] != objects[winner].label) {
+      const std::ptrdiff_t i = box_index(c, p);
+      if (i >= 0 && c.hole[static_cast<std::size_t>(i)]) {
+        const std::size_t projected = object_of_label.at(labels[p]);
+        const std::ptrdiff_t j = box_index(claims[projected], p);
+        if (j >= 0 && claims[projected].in[static_cast<std::size_t>(j)]) winner = projected;
+      }
+    }
+    result.labels[p] = objects[winner].label;
+  }
+  return result;
+}
+
+}  // namespace sm::algo

@@ -1,0 +1,168 @@
+#include "algorithms/contour_alignment_dp.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+
+namespace sm::algo {
+
+namespace {
+
+constexpr float kInf = std::numeric_limits<float>::infinity();
+
+// cos of the angle between (ux, uy) and (vx, vy); 0 when either has no length (a repeated point
+// has no direction to be smooth or sharp about).
+inline double cosine(double ux, double uy, double vx, double vy) {
+  const double l = std::sqrt((ux * ux + uy * uy) * (vx * vx + vy * vy));
+  return l > 0 ? (ux * vx + uy * vy) / l : 0.0;
+}
+
+struct Unit {
+  float x, y;
+};
+inline Unit unit(float dx, float dy) {
+  const float l = std::sqrt(dx * dx + dy * dy);
+  return l > 0 ? Unit{dx / l, dy / l} : Unit{0, 0};
+}
+
+}  // namespace
+
+std::string ContourDpProblem::validate() const {
+  if (first.empty()) return "a contour DP needs its candidate offsets";
+  if (first.front() != 0 || first.back() != cost.size() || x.size() != cost.size() || y.size() != cost.size())
+    return "candidate arrays disagree in size";
+  for (std::size_t i = 0; i + 1 < first.size(); ++i)
+    if (first[i + 1] <= first[i]) return "contour point " + std::to_string(i) + " has no candidate";
+  if (!(continuity >= 0 && smoothness >= 0)) return "κ₁ and κ₂ must be non-negative";
+  return {};
+}
+
+double contour_dp_objective(const ContourDpProblem& p, std::span<const std::uint32_t> f) {
+  const std::size_t n = f.size();
+  double total = 0;
+  for (std::size_t i = 0; i < n; ++i) total += p.cost[f[i]];
+  const auto dist = [&](std::uint32_t a, std::uint32_t b) { return std::hypot(double{p.x[a]} - p.x[b], double{p.y[a]} - p.y[b]); };
+  // cos(f_c − f_b, f_a − f_b): the angle at b of a → b → c.
+  const auto turn = [&](std::uint32_t a, std::uint32_t b, std::uint32_t c) {
+    return cosine(double{p.x[c]} - p.x[b], double{p.y[c]} - p.y[b], double{p.x[a]} - p.x[b], double{p.y[a]} - p.y[b]);
+  };
+  for (std::size_t i = 1; i < n; ++i) total += p.continuity * dist(f[i], f[i - 1]);
+  for (std::size_t i = 2; i < n; ++i) total += p.smoothness * turn(f[i - 2], f[i - 1], f[i]);
+  if (p.closed && n >= 4) {
+    total += p.continuity * dist(f[0], f[n - 1]);
+    total += p.smoothness * turn(f[n - 2], f[n - 1], f[0]);
+    total += p.smoothness * turn(f[n - 1], f[0], f[1]);
+  }
+  return total;
+}
+
+ContourDpResult solve_contour_dp_from(const ContourDpProblem& p, std::size_t start, bool close,
+                                      const std::uint32_t* fixed) {
+  const std::size_t n = p.points();
+  ContourDpResult out;
+  out.choice.assign(n, 0);
+  if (n == 0) return out;
+  const auto point = [&](std::size_t j) { return (start + j) % n; };
+  const auto begin = [&](std::size_t j) { return p.first[point(j)]; };
+  const auto count = [&](std::size_t j) { return p.first[point(j) + 1] - p.first[point(j)]; };
+  if (n == 1) {
+    const std::uint32_t b = begin(0);
+    out.choice[0] = b + static_cast<std::uint32_t>(std::min_element(p.cost.begin() + b, p.cost.begin() + b + count(0)) -
+                                                   (p.cost.begin() + b));
+    out.cost = contour_dp_objective(p, out.choice);
+    return out;
+  }
+  const float k1 = p.continuity, k2 = p.smoothness;
+  const auto dist = [&](std::uint32_t a, std::uint32_t b) { return std::hypot(p.x[a] - p.x[b], p.y[a] - p.y[b]); };
+  // F[a][b] over (candidate of j − 1, candidate of j); arg[j] holds, per (b, c) of step j, the
+  // best a of step j − 2.
+  std::vector<float> F(std::size_t{count(0)} * count(1), kInf), G;
+  for (std::uint32_t a = 0; a < count(0); ++a)
+    for (std::uint32_t b = 0; b < count(1); ++b) {
+      const std::uint32_t ga = begin(0) + a, gb = begin(1) + b;
+      if (fixed && (ga != fixed[0] || gb != fixed[1])) continue;
+      F[std::size_t{a} * count(1) + b] = p.cost[ga] + p.cost[gb] + k1 * dist(ga, gb);
+    }
+  std::vector<std::vector<std::uint16_t>> arg(n);
+  std::vector<Unit> to_prev;
+  for (std::size_t j = 2; j < n; ++j) {
+    const std::uint32_t na = count(j - 2), nb = count(j - 1), nc = count(j);
+    const std::uint32_t ba = begin(j - 2), bb = begin(j - 1), bc = begin(j);
+    G.assign(std::size_t{nb} * nc, kInf);
+    arg[j].assign(std::size_t{nb} * nc, 0);
+    to_prev.resize(na);
+    for (std::uint32_t b = 0; b < nb; ++b) {
+      const std::uint32_t gb = bb + b;
+      if (k2 == 0) {
+        // Without smoothness the best predecessor does not depend on c: O(k²) per step.
+        float best = kInf;
+        std::uint16_t at = 0;
+        for (std::uint32_t a = 0; a < na; ++a)
+          if (F[std::size_t{a} * nb + b] < best) best = F[std::size_t{a} * nb + b], at = static_cast<std::uint16_t>(a);
+        if (best == kInf) continue;
+        for (std::uint32_t c = 0; c < nc; ++c) {
+          const std::uint32_t gc = bc + c;
+          G[std::size_t{b} * nc + c] = best + p.cost[gc] + k1 * dist(gb, gc);
+          arg[j][std::size_t{b} * nc + c] = at;
+        }
+        continue;
+      }
+      bool any = false;
+      for (std::uint32_t a = 0; a < na; ++a) {
+        to_prev[a] = unit(p.x[ba + a] - p.x[gb], p.y[ba + a] - p.y[gb]);
+        any = any || F[std::size_t{a} * nb + b] < kInf;
+      }
+      if (!any) continue;
+      for (std::uint32_t c = 0; c < nc; ++c) {
+        const std::uint32_t gc = bc + c;
+        const Unit u = unit(p.x[gc] - p.x[gb], p.y[gc] - p.y[gb]);
+        float best = kInf;
+        std::uint16_t at = 0;
+        for (std::uint32_t a = 0; a < na; ++a) {
+          const float v = F[std::size_t{a} * nb + b] + k2 * (u.x * to_prev[a].x + u.y * to_prev[a].y);
+          if (v < best) best = v, at = static_cast<std::uint16_t>(a);
+        }
+        G[std::size_t{b} * nc + c] = best + p.cost[gc] + k1 * dist(gb, gc);
+        arg[j][std::size_t{b} * nc + c] = at;
+      }
+    }
+    F.swap(G);
+  }
+  // The last pair, with the closing terms when the first pair is fixed.
+  const std::uint32_t nb = count(n - 2), nc = count(n - 1);
+  float best = kInf;
+  std::uint32_t best_b = 0, best_c = 0;
+  for (std::uint32_t b = 0; b < nb; ++b)
+    for (std::uint32_t c = 0; c < nc; ++c) {
+      float v = F[std::size_t{b} * nc + c];
+      if (v == kInf) continue;
+      if (close && fixed && n >= 4) {
+        const std::uint32_t gb = begin(n - 2) + b, gc = begin(n - 1) + c, g0 = fixed[0], g1 = fixed[1];
+        v += k1 * dist(gc, g0);
+        v += k2 * static_cast<float>(cosine(p.x[g0] - p.x[gc], p.y[g0] - p.y[gc], p.x[gb] - p.x[gc], p.y[gb] - p.y[gc]));
+        v += k2 * static_cast<float>(cosine(p.x[g1] - p.x[g0], p.y[g1] - p.y[g0], p.x[gc] - p.x[g0], p.y[gc] - p.y[g0]));
+      }
+      if (v < best) best = v, best_b = b, best_c = c;
+    }
+  // Walk back.
+  std::vector<std::uint32_t> local(n);
+  local[n - 1] = best_c;
+  local[n - 2] = best_b;
+  for (std::size_t j = n - 1; j >= 2; --j) local[j - 2] = arg[j][std::size_t{local[j - 1]} * count(j) + local[j]];
+  for (std::size_t j = 0; j < n; ++j) out.choice[point(j)] = begin(j) + local[j];
+  out.cost = contour_dp_objective(p, out.choice);
+  return out;
+}
+
+ContourDpResult solve_contour_dp(const ContourDpProblem& p) {
+  const std::size_t n = p.points();
+  if (!p.closed || n < 4) return solve_contour_dp_from(p, 0, false, nullptr);
+  const ContourDpResult open = solve_contour_dp_from(p, 0, false, nullptr);
+  const std::size_t start = n / 2;
+  const std::uint32_t fixed[2] = {open.choice[start], open.choice[(start + 1) % n]};
+  ContourDpResult closed = solve_contour_dp_from(p, start, true, fixed);
+  return closed.cost <= open.cost ? closed : open;
+}
+
+}  // namespace sm::algo

@@ -1,0 +1,57 @@
+#include "format/frame_images.hpp"
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "format/image_io.hpp"
+#include "ops/generate.hpp"
+
+namespace sm::format {
+
+ops::FrameImageSource frame_image_source(const std::filesystem::path& folder, const model::Document& doc) {
+  return [folder, &doc](std::size_t position, bool color, bool depth) -> Result<ops::FrameImages> {
+    const model::Frame& f = doc.frames().at(position);
+    ops::FrameImages out;
+    if (color) {
+      auto rgb = read_image(folder / f.color_image);
+      if (!rgb) return rgb.error().within("colour image " + f.color_image);
+      out.color = std::move(*rgb);
+    }
+    if (depth) {
+      auto d = read_png16(folder / f.depth_image);
+      if (!d) return d.error().within("depth image " + f.depth_image);
+      out.depth_width = d->width;
+      out.depth_height = d->height;
+      out.depth_mm = std::move(d->pixels);
+    }
+    return out;
+  };
+}
+
+ops::TruthSource truth_mask_source(const std::filesystem::path& dir) {
+  return [dir](std::size_t position, int width, int height) -> Result<std::vector<std::int32_t>> {
+    const std::string padded = ops::frame_file_name(position), plain = std::to_string(position) + ".png";
+    std::filesystem::path path;
+    for (const auto& p : {dir / "instance" / padded, dir / "instance" / plain, dir / padded, dir / plain})
+      if (std::filesystem::exists(p)) {
+        path = p;
+        break;
+      }
+    if (path.empty())
+      return Error(ErrorCode::not_found, "no ground-truth mask for frame " + std::to_string(position) + " in " + dir.string() +
+                                             " (looked for instance/" + padded + ", instance/" + plain + ", " + padded + ", " + plain + ")");
+    const cv::Mat m = cv::imread(path.string(), cv::IMREAD_ANYDEPTH | cv::IMREAD_GRAYSCALE);
+    if (m.empty()) return Error(ErrorCode::corrupt_data, path.string() + " is not a readable image");
+    if (m.cols != width || m.rows != height)
+      return Error(ErrorCode::invalid_argument, path.string() + " is " + std::to_string(m.cols) + "×" + std::to_string(m.rows) +
+                                                    ", the frame's camera " + std::to_string(width) + "×" + std::to_string(height));
+    std::vector<std::int32_t> out(static_cast<std::size_t>(width) * static_cast<std::size_t>(height));
+    for (int y = 0; y < height; ++y)
+      for (int x = 0; x < width; ++x) {
+        const int v = m.depth() == CV_16U ? m.at<std::uint16_t>(y, x) : m.at<std::uint8_t>(y, x);
+        out[static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x)] = v - 1;
+      }
+    return out;
+  };
+}
+
+}  // namespace sm::format

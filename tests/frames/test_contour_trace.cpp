@@ -1,0 +1,97 @@
+// Moore-neighbour tracing and the local shape descriptor (spec/frames2d.md FR2D-11, FR2D-13).
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <set>
+
+#include "algorithms/contour_trace.hpp"
+#include "algorithms/orientation_histogram.hpp"
+
+using namespace sm;
+
+namespace {
+
+bool neighbours(const algo::PixelPoint& a, const algo::PixelPoint& b) {
+  return std::abs(a.x - b.x) <= 1 && std::abs(a.y - b.y) <= 1 && !(a == b);
+}
+
+// The pixels of `inside` with a 4-neighbour outside (or on the image edge).
+std::set<std::pair<int, int>> boundary_pixels(int w, int h, const std::vector<std::uint8_t>& inside) {
+  std::set<std::pair<int, int>> out;
+  const auto in = [&](int x, int y) { return x >= 0 && y >= 0 && x < w && y < h && inside[static_cast<std::size_t>(y * w + x)]; };
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      if (in(x, y) && (!in(x - 1, y) || !in(x + 1, y) || !in(x, y - 1) || !in(x, y + 1))) out.insert({x, y});
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("FR2D-11: Moore tracing returns an ordered closed contour through every boundary pixel of a disc") {
+  const int w = 40, h = 30;
+  std::vector<std::uint8_t> inside(static_cast<std::size_t>(w * h), 0);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      if ((x - 20) * (x - 20) + (y - 14) * (y - 14) <= 100) inside[static_cast<std::size_t>(y * w + x)] = 1;
+  const auto contours = algo::trace_outer_contours(w, h, inside);
+  REQUIRE(contours.size() == 1);
+  const auto& c = contours[0];
+  REQUIRE(c.size() > 20);
+  for (std::size_t i = 0; i < c.size(); ++i) {
+    CAPTURE(i);
+    CHECK(neighbours(c[i], c[(i + 1) % c.size()]));  // ordered, and closed: the last meets the first
+  }
+  std::set<std::pair<int, int>> traced;
+  for (const auto& p : c) traced.insert({p.x, p.y});
+  CHECK(traced.size() == c.size());  // a convex shape is walked once
+  const auto expected = boundary_pixels(w, h, inside);
+  for (const auto& p : expected) CHECK(traced.count(p) == 1);
+  for (const auto& p : traced) CHECK(inside[static_cast<std::size_t>(p.second * w + p.first)] == 1);
+  // Clockwise on screen (y down): the shoelace sum is positive.
+  double area2 = 0;
+  for (std::size_t i = 0; i < c.size(); ++i) {
+    const auto& a = c[i];
+    const auto& b = c[(i + 1) % c.size()];
+    area2 += static_cast<double>(a.x) * b.y - static_cast<double>(b.x) * a.y;
+  }
+  CHECK(area2 > 0);
+}
+
+TEST_CASE("FR2D-11: a rectangle's contour has its perimeter's length and each component has its own contour") {
+  const int w = 30, h = 20;
+  std::vector<std::uint8_t> inside(static_cast<std::size_t>(w * h), 0);
+  for (int y = 2; y < 9; ++y)
+    for (int x = 3; x < 15; ++x) inside[static_cast<std::size_t>(y * w + x)] = 1;  // 12 × 7
+  inside[static_cast<std::size_t>(15 * w + 25)] = 1;                                 // a lone pixel
+  for (int y = 12; y < 18; ++y) inside[static_cast<std::size_t>(y * w + 5)] = 1;     // a one-pixel-wide line
+  const auto all = algo::trace_outer_contours(w, h, inside);
+  REQUIRE(all.size() == 3);
+  CHECK(all[0].size() == 2 * (12 + 7) - 4);
+  CHECK(all[0].front() == algo::PixelPoint{3, 2});
+  CHECK(all[1].size() == 10);  // the line, walked down and back up: 6 + 4 pixels
+  CHECK(all[2].size() == 1);
+  CHECK(algo::trace_outer_contours(w, h, inside, 2).size() == 2);  // the lone pixel is skipped
+}
+
+TEST_CASE("FR2D-13: orientation histograms sum to 1 and χ² is 0 for equal, 1 for disjoint histograms") {
+  const int w = 41, h = 41;
+  std::vector<std::uint8_t> set(static_cast<std::size_t>(w * h), 0);
+  for (int x = 0; x < w; ++x) set[static_cast<std::size_t>(20 * w + x)] = 1;  // a horizontal line
+  const algo::OrientationHistograms hist(10, 16);
+  std::vector<float> a(16), b(16), c(16);
+  hist.at(set, w, h, 20, 20, a.data());
+  float sum = 0;
+  for (float v : a) sum += v;
+  CHECK(sum == doctest::Approx(1.0));
+  CHECK(a[0] == doctest::Approx(0.5));  // the points to the right: angle 0
+  CHECK(a[8] == doctest::Approx(0.5));  // to the left: angle π
+  hist.at(set, w, h, 5, 20, b.data());
+  CHECK(algo::chi_square(a.data(), b.data(), 16) < 0.2f);  // the same straight line, nearer the edge
+  std::vector<std::uint8_t> vertical(static_cast<std::size_t>(w * h), 0);
+  for (int y = 0; y < h; ++y) vertical[static_cast<std::size_t>(y * w + 20)] = 1;
+  hist.at(vertical, w, h, 20, 20, c.data());
+  CHECK(algo::chi_square(a.data(), a.data(), 16) == doctest::Approx(0.0));
+  CHECK(algo::chi_square(a.data(), c.data(), 16) == doctest::Approx(1.0));
+  std::vector<float> empty(16, 0.0f);
+  CHECK(algo::chi_square(a.data(), empty.data(), 16) == doctest::Approx(1.0));
+}
