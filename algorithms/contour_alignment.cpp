@@ -148,22 +148,25 @@ ContourAlignmentResult align_contours(int width, int height, std::span<const std
     for (const auto& contour : contours) {
       std::vector<PixelPoint> pts;
       for (std::size_t i = 0; i < contour.size(); i += static_cast<std::size_t>(step)) pts.push_back(contour[i]);
-      // A component's size, from its traced extent, decides whether it is aligned: count its
-      // pixels by filling its contour.
-      cv::Mat part = cv::Mat::zeros(claim.h, claim.w, CV_8UC1);
-      {
-        std::vector<cv::Point> poly;
-        for (const auto& q : contour) poly.emplace_back(q.x - claim.x0, q.y - claim.y0);
-        cv::fillPoly(part, std::vector<std::vector<cv::Point>>{poly}, cv::Scalar(1), cv::LINE_8);
-      }
-      outer |= part;
+      // The component's projected outline, filled in its own bounding box: its size decides
+      // whether it is aligned, and it marks the object's holes.
+      std::vector<cv::Point> outline;
+      for (const auto& q : contour) outline.emplace_back(q.x - claim.x0, q.y - claim.y0);
+      const cv::Rect box = cv::boundingRect(outline);
+      for (auto& q : outline) q -= box.tl();
+      cv::Mat part = cv::Mat::zeros(box.height, box.width, CV_8UC1);
+      cv::fillPoly(part, std::vector<std::vector<cv::Point>>{outline}, cv::Scalar(1), cv::LINE_8);
+      cv::Mat outer_box = outer(box);
+      outer_box |= part;
       const std::size_t area = static_cast<std::size_t>(cv::countNonZero(part));
       // Parts too small to align keep their projected pixels.
       if (area < o.min_component_pixels || pts.size() < 4) {
-        for (int y = 0; y < claim.h; ++y)
-          for (int x = 0; x < claim.w; ++x)
-            if (part.at<std::uint8_t>(y, x) && labels[at(x + claim.x0, y + claim.y0)] == ob.label)
-              claim.in[static_cast<std::size_t>(y) * static_cast<std::size_t>(claim.w) + static_cast<std::size_t>(x)] = 1;
+        for (int y = 0; y < box.height; ++y)
+          for (int x = 0; x < box.width; ++x) {
+            const int cx = x + box.x, cy = y + box.y;
+            if (part.at<std::uint8_t>(y, x) && labels[at(cx + claim.x0, cy + claim.y0)] == ob.label)
+              claim.in[static_cast<std::size_t>(cy) * static_cast<std::size_t>(claim.w) + static_cast<std::size_t>(cx)] = 1;
+          }
         continue;
       }
       ContourDpProblem problem;

@@ -1,6 +1,9 @@
 #include "algorithms/contour_alignment_dp.hpp"
 
 #include <algorithm>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 #include <cmath>
 #include <limits>
 #include <string>
@@ -57,6 +60,32 @@ double contour_dp_objective(const ContourDpProblem& p, std::span<const std::uint
   return total;
 }
 
+namespace {
+
+// min over a of f[a] + k2 · (ux · tx[a] + uy · ty[a]): the inner loop of the smoothness step,
+// four lanes at a time (min and add are exact, so the result equals the scalar loop's).
+inline float best_predecessor(const float* f, const float* tx, const float* ty, std::uint32_t n, float ux, float uy,
+                              float k2) {
+  float best = kInf;
+  std::uint32_t a = 0;
+#if defined(__SSE2__)
+  __m128 vbest = _mm_set1_ps(kInf);
+  const __m128 vux = _mm_set1_ps(ux * k2), vuy = _mm_set1_ps(uy * k2);
+  for (; a + 4 <= n; a += 4) {
+    const __m128 v = _mm_add_ps(_mm_loadu_ps(f + a),
+                                _mm_add_ps(_mm_mul_ps(vux, _mm_loadu_ps(tx + a)), _mm_mul_ps(vuy, _mm_loadu_ps(ty + a))));
+    vbest = _mm_min_ps(vbest, v);
+  }
+  alignas(16) float lanes[4];
+  _mm_store_ps(lanes, vbest);
+  best = std::min(std::min(lanes[0], lanes[1]), std::min(lanes[2], lanes[3]));
+#endif
+  for (; a < n; ++a) best = std::min(best, f[a] + ((ux * k2) * tx[a] + (uy * k2) * ty[a]));
+  return best;
+}
+
+}  // namespace
+
 ContourDpResult solve_contour_dp_from(const ContourDpProblem& p, std::size_t start, bool close,
                                       const std::uint32_t* fixed) {
   const std::size_t n = p.points();
@@ -75,59 +104,53 @@ ContourDpResult solve_contour_dp_from(const ContourDpProblem& p, std::size_t sta
   }
   const float k1 = p.continuity, k2 = p.smoothness;
   const auto dist = [&](std::uint32_t a, std::uint32_t b) { return std::hypot(p.x[a] - p.x[b], p.y[a] - p.y[b]); };
-  // F[a][b] over (candidate of j − 1, candidate of j); arg[j] holds, per (b, c) of step j, the
-  // best a of step j − 2.
-  std::vector<float> F(std::size_t{count(0)} * count(1), kInf), G;
+  // layer[j][c · count(j−1) + b]: the best cost of points 0 … j with f_{j−1} = b, f_j = c
+  // (candidate indices local to their point). All layers are kept: walking back recomputes
+  // each step's best predecessor instead of storing it, which keeps the forward loop tight.
+  std::vector<std::vector<float>> layer(n);
+  layer[1].assign(std::size_t{count(0)} * count(1), kInf);
   for (std::uint32_t a = 0; a < count(0); ++a)
     for (std::uint32_t b = 0; b < count(1); ++b) {
       const std::uint32_t ga = begin(0) + a, gb = begin(1) + b;
       if (fixed && (ga != fixed[0] || gb != fixed[1])) continue;
-      F[std::size_t{a} * count(1) + b] = p.cost[ga] + p.cost[gb] + k1 * dist(ga, gb);
+      layer[1][std::size_t{b} * count(0) + a] = p.cost[ga] + p.cost[gb] + k1 * dist(ga, gb);
     }
-  std::vector<std::vector<std::uint16_t>> arg(n);
-  std::vector<Unit> to_prev;
+  std::vector<float> tx, ty;
+  // The step's cost of f_{j−2} = a given (b, c), for the scalar walk back.
+  const auto step_cost = [&](std::size_t j, std::uint32_t a, std::uint32_t b, std::uint32_t c) {
+    const std::uint32_t ga = begin(j - 2) + a, gb = begin(j - 1) + b, gc = begin(j) + c;
+    const Unit u = unit(p.x[gc] - p.x[gb], p.y[gc] - p.y[gb]), t = unit(p.x[ga] - p.x[gb], p.y[ga] - p.y[gb]);
+    return layer[j - 1][std::size_t{b} * count(j - 2) + a] + ((u.x * k2) * t.x + (u.y * k2) * t.y);
+  };
   for (std::size_t j = 2; j < n; ++j) {
     const std::uint32_t na = count(j - 2), nb = count(j - 1), nc = count(j);
     const std::uint32_t ba = begin(j - 2), bb = begin(j - 1), bc = begin(j);
-    G.assign(std::size_t{nb} * nc, kInf);
-    arg[j].assign(std::size_t{nb} * nc, 0);
-    to_prev.resize(na);
+    std::vector<float>& next = layer[j];
+    next.assign(std::size_t{nc} * nb, kInf);
+    tx.resize(na);
+    ty.resize(na);
     for (std::uint32_t b = 0; b < nb; ++b) {
       const std::uint32_t gb = bb + b;
-      if (k2 == 0) {
-        // Without smoothness the best predecessor does not depend on c: O(k²) per step.
-        float best = kInf;
-        std::uint16_t at = 0;
-        for (std::uint32_t a = 0; a < na; ++a)
-          if (F[std::size_t{a} * nb + b] < best) best = F[std::size_t{a} * nb + b], at = static_cast<std::uint16_t>(a);
-        if (best == kInf) continue;
-        for (std::uint32_t c = 0; c < nc; ++c) {
-          const std::uint32_t gc = bc + c;
-          G[std::size_t{b} * nc + c] = best + p.cost[gc] + k1 * dist(gb, gc);
-          arg[j][std::size_t{b} * nc + c] = at;
+      const float* f = layer[j - 1].data() + std::size_t{b} * na;
+      if (std::all_of(f, f + na, [](float v) { return v == kInf; })) continue;
+      float without = kInf;  // without smoothness the best predecessor does not depend on c
+      if (k2 == 0)
+        for (std::uint32_t a = 0; a < na; ++a) without = std::min(without, f[a]);
+      else
+        for (std::uint32_t a = 0; a < na; ++a) {
+          const Unit t = unit(p.x[ba + a] - p.x[gb], p.y[ba + a] - p.y[gb]);
+          tx[a] = t.x, ty[a] = t.y;
         }
-        continue;
-      }
-      bool any = false;
-      for (std::uint32_t a = 0; a < na; ++a) {
-        to_prev[a] = unit(p.x[ba + a] - p.x[gb], p.y[ba + a] - p.y[gb]);
-        any = any || F[std::size_t{a} * nb + b] < kInf;
-      }
-      if (!any) continue;
       for (std::uint32_t c = 0; c < nc; ++c) {
         const std::uint32_t gc = bc + c;
-        const Unit u = unit(p.x[gc] - p.x[gb], p.y[gc] - p.y[gb]);
-        float best = kInf;
-        std::uint16_t at = 0;
-        for (std::uint32_t a = 0; a < na; ++a) {
-          const float v = F[std::size_t{a} * nb + b] + k2 * (u.x * to_prev[a].x + u.y * to_prev[a].y);
-          if (v < best) best = v, at = static_cast<std::uint16_t>(a);
+        float best = without;
+        if (k2 != 0) {
+          const Unit u = unit(p.x[gc] - p.x[gb], p.y[gc] - p.y[gb]);
+          best = best_predecessor(f, tx.data(), ty.data(), na, u.x, u.y, k2);
         }
-        G[std::size_t{b} * nc + c] = best + p.cost[gc] + k1 * dist(gb, gc);
-        arg[j][std::size_t{b} * nc + c] = at;
+        next[std::size_t{c} * nb + b] = best + p.cost[gc] + k1 * dist(gb, gc);
       }
     }
-    F.swap(G);
   }
   // The last pair, with the closing terms when the first pair is fixed.
   const std::uint32_t nb = count(n - 2), nc = count(n - 1);
@@ -135,7 +158,7 @@ ContourDpResult solve_contour_dp_from(const ContourDpProblem& p, std::size_t sta
   std::uint32_t best_b = 0, best_c = 0;
   for (std::uint32_t b = 0; b < nb; ++b)
     for (std::uint32_t c = 0; c < nc; ++c) {
-      float v = F[std::size_t{b} * nc + c];
+      float v = layer[n - 1][std::size_t{c} * nb + b];
       if (v == kInf) continue;
       if (close && fixed && n >= 4) {
         const std::uint32_t gb = begin(n - 2) + b, gc = begin(n - 1) + c, g0 = fixed[0], g1 = fixed[1];
@@ -145,11 +168,20 @@ ContourDpResult solve_contour_dp_from(const ContourDpProblem& p, std::size_t sta
       }
       if (v < best) best = v, best_b = b, best_c = c;
     }
-  // Walk back.
+  // Walk back: at each step the predecessor that attains the minimum (the first, on ties).
   std::vector<std::uint32_t> local(n);
   local[n - 1] = best_c;
   local[n - 2] = best_b;
-  for (std::size_t j = n - 1; j >= 2; --j) local[j - 2] = arg[j][std::size_t{local[j - 1]} * count(j) + local[j]];
+  for (std::size_t j = n - 1; j >= 2; --j) {
+    const std::uint32_t b = local[j - 1], c = local[j], na = count(j - 2);
+    float lowest = kInf;
+    std::uint32_t at = 0;
+    for (std::uint32_t a = 0; a < na; ++a) {
+      const float v = k2 == 0 ? layer[j - 1][std::size_t{b} * na + a] : step_cost(j, a, b, c);
+      if (v < lowest) lowest = v, at = a;
+    }
+    local[j - 2] = at;
+  }
   for (std::size_t j = 0; j < n; ++j) out.choice[point(j)] = begin(j) + local[j];
   out.cost = contour_dp_objective(p, out.choice);
   return out;

@@ -9,6 +9,7 @@
 
 #include "algorithms/contour_alignment.hpp"
 #include "algorithms/image.hpp"
+#include "algorithms/project_labels.hpp"
 #include "algorithms/projection_filters.hpp"
 #include "algorithms/rasterize.hpp"
 #include "ops/change_builder.hpp"
