@@ -10,6 +10,7 @@
 #include "algorithms/contour_alignment_dp.hpp"
 #include "algorithms/contour_trace.hpp"
 #include "algorithms/orientation_histogram.hpp"
+#include "algorithms/polygon_fill.hpp"
 
 namespace sm::algo {
 
@@ -47,6 +48,7 @@ struct Claim {
   std::vector<std::uint8_t> hole;  // inside its projected outline but projected as another object
   std::size_t area = 0;  // claimed pixels: the smaller claim wins an overlap
   std::size_t contours = 0, points = 0;
+  bool gated = false;
 };
 
 }  // namespace
@@ -98,6 +100,31 @@ ContourAlignmentResult align_contours(int width, int height, std::span<const std
                       static_cast<int>(edge_pixels[e] / static_cast<std::size_t>(width)), edge_hist.data() + e * bins);
     });
 
+  // Distance of every pixel to the nearest edge pixel, for the edge gate.
+  cv::Mat edge_distance;
+  if (o.edge_gate) {
+    cv::Mat not_edge(height, width, CV_8UC1);
+    for (std::size_t p = 0; p < npix; ++p) not_edge.data[p] = edges[p] ? 0 : 255;
+    cv::distanceTransform(not_edge, edge_distance, cv::DIST_L2, 3);
+  }
+  // Mean distance to the edges of the outline of `inside` (a box of the frame at x0, y0).
+  const auto outline_distance = [&](const std::vector<std::uint8_t>& inside, int x0, int y0, int w, int h) {
+    double sum = 0;
+    std::size_t n = 0;
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) {
+        const auto in = [&](int qx, int qy) {
+          return qx >= 0 && qy >= 0 && qx < w && qy < h && inside[static_cast<std::size_t>(qy) * static_cast<std::size_t>(w) + static_cast<std::size_t>(qx)];
+        };
+        if (!in(x, y) || (in(x - 1, y) && in(x + 1, y) && in(x, y - 1) && in(x, y + 1))) continue;
+        const int fx = x + x0, fy = y + y0;
+        if (fx == 0 || fy == 0 || fx == width - 1 || fy == height - 1) continue;  // the frame's border is no boundary
+        sum += edge_distance.at<float>(fy, fx);
+        ++n;
+      }
+    return n ? sum / static_cast<double>(n) : 0.0;
+  };
+
   // The objects and their boxes.
   std::map<std::int32_t, Object> by_label;
   for (int y = 0; y < height; ++y)
@@ -134,7 +161,6 @@ ContourAlignmentResult align_contours(int width, int height, std::span<const std
     claim.h = std::min(height, ob.y1 + static_cast<int>(std::ceil(radius)) + 2) - claim.y0;
     claim.in.assign(static_cast<std::size_t>(claim.w) * static_cast<std::size_t>(claim.h), 0);
     claim.hole.assign(claim.in.size(), 0);
-    cv::Mat canvas(claim.h, claim.w, CV_8UC1, claim.in.data());
 
     // U: every contour point of this object, for its histograms.
     std::vector<std::uint8_t> on_contour(o.local_shape ? npix : 0, 0);
@@ -150,12 +176,13 @@ ContourAlignmentResult align_contours(int width, int height, std::span<const std
       for (std::size_t i = 0; i < contour.size(); i += static_cast<std::size_t>(step)) pts.push_back(contour[i]);
       // The component's projected outline, filled in its own bounding box: its size decides
       // whether it is aligned, and it marks the object's holes.
-      std::vector<cv::Point> outline;
-      for (const auto& q : contour) outline.emplace_back(q.x - claim.x0, q.y - claim.y0);
-      const cv::Rect box = cv::boundingRect(outline);
-      for (auto& q : outline) q -= box.tl();
+      int bx0 = contour[0].x, by0 = contour[0].y, bx1 = bx0, by1 = by0;
+      for (const auto& q : contour) bx0 = std::min(bx0, q.x), by0 = std::min(by0, q.y), bx1 = std::max(bx1, q.x), by1 = std::max(by1, q.y);
+      const cv::Rect box(bx0 - claim.x0, by0 - claim.y0, bx1 - bx0 + 1, by1 - by0 + 1);
+      std::vector<PixelPoint> outline;
+      for (const auto& q : contour) outline.push_back({q.x - bx0, q.y - by0});
       cv::Mat part = cv::Mat::zeros(box.height, box.width, CV_8UC1);
-      cv::fillPoly(part, std::vector<std::vector<cv::Point>>{outline}, cv::Scalar(1), cv::LINE_8);
+      fill_polygon(part.ptr<std::uint8_t>(0), box.width, box.height, outline);
       cv::Mat outer_box = outer(box);
       outer_box |= part;
       const std::size_t area = static_cast<std::size_t>(cv::countNonZero(part));
@@ -200,22 +227,29 @@ ContourAlignmentResult align_contours(int width, int height, std::span<const std
         problem.first.push_back(static_cast<std::uint32_t>(problem.cost.size()));
       }
       const ContourDpResult solved = solve_contour_dp(problem);
-      std::vector<cv::Point> poly;
+      std::vector<PixelPoint> poly;
       poly.reserve(solved.choice.size());
       for (const std::uint32_t c : solved.choice) {
-        const cv::Point q(static_cast<int>(problem.x[c]) - claim.x0, static_cast<int>(problem.y[c]) - claim.y0);
-        if (poly.empty() || poly.back() != q) poly.push_back(q);
+        const PixelPoint q{static_cast<int>(problem.x[c]) - claim.x0, static_cast<int>(problem.y[c]) - claim.y0};
+        if (poly.empty() || !(poly.back() == q)) poly.push_back(q);
       }
-      cv::fillPoly(canvas, std::vector<std::vector<cv::Point>>{poly}, cv::Scalar(1), cv::LINE_8);
+      fill_polygon(claim.in.data(), claim.w, claim.h, poly);
       ++claim.contours;
       claim.points += pts.size();
     }
+    std::vector<std::uint8_t> projected(claim.in.size(), 0);
     for (int y = 0; y < claim.h; ++y)
       for (int x = 0; x < claim.w; ++x) {
         const std::size_t i = static_cast<std::size_t>(y) * static_cast<std::size_t>(claim.w) + static_cast<std::size_t>(x);
-        claim.hole[i] = outer.at<std::uint8_t>(y, x) && labels[at(x + claim.x0, y + claim.y0)] != ob.label;
-        claim.area += claim.in[i];
+        projected[i] = labels[at(x + claim.x0, y + claim.y0)] == ob.label;
+        claim.hole[i] = outer.at<std::uint8_t>(y, x) && !projected[i];
       }
+    if (o.edge_gate && claim.contours > 0 &&
+        outline_distance(claim.in, claim.x0, claim.y0, claim.w, claim.h) >= outline_distance(projected, claim.x0, claim.y0, claim.w, claim.h)) {
+      claim.in = std::move(projected);  // the alignment found no better outline: keep the projection
+      claim.gated = true;
+    }
+    for (const auto v : claim.in) claim.area += v;
   });
 
   // Disjoint neighbours: where claims overlap, the smaller claim wins — an object inside
@@ -235,6 +269,7 @@ ContourAlignmentResult align_contours(int width, int height, std::span<const std
   for (std::size_t oi = 0; oi < objects.size(); ++oi) {
     const Claim& c = claims[oi];
     result.contours += c.contours;
+    result.gated += c.gated ? 1 : 0;
     result.contour_points += c.points;
     for (int y = 0; y < c.h; ++y)
       for (int x = 0; x < c.w; ++x) {

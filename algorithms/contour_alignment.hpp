@@ -26,6 +26,10 @@ struct ContourAlignmentOptions {
   int bins = 16;
   int contour_step = 1;                 // align every n-th contour point (pixels at 640 wide)
   std::size_t min_component_pixels = 30;  // smaller parts of an object stay as projected
+  // Keep an object as projected unless its aligned outline lies nearer the edges than its
+  // projected outline (mean distance to the nearest edge pixel, FR2D-18): a safeguard against
+  // outlines the DP pulled onto the wrong edges.
+  bool edge_gate = true;
   CannyOptions canny;
 
   std::string validate() const;  // empty when valid
@@ -34,6 +38,7 @@ struct ContourAlignmentOptions {
 struct ContourAlignmentResult {
   std::vector<std::int32_t> labels;  // width × height, object ≥ 0 or −1 (void)
   std::size_t objects = 0, contours = 0, contour_points = 0;
+  std::size_t gated = 0;  // objects kept as projected by the edge gate
 };
 
 // `labels`: width × height, object index ≥ 0 or −1 (void). `edges`: width × height, non-zero on

@@ -103,19 +103,34 @@ ContourDpResult solve_contour_dp_from(const ContourDpProblem& p, std::size_t sta
     return out;
   }
   const float k1 = p.continuity, k2 = p.smoothness;
-  const auto dist = [&](std::uint32_t a, std::uint32_t b) { return std::hypot(p.x[a] - p.x[b], p.y[a] - p.y[b]); };
+  const auto dist = [&](std::uint32_t a, std::uint32_t b) {
+    const float dx = p.x[a] - p.x[b], dy = p.y[a] - p.y[b];
+    return std::sqrt(dx * dx + dy * dy);
+  };
   // layer[j][c · count(j−1) + b]: the best cost of points 0 … j with f_{j−1} = b, f_j = c
   // (candidate indices local to their point). All layers are kept: walking back recomputes
   // each step's best predecessor instead of storing it, which keeps the forward loop tight.
-  std::vector<std::vector<float>> layer(n);
-  layer[1].assign(std::size_t{count(0)} * count(1), kInf);
+  // One flat buffer per thread, reused across calls: a contour's layers are megabytes, and
+  // fresh pages for every contour would cost more than the DP itself.
+  thread_local std::vector<float> storage;
+  std::vector<std::size_t> offset(n + 1, 0);
+  for (std::size_t j = 1; j < n; ++j) offset[j + 1] = offset[j] + std::size_t{count(j)} * count(j - 1);
+  if (storage.size() < offset[n]) storage.resize(offset[n]);
+  struct Layer {
+    float* data;
+    float& operator[](std::size_t i) const { return data[i]; }
+  };
+  const auto layer_at = [&](std::size_t j) { return Layer{storage.data() + offset[j]}; };
+  std::vector<Layer> layer(n, Layer{nullptr});
+  for (std::size_t j = 1; j < n; ++j) layer[j] = layer_at(j);
+  std::fill(layer[1].data, layer[1].data + std::size_t{count(0)} * count(1), kInf);
   for (std::uint32_t a = 0; a < count(0); ++a)
     for (std::uint32_t b = 0; b < count(1); ++b) {
       const std::uint32_t ga = begin(0) + a, gb = begin(1) + b;
       if (fixed && (ga != fixed[0] || gb != fixed[1])) continue;
       layer[1][std::size_t{b} * count(0) + a] = p.cost[ga] + p.cost[gb] + k1 * dist(ga, gb);
     }
-  std::vector<float> tx, ty;
+  std::vector<float> tx, ty, fk;
   // The step's cost of f_{j−2} = a given (b, c), for the scalar walk back.
   const auto step_cost = [&](std::size_t j, std::uint32_t a, std::uint32_t b, std::uint32_t c) {
     const std::uint32_t ga = begin(j - 2) + a, gb = begin(j - 1) + b, gc = begin(j) + c;
@@ -125,28 +140,33 @@ ContourDpResult solve_contour_dp_from(const ContourDpProblem& p, std::size_t sta
   for (std::size_t j = 2; j < n; ++j) {
     const std::uint32_t na = count(j - 2), nb = count(j - 1), nc = count(j);
     const std::uint32_t ba = begin(j - 2), bb = begin(j - 1), bc = begin(j);
-    std::vector<float>& next = layer[j];
-    next.assign(std::size_t{nc} * nb, kInf);
+    const Layer next = layer[j];
+    std::fill(next.data, next.data + std::size_t{nc} * nb, kInf);
     tx.resize(na);
     ty.resize(na);
+    fk.resize(na);
     for (std::uint32_t b = 0; b < nb; ++b) {
       const std::uint32_t gb = bb + b;
-      const float* f = layer[j - 1].data() + std::size_t{b} * na;
+      const float* f = layer[j - 1].data + std::size_t{b} * na;
       if (std::all_of(f, f + na, [](float v) { return v == kInf; })) continue;
       float without = kInf;  // without smoothness the best predecessor does not depend on c
-      if (k2 == 0)
-        for (std::uint32_t a = 0; a < na; ++a) without = std::min(without, f[a]);
-      else
+      for (std::uint32_t a = 0; a < na; ++a) without = std::min(without, f[a]);
+      // With smoothness, κ₂·cos lies in [−κ₂, κ₂]: a predecessor more than 2κ₂ above the
+      // cheapest can never win, whatever c is. Keeping only the others is exact.
+      std::uint32_t kept = 0;
+      if (k2 != 0)
         for (std::uint32_t a = 0; a < na; ++a) {
+          if (!(f[a] <= without + 2 * k2)) continue;
           const Unit t = unit(p.x[ba + a] - p.x[gb], p.y[ba + a] - p.y[gb]);
-          tx[a] = t.x, ty[a] = t.y;
+          fk[kept] = f[a], tx[kept] = t.x, ty[kept] = t.y;
+          ++kept;
         }
       for (std::uint32_t c = 0; c < nc; ++c) {
         const std::uint32_t gc = bc + c;
         float best = without;
         if (k2 != 0) {
           const Unit u = unit(p.x[gc] - p.x[gb], p.y[gc] - p.y[gb]);
-          best = best_predecessor(f, tx.data(), ty.data(), na, u.x, u.y, k2);
+          best = best_predecessor(fk.data(), tx.data(), ty.data(), kept, u.x, u.y, k2);
         }
         next[std::size_t{c} * nb + b] = best + p.cost[gc] + k1 * dist(gb, gc);
       }

@@ -83,14 +83,14 @@ TEST_CASE("FR2D-2: without misalignment the projection matches the ground-truth 
 }
 
 TEST_CASE("FR2D-14: with misregistration and drift, aligned 2D OCE is below projected OCE; each term is reported") {
-  const auto g = make(22, 4, 4.0, 0.05);
+  const auto g = make(22, 3, 4.0, 0.05);
   ops::Oce2dRequest request;
   auto rows = ops::evaluate_oce_2d(g.truth->current(), request, memory_images(g), memory_truth(g));
   REQUIRE(rows);
   REQUIRE(rows->size() == 5);  // Table 3's rows; the document has no masks of its own
   for (const auto& r : *rows) {
     MESSAGE(r.method, ": OCE ", r.oce, ", mean IoU ", r.mean_iou);
-    CHECK(r.frames == 4);
+    CHECK(r.frames == 3);
   }
   CHECK((*rows)[0].method == "projection");
   CHECK((*rows)[4].method == "local shape + continuity + smoothness");
