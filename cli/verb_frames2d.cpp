@@ -56,7 +56,7 @@ Result<std::vector<std::size_t>> parse_frames(const std::string& text) {
 struct ProjectionArgs {
   std::string frames;
   bool depth_test = false, filter = false;
-  bool no_local_shape = false, no_continuity = false, no_smoothness = false;
+  bool no_local_shape = false, no_continuity = false, no_smoothness = false, no_edge_gate = false;
   algo::ContourAlignmentOptions alignment;
 };
 
@@ -69,6 +69,7 @@ void add_projection_options(CLI::App& cmd, ProjectionArgs& a, bool terms) {
     cmd.add_flag("--no-continuity", a.no_continuity, "Alignment without the continuity term");
     cmd.add_flag("--no-smoothness", a.no_smoothness, "Alignment without the smoothness term");
   }
+  cmd.add_flag("--no-edge-gate", a.no_edge_gate, "Keep every aligned outline, even one farther from the edges than the projection");
   cmd.add_option("--kappa1", a.alignment.kappa1, "Continuity weight κ₁ (default 0.1)");
   cmd.add_option("--kappa2", a.alignment.kappa2, "Smoothness weight κ₂ (default 3.0)");
   cmd.add_option("--candidates", a.alignment.candidates, "Nearest edge points per contour point, k (default 30)");
@@ -88,6 +89,7 @@ Result<ops::ProjectRequest> projection_request(const ProjectionArgs& a, bool ali
   r.alignment.local_shape = !a.no_local_shape;
   r.alignment.continuity = !a.no_continuity;
   r.alignment.smoothness = !a.no_smoothness;
+  r.alignment.edge_gate = !a.no_edge_gate;
   if (auto problem = r.validate(); !problem.empty()) return Error(ErrorCode::invalid_argument, problem);
   if (auto problem = r.alignment.validate(); !problem.empty()) return Error(ErrorCode::invalid_argument, problem);
   return r;
