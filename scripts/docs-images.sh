@@ -22,5 +22,7 @@ $sm -q label "$work/scene.smk" wall --screen "300,150" --view iso --size 800x600
 $sm -q label "$work/scene.smk" wall --screen "700,200" --view iso --size 800x600
 $sm -q render "$work/scene.smk" --view iso --color-by label --width 800 --height 600 -o docs/images/refined_labels.png
 # 2D masks (spec/frames2d.md): the ground truth projected into frame 4, aligned, by label.
-$sm -q project "$work/room/ground_truth.smk" --align --depth-test
+$sm -q project "$work/room/ground_truth.smk" --depth-test
 $sm -q mask overlay "$work/room/ground_truth.smk" --frame 4 --color-by label -o docs/images/frame4_masks.png
+$sm -q project "$work/room/ground_truth.smk" --align --depth-test --frames 4
+$sm -q mask overlay "$work/room/ground_truth.smk" --frame 4 --color-by label -o docs/images/frame4_masks_aligned.png
