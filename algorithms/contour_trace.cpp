@@ -48,13 +48,14 @@ std::vector<Contour> trace_outer_contours(int width, int height, std::span<const
       }
       if (size < min_pixels) continue;
       // The first pixel in raster order has its west neighbour outside: that is where the walk
-      // "came from". Each step scans clockwise from the backtrack pixel; Jacob's stopping
-      // criterion ends the walk when the start is entered again from the same side.
+      // "came from". Each step scans clockwise from the backtrack pixel. The walk ends when it
+      // is about to repeat its first move (at the start, heading for the second pixel again):
+      // Jacob's criterion in the form that also holds when the start is re-entered from
+      // another side than the artificial west it began with.
       Contour contour{{x0, y0}};
-      PixelPoint p{x0, y0};
+      PixelPoint p{x0, y0}, second{x0, y0};
       int back = 0;  // direction from p to its backtrack pixel
-      const int start_back = back;
-      const std::size_t limit = 8 * size + 8;
+      const std::size_t limit = 4 * size + 8;  // each pixel is entered from at most 4 sides
       for (std::size_t step = 0; step < limit; ++step) {
         int found = -1;
         for (int k = 1; k <= 8; ++k) {
@@ -67,12 +68,14 @@ std::vector<Contour> trace_outer_contours(int width, int height, std::span<const
         if (found < 0) break;  // an isolated pixel
         const int prev = (found + 7) % 8;  // the last outside pixel examined
         const PixelPoint q{p.x + kDx[static_cast<std::size_t>(found)], p.y + kDy[static_cast<std::size_t>(found)]};
+        if (step == 0) second = q;
+        else if (p == contour.front() && q == second) break;
         const PixelPoint c{p.x + kDx[static_cast<std::size_t>(prev)], p.y + kDy[static_cast<std::size_t>(prev)]};
         back = direction_of(c.x - q.x, c.y - q.y);
         p = q;
-        if (p == contour.front() && back == start_back) break;
         contour.push_back(p);
       }
+      if (contour.size() > 1 && contour.back() == contour.front()) contour.pop_back();
       out.push_back(std::move(contour));
     }
   return out;

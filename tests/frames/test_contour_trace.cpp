@@ -95,3 +95,26 @@ TEST_CASE("FR2D-13: orientation histograms sum to 1 and χ² is 0 for equal, 1 f
   std::vector<float> empty(16, 0.0f);
   CHECK(algo::chi_square(a.data(), empty.data(), 16) == doctest::Approx(1.0));
 }
+
+TEST_CASE("FR2D-11: every contour of a large irregular region is walked once, not around and around") {
+  // A wall-like region: the frame minus a few objects, some touching the border.
+  const int w = 200, h = 150;
+  std::vector<std::uint8_t> inside(static_cast<std::size_t>(w * h), 1);
+  const auto cut = [&](int x0, int y0, int x1, int y1) {
+    for (int y = y0; y < y1; ++y)
+      for (int x = x0; x < x1; ++x) inside[static_cast<std::size_t>(y * w + x)] = 0;
+  };
+  cut(20, 100, 60, 150);   // touches the bottom
+  cut(80, 30, 120, 70);    // a hole: not part of the outer contour
+  cut(150, 0, 200, 40);    // the top right corner
+  for (int x = 0; x < w; x += 7) cut(x, 60, x + 3, 62);  // slits along a row
+  const auto contours = algo::trace_outer_contours(w, h, inside);
+  REQUIRE(!contours.empty());
+  std::size_t total = 0;
+  for (const auto& c : contours) {
+    total += c.size();
+    for (std::size_t i = 0; i < c.size(); ++i) CHECK(neighbours(c[i], c[(i + 1) % c.size()]));
+  }
+  // No more points than boundary pixels (+ the pixels of one-pixel necks, walked twice).
+  CHECK(total <= 2 * boundary_pixels(w, h, inside).size());
+}
