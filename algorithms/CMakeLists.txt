@@ -34,6 +34,15 @@ add_library(sm_algorithms STATIC
   shape_context.cpp
   shape_match.cpp
   surface_samples.cpp
+  # -- 2D segmentation of the frames (spec/frames2d.md) --
+  project_labels.cpp
+  projection_filters.cpp
+  contour_trace.cpp
+  canny_edges.cpp
+  orientation_histogram.cpp
+  contour_alignment_dp.cpp
+  contour_alignment.cpp
+  polygon_fill.cpp
 )
 target_include_directories(sm_algorithms PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sm_algorithms PUBLIC Eigen3::Eigen ${OpenCV_LIBS} TBB::tbb)

@@ -4,6 +4,7 @@
 
 #include "cli/cli_support.hpp"
 #include "cli/search_verbs.hpp"
+#include "cli/frames2d_verbs.hpp"
 #include "format/document_store.hpp"
 #include "ops/effort.hpp"
 #include "ops/evaluate.hpp"
@@ -116,9 +117,11 @@ Verb add_eval(CLI::App& app, const GlobalOptions& options) {
   effort->add_flag("--json", effort_args->json, "Print one JSON object");
   auto run_search = std::make_shared<std::function<VerbResult()>>();
   CLI::App* search = add_eval_search(*cmd, options, *run_search);
-  return {cmd, [args, effort, effort_args, search, run_search]() -> VerbResult {
+  const Verb oce2d = add_eval_oce2d(*cmd, options);
+  return {cmd, [args, effort, effort_args, search, run_search, oce2d]() -> VerbResult {
             if (effort->parsed()) return run_effort(*effort_args);
             if (search->parsed()) return (*run_search)();
+            if (oce2d.command->parsed()) return oce2d.run();
             auto doc = format::DocumentStore::open(args->document, format::OpenMode::read);
             if (!doc) return report(doc.error());
             auto truth = format::DocumentStore::open(args->truth, format::OpenMode::read);
