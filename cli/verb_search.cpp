@@ -44,8 +44,9 @@ Result<std::vector<ops::RegionId>> parse_regions(const std::vector<std::string>&
 }
 
 struct SearchArgs {
-  std::string document, label, png, view = "iso", seed;
+  std::string document, label, png, seed;
   std::vector<std::string> template_regions;
+  StrokeOptions template_stroke;  // the template as the regions under a stroke, instead of ids
   bool accept = false, json = false, no_alignment = false;
   SearchOptions search;
 };
@@ -84,11 +85,20 @@ Status render_hits(const model::Document& doc, const std::vector<ops::RegionId>&
   return format::write_image(path, *image);
 }
 
-Result<ops::SearchRequest> request_of(const SearchArgs& a) {
-  auto regions = parse_regions(a.template_regions, "--template");
-  if (!regions) return regions.error();
+// The template: --template ids, else the regions under the stroke options.
+Result<ops::SearchRequest> request_of(const model::Document& doc, const SearchArgs& a) {
   ops::SearchRequest request;
-  request.template_regions = *regions;
+  if (!a.template_regions.empty() || !a.template_stroke.given()) {
+    auto regions = parse_regions(a.template_regions, "--template");
+    if (!regions) return regions.error();
+    request.template_regions = *regions;
+  } else {
+    auto stroke = a.template_stroke.stroke();
+    if (!stroke) return stroke.error();
+    auto regions = ops::stroke_regions(doc, *stroke);
+    if (!regions) return regions.error();
+    request.template_regions = *regions;
+  }
   request.options = a.search.search;
   request.options.use_alignment_error = !a.no_alignment;
   if (const std::string problem = request.validate(); !problem.empty()) return Error(ErrorCode::invalid_argument, problem);
@@ -102,9 +112,10 @@ Result<ops::LabelId> object_label(const model::Document& doc, const SearchArgs& 
 }
 
 VerbResult run_search(const SearchArgs& a, const GlobalOptions& options) {
-  auto request = request_of(a);
-  if (!request) return report(request.error());
+  Result<ops::SearchRequest> request = Error(ErrorCode::invalid_argument, "no template");
   const auto find = [&](const model::Document& doc) -> Result<ops::SearchReport> {
+    request = request_of(doc, a);
+    if (!request) return request.error();
     Progress sampling(options, "sampling the surface");
     auto samples = ops::sample_regions(doc, a.search.sampling);
     if (!samples) return samples.error();
@@ -128,7 +139,7 @@ VerbResult run_search(const SearchArgs& a, const GlobalOptions& options) {
         std::printf("%3zu  %s  regions %s\n", i + 1, describe(found.proposals[i]).c_str(), regions.c_str());
       }
     }
-    if (!a.png.empty()) SM_TRY(render_hits(doc, request->template_regions, found.proposals, a.view, a.png));
+    if (!a.png.empty()) SM_TRY(render_hits(doc, request->template_regions, found.proposals, "iso", a.png));
     return {};
   };
 
@@ -154,11 +165,11 @@ VerbResult run_search(const SearchArgs& a, const GlobalOptions& options) {
 }
 
 VerbResult run_guided(const SearchArgs& a, const GlobalOptions& options) {
-  auto request = request_of(a);
-  if (!request) return report(request.error());
   auto seed = parse_region_id(a.seed);
   if (!seed) return report(seed.error().within("--seed"));
   return record_change(a.document, options, "Guided merge", [&](ops::ChangeBuilder& b) -> Result<std::string> {
+    auto request = request_of(b.document(), a);
+    if (!request) return request.error();
     Progress sampling(options, "sampling the surface");
     auto samples = ops::sample_regions(b.document(), a.search.sampling);
     if (!samples) return samples.error();
@@ -183,13 +194,13 @@ Verb add_search(CLI::App& app, const GlobalOptions& options) {
   auto args = std::make_shared<SearchArgs>();
   CLI::App* cmd = app.add_subcommand("search", "Find objects like a template of regions (paper §7); --accept merges and labels them");
   cmd->add_option("document", args->document, "Segmented document (.smk)")->required();
-  cmd->add_option("--template", args->template_regions, "Region ids of the template")->delimiter(',')->required();
+  cmd->add_option("--template", args->template_regions, "Region ids of the template (or a stroke over it)")->delimiter(',');
+  args->template_stroke.add_to(*cmd);
   cmd->add_option("--label", args->label, "With --accept: label the objects found (default: the template's label)");
   cmd->add_flag("--accept", args->accept, "Record every proposal as one change: each merged into one region and labelled");
   cmd->add_flag("--no-alignment", args->no_alignment, "Match on the shape cost C alone (Table 2's first row)");
   cmd->add_flag("--json", args->json, "Print one JSON object");
-  cmd->add_option("--png", args->png, "Render the template and the proposals to this image");
-  cmd->add_option("--view", args->view, "With --png: top | iso | frame:N");
+  cmd->add_option("--png", args->png, "Render the template and the proposals to this image (iso view)");
   args->search.add_to(*cmd);
   return {cmd, [args, &options]() { return run_search(*args, options); }};
 }
@@ -198,7 +209,8 @@ Verb add_guided_merge(CLI::App& app, const GlobalOptions& options) {
   auto args = std::make_shared<SearchArgs>();
   CLI::App* cmd = app.add_subcommand("guided-merge", "Grow one region into an object like the template and merge it (paper §7.3)");
   cmd->add_option("document", args->document, "Segmented document (.smk)")->required();
-  cmd->add_option("--template", args->template_regions, "Region ids of the template")->delimiter(',')->required();
+  cmd->add_option("--template", args->template_regions, "Region ids of the template (or a stroke over it)")->delimiter(',');
+  args->template_stroke.add_to(*cmd);
   cmd->add_option("--seed", args->seed, "The region to grow from (a region of the missed object)")->required();
   cmd->add_option("--label", args->label, "Label of the merged object (default: the template's label)");
   args->search.add_to(*cmd);

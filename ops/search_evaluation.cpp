@@ -132,6 +132,10 @@ Result<SearchEvaluation> evaluate_search(const model::Document& doc, const model
       if (2 * count > doc.region(region)->vertex_count) search.template_regions.push_back(region);
     std::sort(search.template_regions.begin(), search.template_regions.end());
     e.template_regions = search.template_regions.size();
+    // A template too small for the samples to describe (a few points) cannot be searched with.
+    std::size_t template_points = 0;
+    for (const RegionId r : search.template_regions) template_points += samples->points_of_part[*samples->part_of(r)];
+    if (template_points < 3) search.template_regions.clear();
     const std::vector<RegionId>& peers = instances.at(name);
     e.truths = peers.size() - 1;
     if (!search.template_regions.empty()) {

@@ -54,7 +54,9 @@ struct TemplateEvaluation {
 struct SearchEvaluation {
   SearchScores without_alignment, with_alignment;  // averaged over templates
   std::vector<TemplateEvaluation> templates;
-  std::vector<std::string> skipped;  // instances no region of the document lies mostly inside
+  // Instances no region of the document lies mostly inside, or whose regions hold fewer than
+  // three samples: they cannot be templates.
+  std::vector<std::string> skipped;
   std::string grouping;              // "note" or "label"
 };
 

@@ -11,8 +11,9 @@ function(sm_test_suite name)
   add_executable(${name} support/doctest_main.cpp ${ARGN})
   target_link_libraries(${name} PRIVATE sm_test_support doctest::doctest)
   sm_target_warnings(${name})
+  # SM_SUITE_PROPERTIES: more ctest properties for every test of the suite (set by the caller).
   doctest_discover_tests(${name} WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
-                         PROPERTIES ENVIRONMENT "SM_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+                         PROPERTIES ENVIRONMENT "SM_SOURCE_DIR=${PROJECT_SOURCE_DIR}" ${SM_SUITE_PROPERTIES})
 endfunction()
 
 sm_test_suite(sm_model_tests
@@ -86,7 +87,11 @@ if(SM_BUILD_APP)
   add_library(sm_app_test_support STATIC app/virtual_display.cpp)
   target_include_directories(sm_app_test_support PUBLIC ${PROJECT_SOURCE_DIR})
   sm_target_warnings(sm_app_test_support)
+  # Alone: an input-event test whose app starves for CPU beside another suite misses its
+  # deadlines (APP-1 failed that way under ctest -j2, and passes alone).
+  set(SM_SUITE_PROPERTIES RUN_SERIAL TRUE)
   sm_test_suite(sm_app_tests app/test_app.cpp)
+  unset(SM_SUITE_PROPERTIES)
   target_link_libraries(sm_app_tests PRIVATE sm_format sm_app_test_support)
   target_compile_definitions(sm_app_tests PRIVATE SM_CLI_PATH="$<TARGET_FILE:scenemark>"
                                                   SM_APP_PATH="$<TARGET_FILE:scenemark-app>")
