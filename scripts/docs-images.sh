@@ -21,6 +21,8 @@ $sm -q label "$work/scene.smk" floor --points "2.0,2.0,0.0"
 $sm -q label "$work/scene.smk" wall --screen "300,150" --view iso --size 800x600
 $sm -q label "$work/scene.smk" wall --screen "700,200" --view iso --size 800x600
 $sm -q render "$work/scene.smk" --view iso --color-by label --width 800 --height 600 -o docs/images/refined_labels.png
+# Object search (spec/search.md): the chair under a 3D point as the template, every proposal coloured.
+$sm -q search "$work/scene.smk" --points "2.37,1.11,0.46" --png docs/images/search_hits.png >/dev/null
 # 2D masks (spec/frames2d.md): the ground truth projected into frame 4, aligned, by label.
 $sm -q project "$work/room/ground_truth.smk" --depth-test
 $sm -q mask overlay "$work/room/ground_truth.smk" --frame 4 --color-by label -o docs/images/frame4_masks.png
