@@ -48,12 +48,13 @@ Room scanned_room(std::uint64_t seed, std::size_t vertices) {
   return room;
 }
 
+// The object-search case of the generator: the most repeated chair or table model.
 std::string most_repeated_model(const model::Document& truth) {
   std::map<std::string, int> count;
   for (const auto& [id, r] : truth.regions()) ++count[r.annotation.note];
   std::string best;
   for (const auto& [note, n] : count)
-    if (note.rfind("room/", 0) != 0 && note.rfind("books/", 0) != 0 && (best.empty() || n > count[best])) best = note;
+    if ((note.rfind("chair/", 0) == 0 || note.rfind("table/", 0) == 0) && (best.empty() || n > count[best])) best = note;
   return best;
 }
 
