@@ -153,7 +153,7 @@ class ShapeSearch {
     FoundObject object;
     object.parts = set;
     object.cost = cost_of(set);
-    object.error = options_.use_alignment_error || !set.empty() ? error_of(set) : std::numeric_limits<double>::infinity();
+    object.error = error_of(set);  // reported in either mode
     for (const std::uint32_t part : set)
       for (const std::uint32_t p : parts_[part].points) {
         object.bounds.extend(scene_.points[p]);

@@ -47,7 +47,7 @@ struct ObjectSearchOptions {
 
 struct FoundObject {
   std::vector<std::uint32_t> parts;  // ascending
-  double cost = 0, error = 0;        // C and E (E infinite when not computed: use_alignment_error off)
+  double cost = 0, error = 0;        // C and E (E also without use_alignment_error, for the report)
   Eigen::AlignedBox3f bounds;        // of its sample points, scene coordinates
   std::size_t points = 0;            // sample points
 };
