@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <array>
 #include <bit>
 #include <cerrno>
@@ -487,6 +488,16 @@ Result<PlyHeader> parse_ply_header(std::span<const std::byte> file, const std::f
     const auto bad = [&](const std::string& what) {
       return corrupt(path, "header line " + std::to_string(line_number) + ": " + what);
     };
+    // A header is text. Control characters are refused: OpenMesh splits header words at any
+    // isspace() character (\v, \f …) where this parser sees one word, so the two would read
+    // different elements and counts (a fuzzed "element element\v…" made OpenMesh allocate
+    // without bound).
+    for (std::size_t column = 0; column < line.size(); ++column)
+      if (const auto c = static_cast<unsigned char>(line[column]); (c < 0x20 && c != '\t') || c == 0x7f) {
+        char code[8];
+        std::snprintf(code, sizeof code, "0x%02x", c);
+        return bad("control character " + std::string(code) + " at column " + std::to_string(column + 1));
+      }
     if (line_number == 1) {
       if (line != "ply") return corrupt(path, "not a PLY file (the first line is not 'ply')");
       continue;

@@ -493,3 +493,18 @@ TEST_CASE("the ScanNet scene0000_00 mesh reads with 81,369 vertices, 153,587 fac
   auto mesh = model::Mesh::create(std::move(*read));
   CHECK(mesh);
 }
+
+TEST_CASE("FMT-54 a PLY header with a control character is refused, naming line and column") {
+  // Found by fuzz_ply: OpenMesh splits header words at \v where a reader splitting at spaces sees
+  // one word, so "element element\v…" meant different elements to the guard and to OpenMesh.
+  testing::TempDir dir;
+  const auto path = dir.path() / "vt.ply";
+  static const char header[] =
+      "ply\nformat binary_big_endian 1.0\nelement element\v\0\0vertex 3\nproperty float x\n"
+      "property float y\nproperty float z\nend_header\n";
+  write_bytes(path, std::string(header, sizeof header - 1) + std::string(36, '\0'));
+  auto read = format::read_mesh(path);
+  REQUIRE_FALSE(read);
+  CHECK_MESSAGE(read.error().what().find("header line 3: control character 0x0b at column 16") != std::string::npos,
+                read.error().what());
+}
