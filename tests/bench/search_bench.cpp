@@ -125,21 +125,26 @@ int main(int argc, char** argv) {
 
   // Table 2 on three generated rooms: the most repeated model's instances, each the template.
   double sums[2][3] = {};
-  const std::uint64_t seeds[] = {3, 8, 21};
+  const std::uint64_t seeds[] = {3, 8, 21, 11, 5, 13, 17};
   const int rooms = quick ? 1 : 3;
-  for (int k = 0; k < rooms; ++k) {
-    const Room room = scanned_room(seeds[k], 150'000);
+  int done = 0;
+  for (const std::uint64_t seed : seeds) {
+    if (done == rooms) break;
+    const Room room = scanned_room(seed, 150'000);
     ops::SearchEvaluationRequest request;
-    request.classes = {most_repeated_model(room.truth.current())};
+    const std::string model = most_repeated_model(room.truth.current());
+    if (model.empty()) continue;  // a room without a chair or table model to search for
+    request.classes = {model};
     const auto start = std::chrono::steady_clock::now();
     auto r = ops::evaluate_search(room.doc.current(), room.truth.current(), request);
     if (!r) {
       std::fprintf(stderr, "%s\n", r.error().what().c_str());
       return 1;
     }
+    if (r->templates.size() < 2) continue;
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     std::printf("seed %llu, %s, %zu templates (%.1f s): without E P %.3f R %.3f F %.3f | with E P %.3f R %.3f F %.3f\n",
-                static_cast<unsigned long long>(seeds[k]), request.classes[0].c_str(), r->templates.size(), seconds,
+                static_cast<unsigned long long>(seed), model.c_str(), r->templates.size(), seconds,
                 r->without_alignment.precision, r->without_alignment.recall, r->without_alignment.f,
                 r->with_alignment.precision, r->with_alignment.recall, r->with_alignment.f);
     const ops::SearchScores* rows[2] = {&r->without_alignment, &r->with_alignment};
@@ -148,6 +153,7 @@ int main(int argc, char** argv) {
       sums[row][1] += rows[row]->recall / rooms;
       sums[row][2] += rows[row]->f / rooms;
     }
+    ++done;
   }
   report.figure("Table 2 without E: precision", sums[0][0], "");
   report.figure("Table 2 without E: recall", sums[0][1], "");
