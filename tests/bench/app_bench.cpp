@@ -99,6 +99,11 @@ int main(int argc, char** argv) {
   report.figure("redraw_moving_" + scale, m["redraw_moving"] * 1e3, "ms", 100.0);
   report.figure("redraw_moving_max_" + scale, m["redraw_moving_max"] * 1e3, "ms");
   report.figure("redraw_still_" + scale, m["redraw_still"] * 1e3, "ms");
+  // A merge that did not happen must not read as a fast one.
+  if (!runs.contains("merge_view_total") || m["merge_recoloured_vertices"] == 0) {
+    std::printf("MERGE NOT MEASURED: the app reported no merge (no region changed colour)\n");
+    return 1;
+  }
   report.figure("merge_command_" + scale, m["merge_command"] * 1e3, "ms");
   report.figure("merge_view_update_" + scale, m["merge_view_update"] * 1e3, "ms");
   report.figure("merge_view_draw_" + scale, m["merge_view_draw"] * 1e3, "ms");
