@@ -13,63 +13,28 @@
 #include "ops/segment.hpp"
 #include "tests/bench/bench_report.hpp"
 #include "tests/support/hungarian_reference.hpp"
-#include "tests/support/scenes.hpp"
+#include "tests/support/search_rooms.hpp"
 
 using namespace sm;
 
 namespace {
 
-struct Room {
-  ops::History doc{model::Document(testing::grid_mesh(2, 2))};
-  ops::History truth{model::Document(testing::grid_mesh(2, 2))};
-};
+using testing::most_repeated_model;
 
-Room scanned_room(std::uint64_t seed, std::size_t vertices) {
-  ops::GenerateRequest request;
-  request.scene.seed = seed;
-  request.scene.target_vertices = vertices;
-  request.scene.position_noise = 0.002;
-  request.scene.hole_fraction = 0.03;
-  request.scene.broken_thin_parts = 0.15;
-  request.frames.count = 0;
-  auto scene = ops::generate(request);
-  if (!scene) {
-    std::fprintf(stderr, "generate: %s\n", scene.error().what().c_str());
+testing::ScannedRoom scanned_room(std::uint64_t seed, std::size_t vertices) {
+  auto room = testing::scanned_room(seed, vertices);
+  if (!room) {
+    std::fprintf(stderr, "scene: %s\n", room.error().what().c_str());
     std::exit(1);
   }
-  Room room;
-  room.doc = ops::scene_document(*scene, request);
-  room.truth = ops::ground_truth_document(*scene, request);
-  auto done = room.doc.edit(testing::meta("Segment"), [](ops::ChangeBuilder& b) -> Status {
-    auto r = ops::segment(b, ops::SegmentRequest{});
-    return r ? Status{} : Status{r.error()};
-  });
-  if (!done) std::exit(1);
-  return room;
+  return std::move(*room);
 }
 
-// The object-search case of the generator: the most repeated chair or table model.
-std::string most_repeated_model(const model::Document& truth) {
-  std::map<std::string, int> count;
-  for (const auto& [id, r] : truth.regions()) ++count[r.annotation.note];
-  std::string best;
-  for (const auto& [note, n] : count)
-    if ((note.rfind("chair/", 0) == 0 || note.rfind("table/", 0) == 0) && (best.empty() || n > count[best])) best = note;
-  return best;
-}
-
-// The document's regions mostly inside the first truth instance of `note`.
+// The document's regions mostly inside the first instance of `note` that has some.
 std::vector<model::RegionId> first_instance_template(const model::Document& doc, const model::Document& truth,
                                                      const std::string& note) {
-  for (const auto id : truth.region_ids_sorted()) {
-    if (truth.region(id)->annotation.note != note) continue;
-    std::map<model::RegionId, std::uint64_t> inside;
-    for (const auto v : truth.vertices_of(id)) ++inside[doc.region_of_vertex(v)];
-    std::vector<model::RegionId> regions;
-    for (const auto& [r, count] : inside)
-      if (2 * count > doc.region(r)->vertex_count) regions.push_back(r);
+  for (auto& regions : testing::instance_templates(doc, truth, note))
     if (!regions.empty()) return regions;
-  }
   return {};
 }
 
@@ -104,7 +69,7 @@ int main(int argc, char** argv) {
 
   // Sampling a 1.5M-vertex room, and one search in its 20,000 samples.
   {
-    const Room room = scanned_room(3, quick ? 300'000 : 1'500'000);
+    const testing::ScannedRoom room = scanned_room(3, quick ? 300'000 : 1'500'000);
     const model::Document& doc = room.doc.current();
     const std::string model = most_repeated_model(room.truth.current());
     Result<ops::RegionSamples> samples = Error(ErrorCode::invalid_argument, "not run");
@@ -130,7 +95,7 @@ int main(int argc, char** argv) {
   int done = 0;
   for (const std::uint64_t seed : seeds) {
     if (done == rooms) break;
-    const Room room = scanned_room(seed, 150'000);
+    const testing::ScannedRoom room = scanned_room(seed, 150'000);
     ops::SearchEvaluationRequest request;
     const std::string model = most_repeated_model(room.truth.current());
     if (model.empty()) continue;  // a room without a chair or table model to search for

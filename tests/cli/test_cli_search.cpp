@@ -10,6 +10,7 @@
 
 #include "format/document_store.hpp"
 #include "tests/support/run_command.hpp"
+#include "tests/support/search_rooms.hpp"
 #include "tests/support/temp_dir.hpp"
 
 using namespace sm;
@@ -39,17 +40,9 @@ struct SegmentedRoom {
     REQUIRE(t);
     const auto& document = d->history().current();
     const auto& gt = t->history().current();
-    std::map<std::string, int> count;
-    for (const auto& [id, r] : gt.regions())
-      if (r.annotation.note.rfind("room/", 0) != 0 && r.annotation.note.rfind("books/", 0) != 0) ++count[r.annotation.note];
-    for (const auto& [note, n] : count)
-      if (model.empty() || n > count[model]) model = note;
-    for (const auto id : gt.region_ids_sorted()) {
-      if (gt.region(id)->annotation.note != model) continue;
-      std::map<model::RegionId, std::uint64_t> inside;
-      for (const auto v : gt.vertices_of(id)) ++inside[document.region_of_vertex(v)];
-      for (const auto& [r, c] : inside)
-        if (2 * c > document.region(r)->vertex_count) chair.push_back(model::id_to_hex(model::raw(r)));
+    model = testing::most_repeated_model(gt);
+    for (const auto& regions : testing::instance_templates(document, gt, model)) {
+      for (const auto r : regions) chair.push_back(model::id_to_hex(model::raw(r)));
       break;
     }
     REQUIRE(!chair.empty());

@@ -11,64 +11,20 @@
 #include "ops/object_search.hpp"
 #include "ops/search_evaluation.hpp"
 #include "ops/segment.hpp"
-#include "tests/support/scenes.hpp"
+#include "tests/support/search_rooms.hpp"
 
 using namespace sm;
 using testing::meta;
 
 namespace {
 
-struct SearchScene {
-  ops::History history{model::Document(testing::grid_mesh(2, 2))};
-  ops::History truth{model::Document(testing::grid_mesh(2, 2))};
-};
+using testing::instance_templates;
+using testing::most_repeated_model;
 
-// A generated room as scanned: noise, holes, thin parts broken; segmented automatically.
-SearchScene scanned_room(std::uint64_t seed, std::size_t vertices = 150'000) {
-  ops::GenerateRequest request;
-  request.scene.seed = seed;
-  request.scene.target_vertices = vertices;
-  request.scene.position_noise = 0.002;
-  request.scene.hole_fraction = 0.03;
-  request.scene.broken_thin_parts = 0.15;
-  request.frames.count = 0;
-  auto scene = ops::generate(request);
-  REQUIRE(scene);
-  SearchScene s;
-  s.history = ops::scene_document(*scene, request);
-  s.truth = ops::ground_truth_document(*scene, request);
-  auto done = s.history.edit(meta("Segment"), [](ops::ChangeBuilder& b) -> Status {
-    auto r = ops::segment(b, ops::SegmentRequest{});
-    return r ? Status{} : Status{r.error()};
-  });
-  REQUIRE(done);
-  return s;
-}
-
-// The regions of `doc` lying mostly inside the truth instance named `note`, for each instance.
-std::vector<std::vector<model::RegionId>> instance_templates(const model::Document& doc, const model::Document& truth,
-                                                             const std::string& note) {
-  std::vector<std::vector<model::RegionId>> out;
-  for (const auto id : truth.region_ids_sorted()) {
-    if (truth.region(id)->annotation.note != note) continue;
-    std::map<model::RegionId, std::uint64_t> inside;
-    for (const auto v : truth.vertices_of(id)) ++inside[doc.region_of_vertex(v)];
-    std::vector<model::RegionId> regions;
-    for (const auto& [r, count] : inside)
-      if (2 * count > doc.region(r)->vertex_count) regions.push_back(r);
-    out.push_back(regions);
-  }
-  return out;
-}
-
-// The most repeated model of the scene's truth (the chairs around the table).
-std::string most_repeated_model(const model::Document& truth) {
-  std::map<std::string, int> count;
-  for (const auto& [id, r] : truth.regions()) ++count[r.annotation.note];
-  std::string best;
-  for (const auto& [note, n] : count)
-    if (note.rfind("room/", 0) != 0 && note.rfind("books/", 0) != 0 && (best.empty() || n > count[best])) best = note;
-  return best;
+testing::ScannedRoom scanned_room(std::uint64_t seed, std::size_t vertices = 150'000) {
+  auto room = testing::scanned_room(seed, vertices);
+  REQUIRE_MESSAGE(room, (room ? "" : room.error().what()));
+  return std::move(*room);
 }
 
 }  // namespace
@@ -77,13 +33,13 @@ TEST_CASE("SRC-40 Table 2 on generated rooms: F at least 0.65, and the alignment
   double f_sum = 0, precision_without = 0, precision_with = 0;
   const std::uint64_t seeds[] = {3, 8};
   for (const std::uint64_t seed : seeds) {
-    const SearchScene s = scanned_room(seed);
+    const testing::ScannedRoom s = scanned_room(seed);
     const std::string model = most_repeated_model(s.truth.current());
     CAPTURE(seed);
     CAPTURE(model);
     ops::SearchEvaluationRequest request;
     request.classes = {model};
-    auto r = ops::evaluate_search(s.history.current(), s.truth.current(), request);
+    auto r = ops::evaluate_search(s.doc.current(), s.truth.current(), request);
     REQUIRE(r);
     REQUIRE(r->templates.size() >= 3);
     MESSAGE("seed " << seed << " " << model << ": without E P " << r->without_alignment.precision << " R "
@@ -98,8 +54,8 @@ TEST_CASE("SRC-40 Table 2 on generated rooms: F at least 0.65, and the alignment
 }
 
 TEST_CASE("SRC-20 the template is never proposed, proposals are disjoint, accepting merges and labels them") {
-  SearchScene s = scanned_room(3);
-  const model::Document& doc = s.history.current();
+  testing::ScannedRoom s = scanned_room(3);
+  const model::Document& doc = s.doc.current();
   const auto templates = instance_templates(doc, s.truth.current(), most_repeated_model(s.truth.current()));
   REQUIRE(templates.size() >= 3);
   auto samples = ops::sample_regions(doc);
@@ -117,18 +73,18 @@ TEST_CASE("SRC-20 the template is never proposed, proposals are disjoint, accept
   }
 
   // Accept: label the template, then every proposal becomes one region with its label.
-  auto labelled = s.history.edit(meta("Label template"), [&](ops::ChangeBuilder& b) -> Status {
+  auto labelled = s.doc.edit(meta("Label template"), [&](ops::ChangeBuilder& b) -> Status {
     auto label = b.create_label("chair", {200, 50, 50});
     if (!label) return label.error();
     for (const auto r : templates[0]) SM_TRY(b.set_region_label(r, *label));
     return {};
   });
   REQUIRE(labelled);
-  const auto before = s.history.current().content_hash();
-  const model::LabelId chair = ops::template_label(s.history.current(), templates[0]);
+  const auto before = s.doc.current().content_hash();
+  const model::LabelId chair = ops::template_label(s.doc.current(), templates[0]);
   REQUIRE(chair != model::LabelId::none);
   std::vector<model::RegionId> objects;
-  auto accepted = s.history.edit(meta("Accept"), [&](ops::ChangeBuilder& b) -> Status {
+  auto accepted = s.doc.edit(meta("Accept"), [&](ops::ChangeBuilder& b) -> Status {
     auto r = ops::accept_proposals(b, found->proposals, chair);
     if (!r) return r.error();
     objects = *r;
@@ -137,18 +93,18 @@ TEST_CASE("SRC-20 the template is never proposed, proposals are disjoint, accept
   REQUIRE(accepted);
   REQUIRE(objects.size() == found->proposals.size());
   for (std::size_t i = 0; i < objects.size(); ++i) {
-    const auto* entry = s.history.current().region(objects[i]);
+    const auto* entry = s.doc.current().region(objects[i]);
     REQUIRE(entry);
     CHECK(entry->annotation.label == chair);
     CHECK(entry->vertex_count == found->proposals[i].vertices);
   }
-  REQUIRE(s.history.undo(meta("Undo")));
-  CHECK(s.history.current().content_hash() == before);
+  REQUIRE(s.doc.undo(meta("Undo")));
+  CHECK(s.doc.current().content_hash() == before);
 }
 
 TEST_CASE("SRC-14 a rigid motion of the scene finds the same objects") {
-  const SearchScene s = scanned_room(8, 80'000);
-  const model::Document& doc = s.history.current();
+  const testing::ScannedRoom s = scanned_room(8, 80'000);
+  const model::Document& doc = s.doc.current();
   const auto templates = instance_templates(doc, s.truth.current(), most_repeated_model(s.truth.current()));
   REQUIRE(!templates.empty());
 
@@ -190,8 +146,8 @@ TEST_CASE("SRC-14 a rigid motion of the scene finds the same objects") {
 }
 
 TEST_CASE("SRC-21 guided merge grows a missed object from one of its regions") {
-  SearchScene s = scanned_room(3);
-  const model::Document& doc = s.history.current();
+  testing::ScannedRoom s = scanned_room(3);
+  const model::Document& doc = s.doc.current();
   const auto templates = instance_templates(doc, s.truth.current(), most_repeated_model(s.truth.current()));
   REQUIRE(templates.size() >= 2);
   // Seed: the largest region of another instance made of several regions.
@@ -221,8 +177,8 @@ TEST_CASE("SRC-21 guided merge grows a missed object from one of its regions") {
 }
 
 TEST_CASE("SRC-23 bad requests are refused with the reason") {
-  SearchScene s = scanned_room(3, 30'000);
-  const model::Document& doc = s.history.current();
+  testing::ScannedRoom s = scanned_room(3, 30'000);
+  const model::Document& doc = s.doc.current();
   auto samples = ops::sample_regions(doc);
   REQUIRE(samples);
   ops::SearchRequest request;
