@@ -79,4 +79,16 @@ Result<ops::RegionId> parse_region_id(const std::string& text) {
   return Error(ErrorCode::invalid_argument, "\"" + text + "\" is not a region id (16 hex digits, as `regions` lists them)");
 }
 
+Result<std::vector<ops::RegionId>> parse_region_ids(const std::vector<std::string>& texts) {
+  std::vector<ops::RegionId> out;
+  for (const auto& text : texts) {
+    auto id = parse_region_id(text);
+    if (!id) return id.error();
+    out.push_back(*id);
+  }
+  return out;
+}
+
+std::string region_hex(ops::RegionId id) { return model::id_to_hex(raw(id)); }
+
 }  // namespace sm::cli

@@ -28,7 +28,9 @@ class StrokeOptions {
 // "a,b,c;d,e,f" → tuples of `arity` numbers; the error names the option and the tuple.
 Result<std::vector<std::vector<double>>> parse_tuples(const std::string& text, std::size_t arity, const std::string& option);
 
-// A region id as `regions` prints it (16 hex digits).
+// A region id as `regions` prints it (16 hex digits), both ways.
 Result<ops::RegionId> parse_region_id(const std::string& text);
+Result<std::vector<ops::RegionId>> parse_region_ids(const std::vector<std::string>& texts);
+std::string region_hex(ops::RegionId id);
 
 }  // namespace sm::cli

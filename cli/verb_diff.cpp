@@ -4,6 +4,7 @@
 #include <ctime>
 
 #include "cli/cli_support.hpp"
+#include "cli/stroke_options.hpp"
 #include "format/document_store.hpp"
 #include "format/report_json.hpp"
 #include "ops/blame.hpp"
@@ -13,8 +14,6 @@
 namespace sm::cli {
 
 namespace {
-
-std::string hex(ops::RegionId id) { return model::id_to_hex(raw(id)); }
 
 struct DiffArgs {
   std::string a, b, document, region;
@@ -34,15 +33,15 @@ void print_diff(const ops::DocumentDiff& d, bool verbose) {
   for (const auto& c : d.only_a) std::printf("  A  %5zu  %-12s %s\n", c.index, c.author.c_str(), c.title.c_str());
   for (const auto& c : d.only_b) std::printf("  B  %5zu  %-12s %s\n", c.index, c.author.c_str(), c.title.c_str());
   if (!d.same_segmentation) std::printf("segmentation differs (moves are counted in vertices)\n");
-  for (const auto id : d.removed) std::printf("region removed   %s\n", hex(id).c_str());
-  for (const auto id : d.added) std::printf("region added     %s\n", hex(id).c_str());
+  for (const auto id : d.removed) std::printf("region removed   %s\n", region_hex(id).c_str());
+  for (const auto id : d.added) std::printf("region added     %s\n", region_hex(id).c_str());
   for (const auto& r : d.relabelled)
-    std::printf("relabelled       %s: %s -> %s%s%s\n", hex(r.a).c_str(), r.label_a.empty() ? "-" : r.label_a.c_str(),
+    std::printf("relabelled       %s: %s -> %s%s%s\n", region_hex(r.a).c_str(), r.label_a.empty() ? "-" : r.label_a.c_str(),
                 r.label_b.empty() ? "-" : r.label_b.c_str(), r.note_a == r.note_b ? "" : ", note changed",
-                r.a == r.b ? "" : (" (B: " + hex(r.b) + ")").c_str());
+                r.a == r.b ? "" : (" (B: " + region_hex(r.b) + ")").c_str());
   for (const auto& m : d.moved) {
     std::printf("moved            %zu supervertices (%llu vertices) %s -> %s\n", m.supervertices.size(),
-                static_cast<unsigned long long>(m.vertices), hex(m.from).c_str(), hex(m.to).c_str());
+                static_cast<unsigned long long>(m.vertices), region_hex(m.from).c_str(), region_hex(m.to).c_str());
     if (verbose && !m.supervertices.empty()) {
       std::printf("                ");
       for (const auto s : m.supervertices) std::printf(" %u", s);

@@ -14,11 +14,9 @@ namespace sm::cli {
 
 namespace {
 
-std::string hex(ops::RegionId id) { return model::id_to_hex(raw(id)); }
-
 std::string hex_list(const std::vector<ops::RegionId>& ids) {
   std::string out;
-  for (const auto id : ids) out += (out.empty() ? "" : ", ") + hex(id);
+  for (const auto id : ids) out += (out.empty() ? "" : ", ") + region_hex(id);
   return out;
 }
 
@@ -35,15 +33,7 @@ struct RefineArgs {
 
 // The regions a command acts on: listed ids, else those under the stroke.
 Result<std::vector<ops::RegionId>> chosen_regions(const model::Document& doc, const RefineArgs& a) {
-  if (!a.regions.empty()) {
-    std::vector<ops::RegionId> out;
-    for (const auto& text : a.regions) {
-      auto id = parse_region_id(text);
-      if (!id) return id.error();
-      out.push_back(*id);
-    }
-    return out;
-  }
+  if (!a.regions.empty()) return parse_region_ids(a.regions);
   auto stroke = a.stroke.stroke();
   if (!stroke) return stroke.error();
   return ops::stroke_regions(doc, *stroke);
@@ -67,7 +57,7 @@ Verb add_regions(CLI::App& app, const GlobalOptions&) {
             }
             std::printf("%-16s %8s %10s  %-20s %s\n", "region", "supervx", "vertices", "label", "bounds (min .. max, m)");
             for (const auto& r : rows) {
-              std::printf("%-16s %8zu %10llu  %-20s", hex(r.id).c_str(), r.supervertices,
+              std::printf("%-16s %8zu %10llu  %-20s", region_hex(r.id).c_str(), r.supervertices,
                           static_cast<unsigned long long>(r.vertices), r.label.empty() ? "-" : r.label.c_str());
               if (!r.bounds.isEmpty())
                 std::printf(" %.2f %.2f %.2f .. %.2f %.2f %.2f", r.bounds.min().x(), r.bounds.min().y(), r.bounds.min().z(),
@@ -101,7 +91,7 @@ Verb add_merge(CLI::App& app, const GlobalOptions& options) {
               if (!regions) return regions.error();
               auto target = ops::merge_regions(b, *regions);
               if (!target) return target.error();
-              return "merged " + hex_list(*regions) + " into " + hex(*target);
+              return "merged " + hex_list(*regions) + " into " + region_hex(*target);
             });
           }};
 }
@@ -127,7 +117,7 @@ Verb add_extract(CLI::App& app, const GlobalOptions& options) {
                                     : b.document().region_of(chosen[0]);
               auto id = ops::extract_supervertices(b, chosen);
               if (!id) return id.error();
-              return "extracted " + std::to_string(chosen.size()) + " supervertices of " + hex(from) + " as " + hex(*id);
+              return "extracted " + std::to_string(chosen.size()) + " supervertices of " + region_hex(from) + " as " + region_hex(*id);
             });
           }};
 }
@@ -161,7 +151,7 @@ Verb add_split(CLI::App& app, const GlobalOptions& options) {
               }
               auto r = ops::split_region(b, request);
               if (!r) return r.error();
-              return "split " + hex(r->region) + " (" + std::to_string(r->supervertices) + " supervertices) into it and " +
+              return "split " + region_hex(r->region) + " (" + std::to_string(r->supervertices) + " supervertices) into it and " +
                      hex_list(r->created);
             });
           }};

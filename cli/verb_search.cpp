@@ -31,18 +31,6 @@ void SearchOptions::add_to(CLI::App& cmd) {
 
 namespace {
 
-std::string hex(ops::RegionId id) { return model::id_to_hex(raw(id)); }
-
-Result<std::vector<ops::RegionId>> parse_regions(const std::vector<std::string>& texts, const char* option) {
-  std::vector<ops::RegionId> out;
-  for (const auto& text : texts) {
-    auto id = parse_region_id(text);
-    if (!id) return id.error().within(option);
-    out.push_back(*id);
-  }
-  return out;
-}
-
 struct SearchArgs {
   std::string document, label, png, seed;
   std::vector<std::string> template_regions;
@@ -89,8 +77,8 @@ Status render_hits(const model::Document& doc, const std::vector<ops::RegionId>&
 Result<ops::SearchRequest> request_of(const model::Document& doc, const SearchArgs& a) {
   ops::SearchRequest request;
   if (!a.template_regions.empty() || !a.template_stroke.given()) {
-    auto regions = parse_regions(a.template_regions, "--template");
-    if (!regions) return regions.error();
+    auto regions = parse_region_ids(a.template_regions);
+    if (!regions) return regions.error().within("--template");
     request.template_regions = *regions;
   } else {
     auto stroke = a.template_stroke.stroke();
@@ -135,7 +123,7 @@ VerbResult run_search(const SearchArgs& a, const GlobalOptions& options) {
                   found.proposals.size() == 1 ? "" : "s", request->template_regions.size(), found.template_points);
       for (std::size_t i = 0; i < found.proposals.size(); ++i) {
         std::string regions;
-        for (const auto r : found.proposals[i].regions) regions += (regions.empty() ? "" : ",") + hex(r);
+        for (const auto r : found.proposals[i].regions) regions += (regions.empty() ? "" : ",") + region_hex(r);
         std::printf("%3zu  %s  regions %s\n", i + 1, describe(found.proposals[i]).c_str(), regions.c_str());
       }
     }
@@ -184,7 +172,7 @@ VerbResult run_guided(const SearchArgs& a, const GlobalOptions& options) {
     if (!label) return label.error();
     auto objects = ops::accept_proposals(b, {&p, 1}, *label);
     if (!objects) return objects.error();
-    return "merged " + std::to_string(p.regions.size()) + " regions into " + hex(objects->front());
+    return "merged " + std::to_string(p.regions.size()) + " regions into " + region_hex(objects->front());
   });
 }
 
