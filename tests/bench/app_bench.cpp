@@ -35,6 +35,9 @@ int main(int argc, char** argv) {
     if (g.exit_code != 0) return std::fprintf(stderr, "generate failed: %s\n", g.err.c_str()), 1;
     auto s = testing::run_command(SM_CLI_PATH, {"--quiet", "segment", doc.string()});
     if (s.exit_code != 0) return std::fprintf(stderr, "segment failed: %s\n", s.err.c_str()), 1;
+    // The segmentation is in the journal until saved; each launch copies the file alone.
+    auto f = testing::run_command(SM_CLI_PATH, {"--quiet", "save", doc.string()});
+    if (f.exit_code != 0) return std::fprintf(stderr, "save failed: %s\n", f.err.c_str()), 1;
   }
   testing::VirtualDisplay display;
   // One launch of the app in bench mode; its "metric value unit" lines (empty map: it failed).
