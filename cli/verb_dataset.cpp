@@ -145,20 +145,22 @@ VerbResult run_slurm(DatasetArgs a, const GlobalOptions& options) {
   a.slurm.executable = executable();
   a.slurm.tasks = a.tasks;
   if (auto spec = dataset::array_spec(a.tasks, plan->tasks.size()); !spec) return report(spec.error());
-  auto script = dataset::write_slurm_script(a.work, *plan, a.slurm);
-  if (!script) return report(script.error());
-  std::string command = "sbatch";
-  for (const auto& arg : dataset::sbatch_arguments(*script, a.slurm)) command += " " + arg;
-  std::printf("wrote %s\n", script->c_str());
+  auto phases = dataset::write_slurm_scripts(a.work, *plan, a.slurm);
+  if (!phases) return report(phases.error());
+  for (const auto& phase : *phases)
+    std::printf("wrote %s (%zu %s tasks)\n", phase.script.c_str(), phase.count, phase.name.c_str());
+  const std::string command = dataset::submit_command(*phases, a.slurm);
   if (!a.submit) {
     std::printf("submit with: %s\n", command.c_str());
     return ok;
   }
-  auto job = dataset::submit_slurm(a.work, *script, a.slurm);
-  if (!job) return report(job.error());
-  std::printf("submitted job %s (%s)\n", job->c_str(), command.c_str());
+  auto jobs = dataset::submit_slurm(a.work, *phases, a.slurm);
+  if (!jobs) return report(jobs.error());
+  std::string list;
+  for (const auto& job : *jobs) list += (list.empty() ? "" : ",") + job;
+  std::printf("submitted job %s (%s)\n", list.c_str(), command.c_str());
   if (!options.quiet)
-    std::fprintf(stderr, "follow it with: squeue -j %s; then: scenemark dataset collect %s\n", job->c_str(), a.work.c_str());
+    std::fprintf(stderr, "follow it with: squeue -j %s; then: scenemark dataset collect %s\n", list.c_str(), a.work.c_str());
   return ok;
 }
 

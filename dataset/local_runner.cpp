@@ -99,9 +99,19 @@ Result<LocalRunReport> run_locally(const fs::path& work, const LocalRunOptions& 
   std::vector<bool> slot_busy(options.jobs, false);
   auto stopping = [&] { return options.stop && options.stop->load(); };
   while (!pending.empty() || !running.empty()) {
-    while (!pending.empty() && running.size() < options.jobs && !stopping()) {
-      const std::size_t i = pending.front();
-      pending.pop_front();
+    while (running.size() < options.jobs && !stopping()) {
+      // The first pending task whose inputs are done: a chunk of frames waits for its scene, a
+      // finish for its chunks (DS-9). Whether they succeeded is the task's own check.
+      const auto waiting = [&](std::size_t t) {
+        return std::find(pending.begin(), pending.end(), t) != pending.end() ||
+               std::any_of(running.begin(), running.end(), [t](const Running& r) { return r.task == t; });
+      };
+      const auto ready = std::find_if(pending.begin(), pending.end(), [&](std::size_t t) {
+        return std::none_of(plan->tasks[t].after.begin(), plan->tasks[t].after.end(), waiting);
+      });
+      if (ready == pending.end()) break;
+      const std::size_t i = *ready;
+      pending.erase(ready);
       const auto& task = plan->tasks[i];
       ChildSpec spec;
       spec.program = options.executable;
@@ -123,7 +133,7 @@ Result<LocalRunReport> run_locally(const fs::path& work, const LocalRunOptions& 
       RunEvent e;
       e.kind = RunEvent::Kind::started;
       e.task = i;
-      e.scene = task.scene;
+      e.scene = task.name();
       e.running = running.size();
       emit(e);
     }
@@ -143,7 +153,7 @@ Result<LocalRunReport> run_locally(const fs::path& work, const LocalRunOptions& 
       RunEvent e;
       e.kind = RunEvent::Kind::finished;
       e.task = running[r].task;
-      e.scene = task.scene;
+      e.scene = task.name();
       e.seconds = std::chrono::duration<double>(Clock::now() - running[r].start).count();
       // Exit 0: ok; exit 4: the task failed and said why in its result. Anything else is a
       // process that died before it could: the runner writes the failure for it (DS-16).

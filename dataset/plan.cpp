@@ -1,5 +1,7 @@
 #include "dataset/plan.hpp"
 
+#include <algorithm>
+
 #include "dataset/layouts.hpp"
 #include "dataset/stages.hpp"
 #include "dataset/task_key.hpp"
@@ -9,9 +11,9 @@ namespace sm::dataset {
 namespace fs = std::filesystem;
 
 fs::path plan_path(const fs::path& work) { return work / "plan.json"; }
-fs::path scene_output(const fs::path& work, const format::PlannedTask& task) { return work / "scenes" / task.scene; }
+fs::path scene_output(const fs::path& work, const format::PlannedTask& task) { return work / "scenes" / task.name(); }
 fs::path result_path(const fs::path& work, const format::PlannedTask& task) { return scene_output(work, task) / "result.json"; }
-fs::path log_path(const fs::path& work, const format::PlannedTask& task) { return work / "logs" / (task.scene + ".log"); }
+fs::path log_path(const fs::path& work, const format::PlannedTask& task) { return work / "logs" / (task.name() + ".log"); }
 
 namespace {
 // Whether `inner` is `outer` or lies inside it (both absolute and normal).
@@ -19,7 +21,25 @@ bool inside(const fs::path& inner, const fs::path& outer) {
   const fs::path relative = inner.lexically_relative(outer);
   return !relative.empty() && *relative.begin() != "..";
 }
+// The chunks a scene's frames are projected in; 0 when the plan has no `project` stage.
+std::size_t projection_chunks(const format::DatasetPlan& plan) {
+  for (const auto& stage : plan.stages)
+    if (stage.name == "project") return static_cast<std::size_t>(std::stoul(stage.parameters.at("chunks")));
+  return 0;
+}
+
 }  // namespace
+
+std::vector<format::DatasetStage> task_stages(const format::DatasetPlan& plan, const format::PlannedTask& task) {
+  const auto project = std::find_if(plan.stages.begin(), plan.stages.end(), [](const auto& s) { return s.name == "project"; });
+  if (project == plan.stages.end()) return plan.stages;
+  switch (task.phase) {
+    case format::TaskPhase::scene: return {plan.stages.begin(), project};
+    case format::TaskPhase::frames: return {*project};
+    case format::TaskPhase::finish: return {project + 1, plan.stages.end()};
+  }
+  return {};
+}
 
 Result<PlanReport> make_plan(const PlanRequest& request) {
   auto layout = parse_layout(request.layout);
@@ -48,10 +68,37 @@ Result<PlanReport> make_plan(const PlanRequest& request) {
   plan.layout = request.layout;
   plan.source = fs::absolute(request.dataset, ec).lexically_normal().string();
   plan.stages = std::move(*stages);
+  // Scene tasks first, then every chunk of frames, then the finishes: each phase is one
+  // contiguous range, one Slurm job array waiting for the one before (DS-9, DS-30).
+  std::vector<std::string> fingerprints;
   for (const auto& scene : listing->scenes) {
     auto fingerprint = input_fingerprint(scene.folder);
     if (!fingerprint) return fingerprint.error();
-    plan.tasks.push_back({plan.tasks.size(), scene.name, scene.folder.string(), task_key(plan, *fingerprint)});
+    fingerprints.push_back(std::move(*fingerprint));
+  }
+  const auto add = [&](std::size_t s, format::TaskPhase phase, std::size_t chunk, std::size_t chunks,
+                       std::vector<std::size_t> after) {
+    format::PlannedTask t;
+    t.index = plan.tasks.size();
+    t.scene = listing->scenes[s].name;
+    t.source = listing->scenes[s].folder.string();
+    t.phase = phase;
+    t.chunk = chunk;
+    t.chunks = chunks;
+    t.after = std::move(after);
+    t.key = task_key(plan, t, fingerprints[s]);
+    plan.tasks.push_back(std::move(t));
+  };
+  const std::size_t scenes = listing->scenes.size();
+  for (std::size_t s = 0; s < scenes; ++s) add(s, format::TaskPhase::scene, 0, 1, {});
+  if (const std::size_t chunks = projection_chunks(plan); chunks > 0) {
+    for (std::size_t s = 0; s < scenes; ++s)
+      for (std::size_t j = 0; j < chunks; ++j) add(s, format::TaskPhase::frames, j, chunks, {s});
+    for (std::size_t s = 0; s < scenes; ++s) {
+      std::vector<std::size_t> after{s};
+      for (std::size_t j = 0; j < chunks; ++j) after.push_back(scenes + s * chunks + j);
+      add(s, format::TaskPhase::finish, 0, 1, std::move(after));
+    }
   }
   fs::create_directories(work, ec);
   if (ec) return Error(ErrorCode::io, "cannot create: " + ec.message(), work.string());

@@ -31,6 +31,11 @@ Result<PlanReport> make_plan(const PlanRequest& request);
 // WORK/plan.json, read and checked.
 Result<format::DatasetPlan> read_plan(const std::filesystem::path& work);
 
+// The stages task `task` runs (DS-9): every stage of the plan for a whole scene; with a
+// `project` stage, the ones before it (scene), `project` alone (frames) or the ones after it
+// (finish, which first gathers the chunks' masks).
+std::vector<format::DatasetStage> task_stages(const format::DatasetPlan& plan, const format::PlannedTask& task);
+
 // Paths inside a work folder (DS-3).
 std::filesystem::path plan_path(const std::filesystem::path& work);
 std::filesystem::path scene_output(const std::filesystem::path& work, const format::PlannedTask& task);

@@ -46,7 +46,32 @@ Result<std::string> array_spec(const std::vector<std::size_t>& tasks, std::size_
   return spec;
 }
 
-Result<fs::path> write_slurm_script(const fs::path& work_in, const format::DatasetPlan& plan, const SlurmOptions& o) {
+namespace {
+
+// The plan's phases as contiguous ranges (make_plan orders them so).
+std::vector<SlurmPhase> phases_of(const format::DatasetPlan& plan, const fs::path& dir) {
+  std::vector<SlurmPhase> phases;
+  for (const auto& task : plan.tasks) {
+    const std::string name(format::phase_name(task.phase));
+    if (phases.empty() || phases.back().name != name)
+      phases.push_back({name, dir / (phases.empty() ? "dataset.sbatch" : name + ".sbatch"), task.index, 0});
+    ++phases.back().count;
+  }
+  return phases;
+}
+
+// The share of a re-run's task list in a phase, as array indices of that phase.
+std::vector<std::size_t> share_of(const SlurmPhase& phase, const std::vector<std::size_t>& tasks) {
+  std::vector<std::size_t> share;
+  for (const auto t : tasks)
+    if (t >= phase.first && t < phase.first + phase.count) share.push_back(t - phase.first);
+  return share;
+}
+
+}  // namespace
+
+Result<std::vector<SlurmPhase>> write_slurm_scripts(const fs::path& work_in, const format::DatasetPlan& plan,
+                                                    const SlurmOptions& o) {
   std::error_code ec;
   const fs::path work = fs::absolute(work_in, ec).lexically_normal();
   SM_TRY(check_word(o.partition, "--partition"));
@@ -54,8 +79,7 @@ Result<fs::path> write_slurm_script(const fs::path& work_in, const format::Datas
   if (o.cpus_per_task < 1) return Error(ErrorCode::invalid_argument, "needs at least one CPU", "--cpus-per-task");
   if (o.executable.empty() || !fs::path(o.executable).is_absolute())
     return Error(ErrorCode::invalid_argument, "the scenemark executable must be given as an absolute path", o.executable);
-  auto array = array_spec({}, plan.tasks.size());
-  if (!array) return array.error();
+  if (plan.tasks.empty()) return Error(ErrorCode::invalid_argument, "the plan has no tasks");
   const fs::path dir = work / "slurm", logs = dir / "logs";
   fs::create_directories(logs, ec);
   if (ec) return Error(ErrorCode::io, "cannot create: " + ec.message(), logs.string());
@@ -63,51 +87,87 @@ Result<fs::path> write_slurm_script(const fs::path& work_in, const format::Datas
   // an #SBATCH value, so the logs go to a path sbatch reads as one word.
   SM_TRY(check_word(logs.string(), "the work folder"));
 
-  std::string s = "#!/bin/bash\n";
-  s += "# Written by `scenemark dataset slurm` (spec/dataset.md, DS-30): array task N runs task N of\n";
-  s += "# " + (work / "plan.json").string() + ". Re-run some tasks with: sbatch --array=3,7 " + (dir / "dataset.sbatch").string() + "\n";
-  s += "#SBATCH --job-name=scenemark-dataset\n";
-  s += "#SBATCH --array=" + *array + (o.max_parallel ? "%" + std::to_string(o.max_parallel) : "") + "\n";
-  s += "#SBATCH --output=" + (logs / "%A_%a.out").string() + "\n";
-  s += "#SBATCH --open-mode=append\n";
-  s += "#SBATCH --ntasks=1\n";
-  s += "#SBATCH --cpus-per-task=" + std::to_string(o.cpus_per_task) + "\n";
-  s += "#SBATCH --requeue\n";  // a node failure puts the task back in the queue (Slurm's retry)
-  if (!o.partition.empty()) s += "#SBATCH --partition=" + o.partition + "\n";
-  if (!o.time_limit.empty()) s += "#SBATCH --time=" + o.time_limit + "\n";
-  if (o.memory_mb) s += "#SBATCH --mem=" + std::to_string(o.memory_mb) + "M\n";
-  s += "set -euo pipefail\n";
-  s += "exec " + quoted(o.executable) + " --quiet dataset run-task " + quoted(work.string()) + " --task \"$SLURM_ARRAY_TASK_ID\"\n";
-  const fs::path script = dir / "dataset.sbatch";
-  SM_TRY(format::write_atomically(script, [&](int fd) {
-    return format::write_all(fd, std::as_bytes(std::span(s.data(), s.size())), script.string());
-  }));
-  fs::permissions(script, fs::perms::owner_exec | fs::perms::group_exec | fs::perms::others_exec, fs::perm_options::add, ec);
-  return script;
+  auto phases = phases_of(plan, dir);
+  for (const auto& phase : phases) {
+    const std::string task = phase.first == 0 ? "\"$SLURM_ARRAY_TASK_ID\""
+                                              : "$((" + std::to_string(phase.first) + " + SLURM_ARRAY_TASK_ID))";
+    std::string s = "#!/bin/bash\n";
+    s += "# Written by `scenemark dataset slurm` (spec/dataset.md, DS-30): array task N runs task " +
+         (phase.first == 0 ? std::string("N") : std::to_string(phase.first) + " + N") + " of\n";
+    s += "# " + (work / "plan.json").string() + " (" + phase.name + " tasks). Re-run some with: scenemark dataset slurm " +
+         work.string() + " --tasks 3,7 --submit\n";
+    s += "#SBATCH --job-name=scenemark-" + phase.name + "\n";
+    s += "#SBATCH --array=0-" + std::to_string(phase.count - 1) + (o.max_parallel ? "%" + std::to_string(o.max_parallel) : "") + "\n";
+    s += "#SBATCH --output=" + (logs / "%A_%a.out").string() + "\n";
+    s += "#SBATCH --open-mode=append\n";
+    s += "#SBATCH --ntasks=1\n";
+    s += "#SBATCH --cpus-per-task=" + std::to_string(o.cpus_per_task) + "\n";
+    s += "#SBATCH --requeue\n";  // a node failure puts the task back in the queue (Slurm's retry)
+    if (!o.partition.empty()) s += "#SBATCH --partition=" + o.partition + "\n";
+    if (!o.time_limit.empty()) s += "#SBATCH --time=" + o.time_limit + "\n";
+    if (o.memory_mb) s += "#SBATCH --mem=" + std::to_string(o.memory_mb) + "M\n";
+    s += "set -euo pipefail\n";
+    s += "exec " + quoted(o.executable) + " --quiet dataset run-task " + quoted(work.string()) + " --task " + task + "\n";
+    SM_TRY(format::write_atomically(phase.script, [&](int fd) {
+      return format::write_all(fd, std::as_bytes(std::span(s.data(), s.size())), phase.script.string());
+    }));
+    fs::permissions(phase.script, fs::perms::owner_exec | fs::perms::group_exec | fs::perms::others_exec, fs::perm_options::add, ec);
+  }
+  return phases;
 }
 
-std::vector<std::string> sbatch_arguments(const fs::path& script, const SlurmOptions& o) {
+std::vector<std::string> sbatch_arguments(const SlurmPhase& phase, const SlurmOptions& o, const std::string& after_job) {
   std::vector<std::string> args{"--parsable"};
+  // A later phase waits for the one before to end, whatever became of its tasks: a task whose
+  // scene failed fails itself, naming it (DS-14), instead of waiting for ever.
+  if (!after_job.empty()) args.push_back("--dependency=afterany:" + after_job);
   if (!o.tasks.empty()) {
-    // The indices were checked against the plan by the caller (array_spec).
-    const std::string spec = *array_spec(o.tasks, std::numeric_limits<std::size_t>::max());
-    args.push_back("--array=" + spec + (o.max_parallel ? "%" + std::to_string(o.max_parallel) : ""));
+    const auto share = share_of(phase, o.tasks);
+    if (share.empty()) return {};
+    args.push_back("--array=" + *array_spec(share, phase.count) + (o.max_parallel ? "%" + std::to_string(o.max_parallel) : ""));
   }
-  args.push_back(script.string());
+  args.push_back(phase.script.string());
   return args;
 }
 
-Result<std::string> submit_slurm(const fs::path& work, const fs::path& script, const SlurmOptions& options) {
-  auto out = run_and_capture("sbatch", sbatch_arguments(script, options));
-  if (!out) return out.error();
-  // --parsable prints "jobid" or "jobid;cluster".
-  std::string job = out->substr(0, out->find_first_of(";\n"));
-  if (job.empty() || job.find_first_not_of("0123456789") != std::string::npos)
-    return Error(ErrorCode::io, "sbatch printed '" + *out + "', not a job id");
-  std::ofstream jobs(work / "slurm" / "jobs.txt", std::ios::app);
-  jobs << job << '\n';
-  if (!jobs) return Error(ErrorCode::io, "cannot record the job id", (work / "slurm" / "jobs.txt").string());
-  return job;
+std::string submit_command(const std::vector<SlurmPhase>& phases, const SlurmOptions& o) {
+  // Each submitted phase's job id in a shell variable that the next one waits for.
+  std::vector<std::string> lines;
+  std::string previous;
+  for (std::size_t i = 0; i < phases.size(); ++i) {
+    auto args = sbatch_arguments(phases[i], o, previous.empty() ? "" : "$" + previous);
+    if (args.empty()) continue;
+    std::string line = "sbatch";
+    for (const auto& arg : args) line += " " + arg;
+    previous = "job" + std::to_string(i + 1);
+    lines.push_back(previous + "=$(" + line + ")");
+  }
+  if (lines.empty()) return {};
+  lines.back() = lines.back().substr(lines.back().find('=') + 3);  // the last needs no variable
+  lines.back().pop_back();
+  std::string command;
+  for (const auto& line : lines) command += (command.empty() ? "" : " && ") + line;
+  return command;
+}
+
+Result<std::vector<std::string>> submit_slurm(const fs::path& work, const std::vector<SlurmPhase>& phases,
+                                              const SlurmOptions& options) {
+  std::vector<std::string> jobs;
+  for (const auto& phase : phases) {
+    auto args = sbatch_arguments(phase, options, jobs.empty() ? "" : jobs.back());
+    if (args.empty()) continue;  // a re-run with nothing in this phase
+    auto out = run_and_capture("sbatch", args);
+    if (!out) return out.error();
+    // --parsable prints "jobid" or "jobid;cluster".
+    std::string job = out->substr(0, out->find_first_of(";\n"));
+    if (job.empty() || job.find_first_not_of("0123456789") != std::string::npos)
+      return Error(ErrorCode::io, "sbatch printed '" + *out + "', not a job id");
+    std::ofstream record(work / "slurm" / "jobs.txt", std::ios::app);
+    record << job << '\n';
+    if (!record) return Error(ErrorCode::io, "cannot record the job id", (work / "slurm" / "jobs.txt").string());
+    jobs.push_back(job);
+  }
+  return jobs;
 }
 
 }  // namespace sm::dataset

@@ -4,11 +4,15 @@
 #include <charconv>
 #include <chrono>
 
+#include "format/atomic_file.hpp"
 #include "format/document_store.hpp"
+#include "format/frame_images.hpp"
+#include "format/journal.hpp"
 #include "format/image_io.hpp"
 #include "format/mesh_io.hpp"
 #include "format/scannet_interop.hpp"
 #include "format/scenenn_interop.hpp"
+#include "ops/project_masks.hpp"
 #include "ops/render.hpp"
 #include "ops/segment.hpp"
 #include "ops/summary.hpp"
@@ -199,7 +203,48 @@ Status check_size(const StageParameters& p, const char* name) {
   return {};
 }
 
+// -- project: the regions projected (and aligned) into one chunk of the scene's frames (DS-9) --
+
+bool yes(const StageParameters& p, const char* name) { return p.at(name) == "yes"; }
+
+Status run_project(TaskContext& c, const StageParameters& p) {
+  const model::Document& doc = c.document->current();
+  const std::size_t total = doc.frames().size();
+  if (total == 0) return stage_error("project", "the scene has no frames to project");
+  ops::ProjectRequest request;
+  request.depth_test = yes(p, "depth_test");
+  request.agreement_filter = yes(p, "filter");
+  request.align = yes(p, "align");
+  // Chunk j of N takes the frames [j·F/N, (j+1)·F/N): the chunks tile the sequence whatever F is.
+  const std::size_t first = c.task.chunk * total / c.task.chunks, last = (c.task.chunk + 1) * total / c.task.chunks;
+  for (std::size_t i = first; i < last; ++i) request.frames.push_back(i);
+  c.counts["frames"] = total;
+  c.counts["chunk_frames"] = last - first;
+  if (request.frames.empty()) return {};  // more chunks than frames: this one has none
+  const model::Uuid base = c.document->head();
+  ops::ProjectReport report;
+  auto change = c.document->edit(c.meta("Project frames " + std::to_string(first) + "–" + std::to_string(last - 1)),
+                                 [&](ops::ChangeBuilder& b) -> Status {
+                                   auto r = ops::project_masks(b, request, format::frame_image_source(c.task.source, b.document()));
+                                   if (!r) return r.error();
+                                   report = *r;
+                                   return {};
+                                 });
+  if (!change) return change.error();
+  c.counts["masks"] = report.frames;
+  c.counts["contours_aligned"] = report.contours;
+  if (!*change) return {};
+  // The chunk's masks as a journal over the scene task's document: the finish task checks that
+  // it follows the same document and applies it (DS-9).
+  std::vector<std::byte> bytes = format::encode_journal_header(base);
+  const auto record = format::encode_journal_record(**change);
+  bytes.insert(bytes.end(), record.begin(), record.end());
+  const fs::path file = c.output / kChunkMasksFile;
+  return format::write_atomically(file, [&](int fd) { return format::write_all(fd, bytes, file.string()); });
+}
+
 const std::vector<std::string> kColorBy{"rgb", "supervertex", "region", "label"};
+const std::vector<std::string> kYesNo{"yes", "no"};
 
 std::vector<Stage> make_registry() {
   std::vector<Stage> stages;
@@ -228,8 +273,22 @@ std::vector<Stage> make_registry() {
                       return {};
                     },
                     run_segment});
-  stages.push_back({"project", "2D masks of the regions in every frame (paper §8)", {}, false,
-                    "2D projection of masks is not in this build yet (issue 11 is landing it)", {}, {}});
+  stages.push_back({"project",
+                    "2D masks of the regions in every frame (paper §8), in chunks of frames (DS-9)",
+                    {{"chunks", "4", "tasks a scene's frames are split into (1 … 1000)", {}},
+                     {"align", "no", "align the projected contours to the colour images' edges", kYesNo},
+                     {"depth_test", "no", "drop pixels the sensor depth disagrees with", kYesNo},
+                     {"filter", "no", "ScanNet's 5×5 agreement filter", kYesNo}},
+                    false,
+                    "",
+                    [](const StageParameters& p) -> Status {
+                      auto n = number(p, "project", "chunks");
+                      if (!n) return n.error();
+                      if (*n < 1 || *n > 1000 || *n != static_cast<double>(static_cast<int>(*n)))
+                        return stage_error("project", "chunks=" + p.at("chunks") + " is not a whole number in 1 … 1000");
+                      return {};
+                    },
+                    run_project});
   stages.push_back({"export",
                     "the document in an interchange format, into export/",
                     {{"format", "", "scannet | scenenn | ply (default: the layout's own; generated: scannet)",

@@ -18,6 +18,10 @@ namespace sm::dataset {
 
 using StageParameters = std::map<std::string, std::string>;
 
+// What a chunk of frames leaves in its folder: its masks as one journal record over the scene
+// task's document (DS-9).
+inline constexpr const char* kChunkMasksFile = "masks.journal";
+
 // What the stages of one task share while it runs.
 struct TaskContext {
   const format::DatasetPlan& plan;

@@ -16,7 +16,9 @@
 #include "dataset/plan.hpp"
 #include "dataset/stages.hpp"
 #include "dataset/task_key.hpp"
+#include "format/atomic_file.hpp"
 #include "format/document_store.hpp"
+#include "format/journal.hpp"
 #include "format/staged_folder.hpp"
 #include "ops/summary.hpp"
 
@@ -102,15 +104,15 @@ void remove_leftovers(const fs::path& scenes, const std::string& scene) {
 }
 
 // The digests of what the task wrote, so that two runs can be compared file by file (DS-21).
-// The document file is left out: its change ids and times differ from run to run; its
-// content hash stands for it.
+// The document file and a chunk's masks journal are left out: their change times differ from
+// run to run; the content hash stands for them.
 Status digest_outputs(const fs::path& folder, format::TaskResult& result) {
   std::error_code ec;
   for (fs::recursive_directory_iterator it(folder, ec), end; it != end; it.increment(ec)) {
     if (ec) return Error(ErrorCode::io, "cannot list: " + ec.message(), folder.string());
     if (!it->is_regular_file(ec)) continue;
     const std::string relative = it->path().lexically_relative(folder).generic_string();
-    if (relative.rfind("scene.smk", 0) == 0) continue;
+    if (relative.rfind("scene.smk", 0) == 0 || relative == kChunkMasksFile) continue;
     auto digest = file_digest(it->path());
     if (!digest) return digest.error();
     result.outputs[relative] = *digest;
@@ -118,11 +120,81 @@ Status digest_outputs(const fs::path& folder, format::TaskResult& result) {
   return {};
 }
 
-Status run_stages(const format::DatasetPlan& plan, const format::PlannedTask& task, const fs::path& staging,
-                  const TaskRunOptions& options, format::TaskResult& result) {
+// The document a part of a scene's work starts from: the scene task's, which must have
+// succeeded under its current key (DS-9).
+Result<ops::History> scene_document(const fs::path& work, const format::DatasetPlan& plan, const format::PlannedTask& task,
+                                    ops::UuidGenerator ids) {
+  const auto& scene_task = plan.tasks.at(task.after.front());
+  const std::string what = "task " + std::to_string(scene_task.index) + " (" + scene_task.name() + ")";
+  auto key = current_task_key(plan, scene_task.index);
+  if (!key || !task_is_current(work, plan, scene_task.index, *key))
+    return Error(ErrorCode::precondition, "it needs " + what + " done first, and that has no current successful result",
+                 result_path(work, scene_task).string());
+  auto store = format::DocumentStore::open(scene_output(work, scene_task) / "scene.smk", format::OpenMode::read);
+  if (!store) return store.error();
+  const auto& h = store->history();
+  return ops::History::restored(h.base(), h.changes(), h.current(), std::move(ids));
+}
+
+// Applies the masks of every chunk of frames the finish task waits for, as one change.
+Status gather_chunks(const fs::path& work, const format::DatasetPlan& plan, const format::PlannedTask& task,
+                     TaskContext& context) {
+  std::vector<ops::Op> ops;
+  std::size_t frames = 0;
+  for (std::size_t k = 1; k < task.after.size(); ++k) {
+    const auto& chunk = plan.tasks.at(task.after[k]);
+    const std::string what = "task " + std::to_string(chunk.index) + " (" + chunk.name() + ")";
+    auto key = current_task_key(plan, chunk.index);
+    if (!key || !task_is_current(work, plan, chunk.index, *key))
+      return Error(ErrorCode::precondition, "it needs " + what + " done first, and that has no current successful result",
+                   result_path(work, chunk).string());
+    const fs::path file = scene_output(work, chunk) / kChunkMasksFile;
+    std::error_code ec;
+    if (!fs::exists(file, ec)) continue;  // a chunk without frames
+    auto bytes = format::read_file(file, std::size_t{1} << 34);
+    if (!bytes) return bytes.error();
+    auto journal = format::decode_journal(std::as_bytes(std::span(bytes->data(), bytes->size())));
+    if (!journal) return journal.error();
+    if (journal->torn_at || journal->changes.size() != 1)
+      return Error(ErrorCode::corrupt_data, "does not hold exactly one whole change" +
+                                                (journal->torn_reason.empty() ? "" : ": " + journal->torn_reason), file.string());
+    if (journal->base_head != context.document->head())
+      return Error(ErrorCode::conflict, "was made over another version of the scene's document (run " + what + " again)",
+                   file.string());
+    const auto& change = journal->changes.front();
+    ops.insert(ops.end(), change.ops.begin(), change.ops.end());
+    frames += change.ops.size();
+  }
+  if (ops.empty()) return {};
+  auto done = context.document->edit(context.meta("Project masks into " + std::to_string(frames) + " frames"),
+                                     [&](ops::ChangeBuilder& b) -> Status {
+                                       for (auto& op : ops) SM_TRY(b.add(std::move(op)));
+                                       return {};
+                                     });
+  if (!done) return done.error();
+  context.counts["masks"] = frames;
+  return {};
+}
+
+Status run_stages(const fs::path& work, const format::DatasetPlan& plan, const format::PlannedTask& task,
+                  const fs::path& staging, const TaskRunOptions& options, format::TaskResult& result) {
   TaskContext context{plan, task, staging, std::nullopt, {}, {}};
   result.status = "ok";
-  for (const auto& stage : plan.stages) {
+  const auto fail = [&](const std::string& stage, const Error& error) {
+    result.status = "failed";
+    result.failed_stage = stage;
+    result.error = "stage " + stage + ": " + error.what();
+  };
+  if (task.phase != format::TaskPhase::scene) {
+    const auto start = Clock::now();
+    auto document = scene_document(work, plan, task, context.ids());
+    if (document) context.document.emplace(std::move(*document));
+    Status gathered = document ? Status{} : Status{document.error()};
+    if (gathered && task.phase == format::TaskPhase::finish) gathered = gather_chunks(work, plan, task, context);
+    result.stages.push_back({"inputs", seconds_since(start)});
+    if (!gathered) fail("inputs", gathered.error());
+  }
+  for (const auto& stage : result.status == "ok" ? task_stages(plan, task) : std::vector<format::DatasetStage>{}) {
     const Stage* known = find_stage(stage.name);
     if (options.progress) options.progress(stage.name + " …");
     const auto start = Clock::now();
@@ -142,24 +214,21 @@ Status run_stages(const format::DatasetPlan& plan, const format::PlannedTask& ta
     result.stages.push_back({stage.name, seconds_since(start)});
     if (options.progress) options.progress(stage.name + ": " + (done ? "done" : "failed"));
     if (!done) {
-      result.status = "failed";
-      result.failed_stage = stage.name;
-      result.error = "stage " + stage.name + ": " + done.error().what();
+      fail(stage.name, done.error());
       break;
     }
   }
-  result.counts = context.counts;
+  for (const auto& [name, count] : context.counts) result.counts[name] = count;
   result.warnings = context.warnings;
   if (result.status == "ok" && context.document) {
-    const auto start = Clock::now();
     result.outputs["content_hash"] = hex_digits(ops::summarize(*context.document).content_hash);
-    auto store = format::DocumentStore::create(staging / "scene.smk", std::move(*context.document));
-    if (!store) {
-      result.status = "failed";
-      result.failed_stage = "save";
-      result.error = "saving the document: " + store.error().what();
+    // A chunk of frames leaves its masks (kChunkMasksFile), not a document.
+    if (task.phase != format::TaskPhase::frames) {
+      const auto start = Clock::now();
+      auto store = format::DocumentStore::create(staging / "scene.smk", std::move(*context.document));
+      if (!store) fail("save", Error(ErrorCode::io, "saving the document: " + store.error().what()));
+      result.stages.push_back({"save", seconds_since(start)});
     }
-    result.stages.push_back({"save", seconds_since(start)});
   }
   return digest_outputs(staging, result);
 }
@@ -179,13 +248,13 @@ Result<TaskOutcome> run_task(const fs::path& work, const format::DatasetPlan& pl
                                               std::to_string(plan.tasks.size()) + ")", plan_path(work).string());
   const auto& task = plan.tasks[index];
   SM_TRY(make_work_folders(work));
-  auto lock = TaskLock::take(work / "locks" / (task.scene + ".lock"), "task " + std::to_string(index) + " (" + task.scene + ")");
+  auto lock = TaskLock::take(work / "locks" / (task.name() + ".lock"), "task " + std::to_string(index) + " (" + task.name() + ")");
   if (!lock) return lock.error();
 
   const auto start = Clock::now();
   format::TaskResult result;
   result.task = index;
-  result.scene = task.scene;
+  result.scene = task.name();
   result.context = run_context();
   auto key = current_task_key(plan, index);
   if (key) {
@@ -195,7 +264,7 @@ Result<TaskOutcome> run_task(const fs::path& work, const format::DatasetPlan& pl
       if (earlier) return TaskOutcome{std::move(*earlier), true};
     }
   }
-  remove_leftovers(work / "scenes", task.scene);
+  remove_leftovers(work / "scenes", task.name());
   Status written = format::write_folder_atomically(scene_output(work, task), true, [&](const fs::path& staging) -> Status {
     if (!key) {  // the inputs cannot be listed: the task fails, the others go on
       result.status = "failed";
@@ -204,7 +273,7 @@ Result<TaskOutcome> run_task(const fs::path& work, const format::DatasetPlan& pl
     } else {
       format::PlannedTask current = task;  // the stages see the key of the inputs as they are now
       current.key = *key;
-      SM_TRY(run_stages(plan, current, staging, options, result));
+      SM_TRY(run_stages(work, plan, current, staging, options, result));
     }
     result.seconds = seconds_since(start);
     result.peak_rss_kib = peak_rss_kib();
@@ -220,12 +289,12 @@ Status record_dead_task(const fs::path& work, const format::DatasetPlan& plan, s
   if (index >= plan.tasks.size()) return Error(ErrorCode::out_of_range, "task " + std::to_string(index) + " is not in the plan");
   const auto& task = plan.tasks[index];
   SM_TRY(make_work_folders(work));
-  auto lock = TaskLock::take(work / "locks" / (task.scene + ".lock"), "task " + std::to_string(index) + " (" + task.scene + ")");
+  auto lock = TaskLock::take(work / "locks" / (task.name() + ".lock"), "task " + std::to_string(index) + " (" + task.name() + ")");
   if (!lock) return lock.error();
-  remove_leftovers(work / "scenes", task.scene);
+  remove_leftovers(work / "scenes", task.name());
   format::TaskResult result;
   result.task = index;
-  result.scene = task.scene;
+  result.scene = task.name();
   result.status = "failed";
   result.error = why + " (its output: " + log_path(work, task).string() + ")";
   result.peak_rss_kib = peak_rss;

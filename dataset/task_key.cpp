@@ -40,8 +40,10 @@ Result<std::string> input_fingerprint(const fs::path& folder) {
   return fingerprint;
 }
 
-std::string task_key(const format::DatasetPlan& plan, const std::string& fingerprint) {
+std::string task_key(const format::DatasetPlan& plan, const format::PlannedTask& task, const std::string& fingerprint) {
   std::string text = tool_version() + '\n' + plan.layout + '\n';
+  if (task.phase != format::TaskPhase::scene)
+    text += std::string(format::phase_name(task.phase)) + ' ' + std::to_string(task.chunk) + '/' + std::to_string(task.chunks) + '\n';
   for (const auto& stage : plan.stages) {
     text += stage.name;
     for (const auto& [name, value] : stage.parameters) text += ' ' + name + '=' + value;
@@ -58,7 +60,7 @@ Result<std::string> current_task_key(const format::DatasetPlan& plan, std::size_
                                               std::to_string(plan.tasks.size() ? plan.tasks.size() - 1 : 0) + ")");
   auto fingerprint = input_fingerprint(plan.tasks[index].source);
   if (!fingerprint) return fingerprint.error();
-  return task_key(plan, *fingerprint);
+  return task_key(plan, plan.tasks[index], *fingerprint);
 }
 
 Result<std::string> file_digest(const fs::path& path) {

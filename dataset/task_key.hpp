@@ -19,7 +19,9 @@ Result<std::string> input_fingerprint(const std::filesystem::path& folder);
 
 // 16 hex digits of an xxh3 hash over this build's tool version, the plan's layout and stages,
 // and `fingerprint`.
-std::string task_key(const format::DatasetPlan& plan, const std::string& fingerprint);
+// A part of a scene's work (a chunk of frames, the finish) mixes its phase and chunk in, so
+// that each part is current on its own.
+std::string task_key(const format::DatasetPlan& plan, const format::PlannedTask& task, const std::string& fingerprint);
 
 // The key of task `index` from its inputs as they are now.
 Result<std::string> current_task_key(const format::DatasetPlan& plan, std::size_t index);

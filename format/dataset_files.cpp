@@ -1,5 +1,7 @@
 #include "format/dataset_files.hpp"
 
+#include <algorithm>
+
 #include "format/atomic_file.hpp"
 #include "format/json_dom.hpp"
 
@@ -51,14 +53,35 @@ ordered_json to_json(const TaskResult& r) {
                       {"context", r.context}};
 }
 
+constexpr std::string_view kPhaseNames[] = {"scene", "frames", "finish"};
+
 }  // namespace
+
+std::string_view phase_name(TaskPhase phase) { return kPhaseNames[static_cast<int>(phase)]; }
+
+std::string PlannedTask::name() const {
+  switch (phase) {
+    case TaskPhase::frames: return scene + ".frames-" + std::to_string(chunk + 1) + "-of-" + std::to_string(chunks);
+    case TaskPhase::finish: return scene + ".finish";
+    case TaskPhase::scene: break;
+  }
+  return scene;
+}
 
 Status write_dataset_plan(const std::filesystem::path& path, const DatasetPlan& plan) {
   ordered_json stages = ordered_json::array();
   for (const auto& s : plan.stages) stages.push_back({{"name", s.name}, {"parameters", s.parameters}});
   ordered_json tasks = ordered_json::array();
-  for (const auto& t : plan.tasks)
-    tasks.push_back({{"index", t.index}, {"scene", t.scene}, {"source", t.source}, {"key", t.key}});
+  for (const auto& t : plan.tasks) {
+    ordered_json task{{"index", t.index}, {"scene", t.scene}, {"source", t.source}, {"key", t.key}};
+    if (t.phase != TaskPhase::scene || !t.after.empty()) {
+      task["phase"] = phase_name(t.phase);
+      task["chunk"] = t.chunk;
+      task["chunks"] = t.chunks;
+      task["after"] = t.after;
+    }
+    tasks.push_back(std::move(task));
+  }
   return write_json(path, ordered_json{{"scenemark_dataset_plan", plan.version},
                                        {"tool", plan.tool},
                                        {"layout", plan.layout},
@@ -94,12 +117,28 @@ Result<DatasetPlan> read_dataset_plan(const std::filesystem::path& path) {
     const auto& tasks = root->at("tasks");
     for (std::size_t i = 0; i < tasks.size(); ++i) {
       entry = "tasks[" + std::to_string(i) + "]";
-      PlannedTask t{field<std::size_t>(tasks[i], "index"), field<std::string>(tasks[i], "scene"),
-                    field<std::string>(tasks[i], "source"), field<std::string>(tasks[i], "key")};
+      PlannedTask t;
+      t.index = field<std::size_t>(tasks[i], "index");
+      t.scene = field<std::string>(tasks[i], "scene");
+      t.source = field<std::string>(tasks[i], "source");
+      t.key = field<std::string>(tasks[i], "key");
       if (t.index != i) return Error(ErrorCode::corrupt_data, "index " + std::to_string(t.index) + " out of order",
                                      json_where(path.string(), entry));
       if (t.scene.empty() || t.scene.find('/') != std::string::npos || t.scene.front() == '.')
         return Error(ErrorCode::corrupt_data, "scene name '" + t.scene + "' cannot name a folder", json_where(path.string(), entry));
+      const std::string phase = field<std::string>(tasks[i], "phase", "scene");
+      const auto known = std::find(std::begin(kPhaseNames), std::end(kPhaseNames), phase);
+      if (known == std::end(kPhaseNames))
+        return Error(ErrorCode::corrupt_data, "unknown phase '" + phase + "' (scene, frames or finish)", json_where(path.string(), entry));
+      t.phase = static_cast<TaskPhase>(known - std::begin(kPhaseNames));
+      t.chunk = field<std::size_t>(tasks[i], "chunk", 0);
+      t.chunks = field<std::size_t>(tasks[i], "chunks", 1);
+      t.after = field<std::vector<std::size_t>>(tasks[i], "after");
+      if (t.chunks == 0 || t.chunk >= t.chunks)
+        return Error(ErrorCode::corrupt_data, "chunk " + std::to_string(t.chunk) + " of " + std::to_string(t.chunks), json_where(path.string(), entry));
+      for (const std::size_t a : t.after)
+        if (a >= i) return Error(ErrorCode::corrupt_data, "waits for task " + std::to_string(a) + ", which does not come before it",
+                                 json_where(path.string(), entry));
       plan.tasks.push_back(std::move(t));
     }
     return plan;

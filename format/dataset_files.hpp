@@ -13,7 +13,7 @@
 
 namespace sm::format {
 
-inline constexpr int kDatasetPlanVersion = 1;
+inline constexpr int kDatasetPlanVersion = 1;  // phase, chunk, chunks, after: optional fields
 
 // One stage of every task and the parameters it runs with (DS-5).
 struct DatasetStage {
@@ -21,11 +21,23 @@ struct DatasetStage {
   std::map<std::string, std::string> parameters;
 };
 
+// What part of a scene's work a task does (DS-9). Without a `project` stage a scene is one
+// task; with it, the scene task runs the stages before `project`, one task per chunk of frames
+// projects its share, and the finish task gathers the chunks and runs the stages after.
+enum class TaskPhase { scene, frames, finish };
+std::string_view phase_name(TaskPhase phase);
+
 struct PlannedTask {
   std::size_t index = 0;
-  std::string scene;   // unique within the plan; names the task's output folder
+  std::string scene;   // the scene's name, unique within the plan
   std::string source;  // absolute path of the scene's input folder
   std::string key;     // idempotence key at plan time (DS-10)
+  TaskPhase phase = TaskPhase::scene;
+  std::size_t chunk = 0, chunks = 1;  // frames: chunk `chunk` of `chunks`
+  std::vector<std::size_t> after;     // the tasks whose outputs this one reads
+  // Names the task's output folder, lock and log: the scene's name, "<scene>.frames-2-of-4"
+  // or "<scene>.finish".
+  std::string name() const;
 };
 
 struct DatasetPlan {

@@ -25,13 +25,13 @@ struct GeneratedDataset {
   std::filesystem::path dir = temp.path() / "dataset";
   std::filesystem::path work = temp.path() / "work";
 
-  explicit GeneratedDataset(std::size_t count, std::size_t vertices = 10'000) {
+  explicit GeneratedDataset(std::size_t count, std::size_t vertices = 10'000, std::size_t frames = 2) {
     std::filesystem::create_directories(dir);
     for (std::size_t i = 0; i < count; ++i) {
       ops::GenerateRequest request;
       request.scene.seed = 1 + i;
       request.scene.target_vertices = vertices;
-      request.frames.count = 2;
+      request.frames.count = frames;
       request.frames.width = 64;
       request.frames.height = 48;
       auto scene = ops::generate(request);
@@ -58,6 +58,11 @@ inline format::TaskResult result_of(const std::filesystem::path& work, const std
   auto r = format::read_task_result(work / "scenes" / scene / "result.json");
   REQUIRE_MESSAGE(r, r.error().what());
   return *r;
+}
+
+// `dataset plan` arguments for projection in chunks of frames (DS-9).
+inline std::vector<std::string> projection_stages(std::size_t chunks) {
+  return {"--stages", "import,segment,project,export", "--param", "project.chunks=" + std::to_string(chunks)};
 }
 
 inline std::string file_text(const std::filesystem::path& path) {

@@ -5,6 +5,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <thread>
@@ -58,15 +59,16 @@ bool job_in_queue(const std::string& job) {
 
 }  // namespace
 
-TEST_CASE("DS-33 a single-node Slurm cluster runs the plan as a job array and its outputs equal the local runner's") {
+TEST_CASE("DS-33 a single-node Slurm cluster runs the plan as job arrays and its outputs equal the local runner's") {
   if (const std::string why = why_no_cluster(); !why.empty()) {
     MESSAGE("skipped: " << why);
     return;
   }
-  GeneratedDataset data(4);
+  // With projection in chunks (DS-9): three job arrays, each waiting for the one before.
+  GeneratedDataset data(4, 10'000, 3);
   const fs::path local = data.temp.path() / "local", cluster_work = data.temp.path() / "slurm";
-  REQUIRE(data.plan(local).exit_code == 0);
-  REQUIRE(data.plan(cluster_work).exit_code == 0);
+  REQUIRE(data.plan(local, testing::projection_stages(2)).exit_code == 0);
+  REQUIRE(data.plan(cluster_work, testing::projection_stages(2)).exit_code == 0);
   auto ran = data.run(local);
   REQUIRE_MESSAGE(ran.exit_code == 0, (ran.out + ran.err));
 
@@ -76,24 +78,36 @@ TEST_CASE("DS-33 a single-node Slurm cluster runs the plan as a job array and it
   REQUIRE_MESSAGE(submitted.exit_code == 0, (submitted.out + submitted.err));
   const auto at = submitted.out.find("submitted job ");
   REQUIRE(at != std::string::npos);
-  const std::string job = submitted.out.substr(at + 14, submitted.out.find(' ', at + 14) - at - 14);
+  const std::string jobs = submitted.out.substr(at + 14, submitted.out.find(' ', at + 14) - at - 14);
+  std::vector<std::string> job;  // scene, frames and finish arrays
+  for (std::size_t from = 0; from <= jobs.size();) {
+    const auto comma = std::min(jobs.find(',', from), jobs.size());
+    job.push_back(jobs.substr(from, comma - from));
+    from = comma + 1;
+  }
+  REQUIRE(job.size() == 3);
 
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(180);
-  while (job_in_queue(job) && std::chrono::steady_clock::now() < deadline) std::this_thread::sleep_for(std::chrono::milliseconds(250));
-  REQUIRE_MESSAGE(!job_in_queue(job), "job " << job << " still queued after 180 s");
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(300);
+  while (job_in_queue(jobs) && std::chrono::steady_clock::now() < deadline) std::this_thread::sleep_for(std::chrono::milliseconds(250));
+  REQUIRE_MESSAGE(!job_in_queue(jobs), "jobs " << jobs << " still queued after 300 s");
 
   auto collected = testing::scenemark({"--quiet", "dataset", "collect", cluster_work.string()});
   REQUIRE_MESSAGE(collected.exit_code == 0, (collected.out + collected.err));
-  CHECK(collected.out.find("4 tasks: 4 ok, 0 failed, 0 not run") != std::string::npos);
-  for (std::size_t i = 0; i < 4; ++i) {
-    const auto on_cluster = testing::result_of(cluster_work, GeneratedDataset::scene_name(i));
-    const auto here = testing::result_of(local, GeneratedDataset::scene_name(i));
+  CHECK(collected.out.find("16 tasks: 16 ok, 0 failed, 0 not run") != std::string::npos);
+  auto plan = format::read_dataset_plan(local / "plan.json");
+  REQUIRE(plan);
+  std::size_t first_of_phase[3] = {0, 4, 12};
+  for (const auto& task : plan->tasks) {
+    CAPTURE(task.name());
+    const auto on_cluster = testing::result_of(cluster_work, task.name());
+    const auto here = testing::result_of(local, task.name());
+    const auto phase = static_cast<std::size_t>(task.phase);
     CHECK(on_cluster.status == "ok");
     CHECK(on_cluster.key == here.key);
     CHECK(on_cluster.counts == here.counts);
     CHECK(on_cluster.outputs == here.outputs);  // every output file, byte for byte, and the document's content
-    CHECK(on_cluster.context.at("SLURM_ARRAY_JOB_ID") == job);
-    CHECK(on_cluster.context.at("SLURM_ARRAY_TASK_ID") == std::to_string(i));
+    CHECK(on_cluster.context.at("SLURM_ARRAY_JOB_ID") == job[phase]);
+    CHECK(on_cluster.context.at("SLURM_ARRAY_TASK_ID") == std::to_string(task.index - first_of_phase[phase]));
   }
   // A second submission finds every task current.
   auto again = testing::scenemark({"dataset", "run-task", cluster_work.string(), "--task", "0"});
