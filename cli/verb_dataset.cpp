@@ -40,7 +40,7 @@ std::string executable() {
 std::string stage_help() {
   std::string text = "Stages, in the order they run:";
   for (const auto& s : dataset::stage_registry()) {
-    text += "\n  " + s.name + ": " + s.summary + (s.unavailable.empty() ? "" : " [" + s.unavailable + "]");
+    text += "\n  " + s.name + ": " + s.summary;
     for (const auto& p : s.parameters)
       text += "\n      " + s.name + "." + p.name + " (default " + (p.default_value.empty() ? "unset" : p.default_value) +
               "): " + p.help;

@@ -9,6 +9,7 @@
 #include "format/image_io.hpp"
 #include "format/mesh_io.hpp"
 #include "format/rgbd_calibration.hpp"
+#include "format/rgbd_frames.hpp"
 #include "format/rgbd_sequence.hpp"
 #include "ops/reconstruct.hpp"
 
@@ -25,13 +26,6 @@ struct ReconstructArgs {
   ops::ReconstructOptions options;
   bool force = false, strict = false;
 };
-
-// `p` as seen from the folder of `document`, so the document and its frames can move together.
-std::string relative_to_document(const fs::path& p, const fs::path& document) {
-  const fs::path dir = fs::absolute(document).lexically_normal().parent_path();
-  const fs::path rel = fs::absolute(p).lexically_normal().lexically_relative(dir);
-  return (rel.empty() ? fs::absolute(p) : rel).generic_string();
-}
 
 }  // namespace
 
@@ -110,21 +104,9 @@ Verb add_reconstruct(CLI::App& app, const GlobalOptions& options) {
             if (!args->force && fs::exists(args->output, ec))
               return report(Error(ErrorCode::already_exists, args->output + " exists (use --force to replace it)"));
 
-            std::vector<ops::ReconstructFrame> frames;
-            for (const auto& p : *paths) {
-              ops::ReconstructFrame f;
-              // The trajectory tracks the depth camera; the document's frame is the colour camera.
-              f.frame.intrinsics = *intrinsics;
-              f.frame.camera_to_world = p.pose.camera_to_world * color_to_depth;
-              f.depth_intrinsics = depth_intrinsics;
-              f.color_to_depth = color_to_depth;
-              f.frame.timestamp = p.pose.timestamp;
-              f.frame.color_image = relative_to_document(p.color, args->output);
-              if (!p.depth.empty()) f.frame.depth_image = relative_to_document(p.depth, args->output);
-              f.color_source = p.color.string();
-              f.depth_source = p.depth.empty() ? p.color.string() : p.depth.string();
-              frames.push_back(std::move(f));
-            }
+            // Image paths relative to the document's folder: the two can move together.
+            const auto frames = format::reconstruct_frames(*paths, {*intrinsics, depth_intrinsics, color_to_depth},
+                                                           fs::absolute(args->output).lexically_normal().parent_path());
             const auto load = [&](std::size_t i) { return format::read_rgbd_images((*paths)[i].color, (*paths)[i].depth); };
             const char* last_stage = "";
             const auto progress = [&](const char* stage, std::size_t done, std::size_t total) {

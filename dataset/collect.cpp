@@ -24,7 +24,10 @@ Result<CollectReport> collect(const fs::path& work) {
   summary.tasks = plan->tasks.size();
 
   std::vector<std::optional<algo::RgbImage>> pictures;
+  std::vector<bool> on_sheet;  // the tasks that render their scene: one tile per scene (DS-24)
   for (const auto& task : plan->tasks) {
+    const auto stages = task_stages(*plan, task);
+    on_sheet.push_back(std::any_of(stages.begin(), stages.end(), [](const auto& s) { return s.name == "render"; }));
     auto result = format::read_task_result(result_path(work, task));
     format::TaskResult r;
     if (result) {
@@ -60,8 +63,9 @@ Result<CollectReport> collect(const fs::path& work) {
 
   std::vector<algo::ContactSheetTile> tiles;
   for (std::size_t i = 0; i < summary.scenes.size(); ++i) {
+    if (!on_sheet[i]) continue;
     const auto& r = summary.scenes[i];
-    std::string caption = r.scene;
+    std::string caption = plan->tasks[i].scene;
     if (r.status == "ok" && r.counts.count("regions")) caption += ": " + std::to_string(r.counts.at("regions")) + " regions";
     if (r.status == "failed") caption += ": FAILED" + (r.failed_stage.empty() ? "" : " (" + r.failed_stage + ")");
     if (r.status == "missing") caption += ": not run";

@@ -116,8 +116,6 @@ Result<format::DatasetPlan> read_plan(const fs::path& work) {
   for (const auto& stage : plan->stages) {
     const Stage* known = find_stage(stage.name);
     if (!known) return Error(ErrorCode::unsupported, "stage '" + stage.name + "' is unknown to this scenemark", plan_path(work).string());
-    if (!known->unavailable.empty())
-      return Error(ErrorCode::unsupported, "stage '" + stage.name + "' cannot run: " + known->unavailable, plan_path(work).string());
   }
   return plan;
 }

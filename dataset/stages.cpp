@@ -8,11 +8,14 @@
 #include "format/document_store.hpp"
 #include "format/frame_images.hpp"
 #include "format/journal.hpp"
+#include "format/rgbd_frames.hpp"
+#include "format/camera_poses.hpp"
 #include "format/image_io.hpp"
 #include "format/mesh_io.hpp"
 #include "format/scannet_interop.hpp"
 #include "format/scenenn_interop.hpp"
 #include "ops/project_masks.hpp"
+#include "ops/reconstruct.hpp"
 #include "ops/render.hpp"
 #include "ops/segment.hpp"
 #include "ops/summary.hpp"
@@ -48,6 +51,8 @@ Result<double> number(const StageParameters& p, const std::string& stage, const 
   return value;
 }
 
+}  // namespace
+
 void count_document(TaskContext& c) {
   const auto s = ops::summarize(*c.document);
   c.counts["vertices"] = s.vertices;
@@ -59,6 +64,8 @@ void count_document(TaskContext& c) {
   c.counts["frames"] = s.frames;
   c.counts["masks"] = s.masks;
 }
+
+namespace {
 
 void add_warnings(TaskContext& c, const std::vector<std::string>& warnings) {
   c.warnings.insert(c.warnings.end(), warnings.begin(), warnings.end());
@@ -203,6 +210,41 @@ Status check_size(const StageParameters& p, const char* name) {
   return {};
 }
 
+// -- reconstruct: the scene's mesh fused from its RGB-D frames (spec/reconstruction.md) --
+
+Status run_reconstruct(TaskContext& c, const StageParameters& p) {
+  const fs::path source = c.task.source;
+  const auto format = format::parse_trajectory_format(p.at("format"));
+  auto trajectory = format::read_trajectory(source / p.at("trajectory"), *format);
+  if (!trajectory) return trajectory.error();
+  add_warnings(c, trajectory->warnings);
+  auto paths = format::pair_rgbd_frames(source, *trajectory, *format, true);
+  if (!paths) return paths.error();
+  auto intrinsics = format::read_intrinsics(source / "intrinsics.txt", {});
+  if (!intrinsics) return intrinsics.error();
+  ops::ReconstructOptions options;
+  auto voxel = number(p, "reconstruct", "voxel");
+  if (!voxel) return voxel.error();
+  options.tsdf.voxel_size = *voxel;
+  options.tsdf.truncation = 4 * *voxel;
+  auto scale = number(p, "reconstruct", "depth_scale");
+  if (!scale) return scale.error();
+  options.depth_scale = *scale;
+  if (const std::string problem = options.validate(); !problem.empty()) return stage_error("reconstruct", problem);
+  // Frame images are kept relative to the scene's input folder, where every stage reads them.
+  const auto frames = format::reconstruct_frames(*paths, {*intrinsics, std::nullopt, Eigen::Matrix4d::Identity()}, source);
+  const auto load = [&](std::size_t i) { return format::read_rgbd_images((*paths)[i].color, (*paths)[i].depth); };
+  auto result = ops::reconstruct(frames, load, options, c.meta("Reconstruct " + std::to_string(frames.size()) + " frames"));
+  if (!result) return result.error();
+  const auto& h = result->history;
+  auto restored = ops::History::restored(h.base(), h.changes(), h.current(), c.ids());
+  if (!restored) return restored.error();
+  c.document.emplace(std::move(*restored));
+  count_document(c);
+  c.counts["unseen_vertices"] = result->stats.unseen_vertices;
+  return {};
+}
+
 // -- project: the regions projected (and aligned) into one chunk of the scene's frames (DS-9) --
 
 bool yes(const StageParameters& p, const char* name) { return p.at(name) == "yes"; }
@@ -252,11 +294,27 @@ std::vector<Stage> make_registry() {
                     "the scene's document from the dataset's files (ScanNet scan, SceneNN scene, generated scene.smk)",
                     {{"allow_unknown_labels", "no", "ScanNet: labels missing from the label table are warnings", {"yes", "no"}}},
                     true,
-                    "",
                     {},
                     run_import});
-  stages.push_back({"reconstruct", "a mesh by TSDF fusion of the scene's RGB-D frames", {}, true,
-                    "reconstruction as a dataset stage is not in this build yet (issue 12 is landing it)", {}, {}});
+  stages.push_back({"reconstruct",
+                    "the mesh by TSDF fusion of the scene's RGB-D frames (color/, depth/, a trajectory, intrinsics.txt)",
+                    {{"trajectory", "trajectory.log", "the camera poses, in the scene's folder", {}},
+                     {"format", "redwood", "the trajectory's format", {"redwood", "tum", "scannet", "plain"}},
+                     {"voxel", "0.01", "voxel size, metres (truncation: 4 voxels)", {}},
+                     {"depth_scale", "1000", "depth units per metre", {}}},
+                    true,
+                    [](const StageParameters& p) -> Status {
+                      for (const char* name : {"voxel", "depth_scale"}) {
+                        auto v = number(p, "reconstruct", name);
+                        if (!v) return v.error();
+                        if (!(*v > 0)) return stage_error("reconstruct", std::string(name) + "=" + p.at(name) + " is not positive");
+                      }
+                      const std::string& t = p.at("trajectory");
+                      if (t.empty() || fs::path(t).is_absolute() || t.find("..") != std::string::npos)
+                        return stage_error("reconstruct", "trajectory=" + t + " is not a file name inside the scene's folder");
+                      return {};
+                    },
+                    run_reconstruct});
   stages.push_back({"segment",
                     "supervertices, then MRF regions (spec/segmentation.md)",
                     {{"mode", "paper", "the paper's parameters or ScanNet's Segmentator", {"paper", "scannet"}},
@@ -266,7 +324,6 @@ std::vector<Stage> make_registry() {
                      {"gamma", "0.5", "Potts weight of the MRF grouping", {}},
                      {"regions", "yes", "group supervertices into regions", {"yes", "no"}}},
                     false,
-                    "",
                     [](const StageParameters& p) -> Status {
                       auto r = segment_request(p);
                       if (!r) return r.error();
@@ -280,7 +337,6 @@ std::vector<Stage> make_registry() {
                      {"depth_test", "no", "drop pixels the sensor depth disagrees with", kYesNo},
                      {"filter", "no", "ScanNet's 5×5 agreement filter", kYesNo}},
                     false,
-                    "",
                     [](const StageParameters& p) -> Status {
                       auto n = number(p, "project", "chunks");
                       if (!n) return n.error();
@@ -295,7 +351,6 @@ std::vector<Stage> make_registry() {
                       {"scannet", "scenenn", "ply"}},
                      {"color_by", "region", "ply: the level the colours show", kColorBy}},
                     false,
-                    "",
                     {},
                     run_export});
   stages.push_back({"render",
@@ -305,7 +360,6 @@ std::vector<Stage> make_registry() {
                      {"width", "320", "pixels", {}},
                      {"height", "240", "pixels", {}}},
                     false,
-                    "",
                     [](const StageParameters& p) -> Status {
                       SM_TRY(check_size(p, "width"));
                       return check_size(p, "height");
@@ -333,7 +387,7 @@ std::string join(const std::vector<std::string>& parts) {
 
 std::string known_stages() {
   std::vector<std::string> names;
-  for (const auto& s : stage_registry()) names.push_back(s.name + (s.unavailable.empty() ? "" : " (not in this build)"));
+  for (const auto& s : stage_registry()) names.push_back(s.name);
   return join(names);
 }
 
@@ -358,8 +412,6 @@ Result<std::vector<format::DatasetStage>> plan_stages(const std::string& list, c
     const Stage* stage = find_stage(name);
     if (!stage)
       return Error(ErrorCode::invalid_argument, "unknown stage '" + name + "' (stages: " + known_stages() + ")", "--stages");
-    if (!stage->unavailable.empty())
-      return Error(ErrorCode::unsupported, "stage '" + name + "' cannot run: " + stage->unavailable, "--stages");
     const std::size_t at = static_cast<std::size_t>(stage - registry.data());
     if (std::find(chosen.begin(), chosen.end(), at) != chosen.end())
       return Error(ErrorCode::invalid_argument, "stage '" + name + "' is listed twice", "--stages");
@@ -371,6 +423,10 @@ Result<std::vector<format::DatasetStage>> plan_stages(const std::string& list, c
   }
   if (chosen.empty() || !registry[chosen.front()].creates_document)
     return Error(ErrorCode::invalid_argument, "the first stage must make the document (import or reconstruct)", "--stages");
+  for (std::size_t k = 1; k < chosen.size(); ++k)
+    if (registry[chosen[k]].creates_document)
+      return Error(ErrorCode::invalid_argument, "stage '" + registry[chosen[k]].name + "' would replace the document '" +
+                                                    registry[chosen.front()].name + "' made: one of them", "--stages");
   const std::size_t render = static_cast<std::size_t>(find_stage("render") - registry.data());
   if (chosen.back() != render) chosen.push_back(render);  // the contact sheet shows every scene (DS-6)
 

@@ -1,8 +1,7 @@
 #pragma once
 // The stages a dataset task runs, as a registry (spec/dataset.md, DS-5 … DS-8). A stage is a
 // name, its parameters with their defaults, and a function that does its work on the task's
-// working document and output folder. A stage that this build cannot run (issue not landed)
-// is registered with the reason, so that a plan asking for it fails with that reason.
+// working document and output folder.
 
 #include <filesystem>
 #include <functional>
@@ -50,18 +49,20 @@ struct Stage {
   std::string summary;
   std::vector<StageParameter> parameters;
   bool creates_document = false;  // import, reconstruct: must come first
-  std::string unavailable;        // why this build cannot run it; empty when it can
   // Checks the values once, at plan time (after defaults are filled in).
   std::function<Status(const StageParameters&)> check;
   std::function<Status(TaskContext&, const StageParameters&)> run;
 };
+
+// The document's counts (vertices, regions, frames, masks, …) into the task's result.
+void count_document(TaskContext& c);
 
 // Every stage, in the order a task runs them.
 const std::vector<Stage>& stage_registry();
 const Stage* find_stage(std::string_view name);
 
 // The stages of a plan from "import,segment,export" and "stage.name=value" settings: unknown or
-// unavailable stages, a wrong order, duplicates, an unknown parameter or a bad value are errors
+// a wrong order, two stages that make the document, duplicates, an unknown parameter or a bad value are errors
 // (invalid_argument) that say what is possible. `render` is added when missing: the contact
 // sheet shows it (DS-6). Export's format defaults to the layout's own.
 Result<std::vector<format::DatasetStage>> plan_stages(const std::string& list, const std::vector<std::string>& settings,

@@ -191,6 +191,7 @@ Status run_stages(const fs::path& work, const format::DatasetPlan& plan, const f
     if (document) context.document.emplace(std::move(*document));
     Status gathered = document ? Status{} : Status{document.error()};
     if (gathered && task.phase == format::TaskPhase::finish) gathered = gather_chunks(work, plan, task, context);
+    if (gathered) count_document(context);
     result.stages.push_back({"inputs", seconds_since(start)});
     if (!gathered) fail("inputs", gathered.error());
   }

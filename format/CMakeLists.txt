@@ -30,6 +30,7 @@ add_library(sm_format STATIC
   annotation_import.cpp
   camera_poses.cpp
   rgbd_sequence.cpp
+  rgbd_frames.cpp
   rgbd_calibration.cpp
   json_dom.cpp
   label_png.cpp

@@ -25,15 +25,16 @@ struct GeneratedDataset {
   std::filesystem::path dir = temp.path() / "dataset";
   std::filesystem::path work = temp.path() / "work";
 
-  explicit GeneratedDataset(std::size_t count, std::size_t vertices = 10'000, std::size_t frames = 2) {
+  explicit GeneratedDataset(std::size_t count, std::size_t vertices = 10'000, std::size_t frames = 2, int width = 64,
+                            int height = 48) {
     std::filesystem::create_directories(dir);
     for (std::size_t i = 0; i < count; ++i) {
       ops::GenerateRequest request;
       request.scene.seed = 1 + i;
       request.scene.target_vertices = vertices;
       request.frames.count = frames;
-      request.frames.width = 64;
-      request.frames.height = 48;
+      request.frames.width = width;
+      request.frames.height = height;
       auto scene = ops::generate(request);
       REQUIRE_MESSAGE(scene, scene.error().what());
       auto written = format::write_scene_folder(dir / scene_name(i), *scene, request, false);

@@ -164,16 +164,15 @@ TEST_CASE("DS-14 a corrupted scene fails alone, named in the summary, and the ot
   CHECK(again.out.find("ran 1 tasks (0 ok, 1 failed), skipped 3") != std::string::npos);
 }
 
-TEST_CASE("DS-6 an unknown or unavailable stage, a wrong order or an unknown parameter is refused with the reason") {
+TEST_CASE("DS-6 an unknown stage, two stages that make the document, a wrong order or an unknown parameter is refused with the reason") {
   GeneratedDataset data(1);
   auto unknown = data.plan(data.work, {"--stages", "import,colorize"});
   CHECK(unknown.exit_code == 2);
   CHECK(unknown.err.find("unknown stage 'colorize'") != std::string::npos);
   CHECK(unknown.err.find("import, reconstruct") != std::string::npos);  // names what there is
-  auto unavailable = data.plan(data.work, {"--stages", "import,project"});
-  CHECK(unavailable.exit_code == 2);
-  CHECK(unavailable.err.find("stage 'project' cannot run") != std::string::npos);
-  CHECK(unavailable.err.find("issue 11") != std::string::npos);
+  auto twice = data.plan(data.work, {"--stages", "import,reconstruct,segment"});
+  CHECK(twice.exit_code == 2);
+  CHECK(twice.err.find("stage 'reconstruct' would replace the document 'import' made") != std::string::npos);
   auto order = data.plan(data.work, {"--stages", "segment,import"});
   CHECK(order.exit_code == 2);
   auto first = data.plan(data.work, {"--stages", "segment"});
