@@ -2,6 +2,9 @@
 // segment, export and render, sequentially (-j 1, the baseline) and with -j 2; the throughput
 // ratio against the target of 1.8 on a 2-core machine, and the peak resident set per task.
 // --quick: 4 scenes of 20k vertices.
+#include <sched.h>
+#include <sys/resource.h>
+
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
@@ -20,9 +23,35 @@ namespace {
 
 struct Run {
   double wall = 0;
+  double cpu = 0;  // user + system seconds of the task processes
   std::vector<double> task_seconds;
   std::vector<double> peak_mib;
 };
+
+// CPU time of the reaped children (the task processes), user + system.
+double children_cpu_seconds() {
+  rusage usage{};
+  getrusage(RUSAGE_CHILDREN, &usage);
+  const auto seconds = [](const timeval& t) { return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec); };
+  return seconds(usage.ru_utime) + seconds(usage.ru_stime);
+}
+
+// Runs `body` with this process (and so the task processes it starts) on one CPU.
+template <typename F>
+auto on_one_cpu(F&& body) {
+  cpu_set_t all, one;
+  sched_getaffinity(0, sizeof all, &all);
+  CPU_ZERO(&one);
+  for (int c = 0; c < CPU_SETSIZE; ++c)
+    if (CPU_ISSET(c, &all)) {
+      CPU_SET(c, &one);
+      break;
+    }
+  sched_setaffinity(0, sizeof one, &one);
+  auto result = body();
+  sched_setaffinity(0, sizeof all, &all);
+  return result;
+}
 
 Run run(const fs::path& dataset_dir, const fs::path& work, unsigned jobs) {
   dataset::PlanRequest request;
@@ -37,13 +66,16 @@ Run run(const fs::path& dataset_dir, const fs::path& work, unsigned jobs) {
   dataset::LocalRunOptions options;
   options.jobs = jobs;
   options.executable = SM_CLI_PATH;
+  const double cpu_before = children_cpu_seconds();
   auto report = dataset::run_locally(work, options);
+  const double cpu = children_cpu_seconds() - cpu_before;
   if (!report || report->failed) {
     std::fprintf(stderr, "run -j %u: %s\n", jobs, report ? "a task failed" : report.error().what().c_str());
     std::exit(1);
   }
   Run r;
   r.wall = report->wall_seconds;
+  r.cpu = cpu;
   for (const auto& task : plan->plan.tasks) {
     auto result = format::read_task_result(dataset::result_path(work, task));
     if (!result) continue;
@@ -97,8 +129,14 @@ int main(int argc, char** argv) {
   const double load_before = load_average();
   const Run sequential = run(dataset_dir, root / "work_j1", 1);
   const Run parallel = run(dataset_dir, root / "work_j2", 2);
+  // The same sequential run with every task on one core: what -j 2 gains over tasks that do
+  // not parallelise inside (a task's segmentation and rendering use both cores otherwise).
+  const Run one_core = on_one_cpu([&] { return run(dataset_dir, root / "work_j1_one_core", 1); });
   const double load_after = load_average();
   const double speedup = sequential.wall / parallel.wall;
+  // The sequential run already keeps `cpu / wall` cores busy; -j 2 can at most keep both busy
+  // with the same work, so its ratio is bounded by 2 / (cpu / wall) of the sequential run.
+  const double busy_j1 = sequential.cpu / sequential.wall, busy_j2 = parallel.cpu / parallel.wall;
 
   bench::Report report("dataset");
   const std::string tag = std::to_string(scenes) + "x" + std::to_string(vertices / 1000) + "k";
@@ -107,6 +145,11 @@ int main(int argc, char** argv) {
   report.figure("throughput_j1", static_cast<double>(scenes) / sequential.wall, "scn/s");
   report.figure("throughput_j2", static_cast<double>(scenes) / parallel.wall, "scn/s");
   report.figure("throughput_j2_over_j1", speedup, "x", 1.8, "higher");
+  report.figure("cores_busy_j1", busy_j1, "cores");
+  report.figure("cores_busy_j2", busy_j2, "cores");
+  report.figure("ratio_bound_2_over_busy_j1", 2.0 / busy_j1, "x");
+  report.figure("run_" + tag + "_j1_one_core_wall", one_core.wall, "s");
+  report.figure("throughput_j2_over_j1_one_core", one_core.wall / parallel.wall, "x");
   report.figure("task_median_j1", median(sequential.task_seconds), "s");
   report.figure("task_median_j2", median(parallel.task_seconds), "s");
   report.figure("task_peak_rss_median", median(parallel.peak_mib), "MiB");
