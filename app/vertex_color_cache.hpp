@@ -4,6 +4,7 @@
 // Colours come from ops::vertex_colors, the same as the CLI's renders and PLY exports.
 
 #include <cstddef>
+#include <memory>
 #include <vector>
 
 #include "ops/vertex_colors.hpp"
@@ -21,10 +22,16 @@ class VertexColorCache {
   // or the vertex count changed). Runs closer than `gap` vertices are joined (fewer uploads).
   std::vector<VertexRange> update(const model::Document& doc, ops::ColorBy by, std::size_t gap = 256);
   const std::vector<model::Rgb8>& colors() const { return colors_; }
-  void invalidate() { colors_.clear(); }
+  void invalidate() {
+    colors_.clear();
+    sv_colors_.clear();
+    segmentation_ = nullptr;
+  }
 
  private:
   std::vector<model::Rgb8> colors_;
+  std::vector<model::Rgb8> sv_colors_;  // per supervertex, in the modes that colour by it
+  std::shared_ptr<const model::Segmentation> segmentation_;  // the hierarchy sv_colors_ belong to (held: no reuse of its address)
   ops::ColorBy by_ = ops::ColorBy::rgb;
 };
 

@@ -62,6 +62,13 @@ std::vector<model::Rgb8> vertex_colors(const model::Document& doc, ColorBy by) {
   if (!doc.is_segmented()) return out;
   const auto& seg = *doc.segmentation();
   // Colour per supervertex first (S entries), then spread to vertices.
+  const std::vector<model::Rgb8> per_sv = supervertex_colors(doc, by);
+  for (std::size_t v = 0; v < out.size(); ++v) out[v] = per_sv[seg.supervertex_of(static_cast<model::VertexIndex>(v))];
+  return out;
+}
+
+std::vector<model::Rgb8> supervertex_colors(const model::Document& doc, ColorBy by) {
+  if (by == ColorBy::rgb || !doc.is_segmented()) return {};
   std::vector<model::Rgb8> per_sv(doc.supervertex_count(), kGrey);
   for (model::SupervertexIndex s = 0; s < per_sv.size(); ++s) {
     const model::RegionId r = doc.region_of(s);
@@ -76,8 +83,7 @@ std::vector<model::Rgb8> vertex_colors(const model::Document& doc, ColorBy by) {
       case ColorBy::rgb: break;
     }
   }
-  for (std::size_t v = 0; v < out.size(); ++v) out[v] = per_sv[seg.supervertex_of(static_cast<model::VertexIndex>(v))];
-  return out;
+  return per_sv;
 }
 
 }  // namespace sm::ops

@@ -20,5 +20,8 @@ model::Rgb8 id_color(std::uint64_t id);
 
 // One colour per vertex. Unsegmented or unlabelled parts are grey.
 std::vector<model::Rgb8> vertex_colors(const model::Document& doc, ColorBy by);
+// The colour of each supervertex, for the modes in which a vertex takes its supervertex's
+// (supervertex, region, label); empty for rgb or an unsegmented document.
+std::vector<model::Rgb8> supervertex_colors(const model::Document& doc, ColorBy by);
 
 }  // namespace sm::ops

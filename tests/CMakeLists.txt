@@ -82,6 +82,11 @@ sm_test_suite(sm_algorithms_tests
 )
 target_link_libraries(sm_algorithms_tests PRIVATE sm_algorithms sm_format nlohmann_json::nlohmann_json)
 
+# The app's pieces that need no window (tests/app/test_vertex_color_cache.cpp), built from the
+# app's own sources.
+sm_test_suite(sm_app_unit_tests app/test_vertex_color_cache.cpp ${PROJECT_SOURCE_DIR}/app/vertex_color_cache.cpp)
+target_link_libraries(sm_app_unit_tests PRIVATE sm_ops)
+
 # The desktop app under Xvfb (tests/app): real input events, then the documents it leaves.
 if(SM_BUILD_APP)
   add_library(sm_app_test_support STATIC app/virtual_display.cpp)
