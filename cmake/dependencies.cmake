@@ -8,7 +8,11 @@ find_package(CapnProto REQUIRED)
 find_package(OpenMesh REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
-find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+# OpenCV's core and imgproc only: its imgcodecs pulls GDAL and ~140 shared libraries into every
+# process (0.13 s of start-up); image files go through libpng and libjpeg (format/image_codec).
+find_package(OpenCV REQUIRED COMPONENTS core imgproc)
+find_package(PNG REQUIRED)
+find_package(JPEG REQUIRED)
 find_package(Ceres REQUIRED)
 find_package(TBB REQUIRED)
 if(SM_BUILD_TESTS)

@@ -31,6 +31,7 @@ add_library(sm_format STATIC
   camera_poses.cpp
   rgbd_sequence.cpp
   rgbd_frames.cpp
+  image_codec.cpp
   rgbd_calibration.cpp
   json_dom.cpp
   label_png.cpp
@@ -51,7 +52,7 @@ add_library(sm_format STATIC
 target_link_libraries(sm_format
   PUBLIC sm_model sm_ops
   PRIVATE CapnProto::capnp PkgConfig::ZSTD PkgConfig::XXHASH OpenMeshCore nlohmann_json::nlohmann_json Threads::Threads
-          opencv_core opencv_imgproc opencv_imgcodecs)
+          PNG::PNG JPEG::JPEG)
 target_include_directories(sm_format PRIVATE ${CAPNPC_OUTPUT_DIR})
 # SceneNN's XML (spec/interop.md); Debian 12's libpugixml-dev (scripts/install-deps.sh).
 find_package(pugixml REQUIRED)

@@ -1,7 +1,5 @@
 #include "format/frame_images.hpp"
 
-#include <opencv2/imgcodecs.hpp>
-
 #include "format/image_io.hpp"
 #include "ops/generate.hpp"
 
@@ -39,17 +37,15 @@ ops::TruthSource truth_mask_source(const std::filesystem::path& dir) {
     if (path.empty())
       return Error(ErrorCode::not_found, "no ground-truth mask for frame " + std::to_string(position) + " in " + dir.string() +
                                              " (looked for instance/" + padded + ", instance/" + plain + ", " + padded + ", " + plain + ")");
-    const cv::Mat m = cv::imread(path.string(), cv::IMREAD_ANYDEPTH | cv::IMREAD_GRAYSCALE);
-    if (m.empty()) return Error(ErrorCode::corrupt_data, path.string() + " is not a readable image");
-    if (m.cols != width || m.rows != height)
-      return Error(ErrorCode::invalid_argument, path.string() + " is " + std::to_string(m.cols) + "×" + std::to_string(m.rows) +
+    auto m = read_decoded(path);
+    if (!m) return m.error();
+    if (m->channels != 1) return Error(ErrorCode::corrupt_data, path.string() + " is not a single-channel instance image");
+    if (m->width != width || m->height != height)
+      return Error(ErrorCode::invalid_argument, path.string() + " is " + std::to_string(m->width) + "×" + std::to_string(m->height) +
                                                     ", the frame's camera " + std::to_string(width) + "×" + std::to_string(height));
+    // Instance ids: 0 is void, id k is object k − 1; 8 or 16 bits.
     std::vector<std::int32_t> out(static_cast<std::size_t>(width) * static_cast<std::size_t>(height));
-    for (int y = 0; y < height; ++y)
-      for (int x = 0; x < width; ++x) {
-        const int v = m.depth() == CV_16U ? m.at<std::uint16_t>(y, x) : m.at<std::uint8_t>(y, x);
-        out[static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x)] = v - 1;
-      }
+    for (std::size_t i = 0; i < out.size(); ++i) out[i] = (m->bits == 16 ? int{m->words[i]} : int{m->bytes[i]}) - 1;
     return out;
   };
 }

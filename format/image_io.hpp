@@ -1,11 +1,13 @@
 #pragma once
-// Image files: PNG/JPEG writing (atomically) and reading, through OpenCV's codecs.
+// Image files: PNG/JPEG writing (atomically) and reading (PNG, JPEG, and 16-bit PGM depth), through
+// format/image_codec.
 
 #include <cstdint>
 #include <filesystem>
 #include <span>
 
 #include "algorithms/image.hpp"
+#include "format/image_codec.hpp"
 #include "model/error.hpp"
 
 namespace sm::format {
@@ -14,6 +16,9 @@ namespace sm::format {
 Status write_image(const std::filesystem::path& path, const algo::RgbImage& image);
 // 16-bit single-channel PNG (depth in millimetres, label ids).
 Status write_png16(const std::filesystem::path& path, int width, int height, std::span<const std::uint16_t> pixels);
+
+// The file's pixels as stored; errors name the file.
+Result<DecodedImage> read_decoded(const std::filesystem::path& path);
 
 Result<algo::RgbImage> read_image(const std::filesystem::path& path);
 struct Gray16 {

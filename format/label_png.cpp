@@ -1,35 +1,23 @@
 #include "format/label_png.hpp"
 
-#include <opencv2/imgcodecs.hpp>
-
 #include "format/atomic_file.hpp"
+#include "format/image_io.hpp"
 
 namespace sm::format {
 
 namespace {
 
-Status write_png(const std::filesystem::path& path, const cv::Mat& mat) {
-  std::vector<uchar> bytes;
-  try {
-    if (!cv::imencode(".png", mat, bytes)) return Error(ErrorCode::io, "cannot encode " + path.string());
-  } catch (const cv::Exception& e) {
-    return Error(ErrorCode::io, "cannot encode " + path.string() + ": " + e.what());
-  }
-  return write_atomically(path, [&](int fd) { return write_all(fd, std::as_bytes(std::span(bytes.data(), bytes.size())), path.string()); });
+Status write_png(const std::filesystem::path& path, int width, int height, int channels, std::span<const std::uint8_t> pixels) {
+  auto bytes = encode_png(width, height, channels, pixels);
+  if (!bytes) return Error(ErrorCode::io, bytes.error().message, path.string());
+  return write_atomically(path, [&](int fd) { return write_all(fd, std::as_bytes(std::span(bytes->data(), bytes->size())), path.string()); });
 }
 
-Result<cv::Mat> read_png(const std::filesystem::path& path, int type, const char* expected) {
-  auto data = read_file(path, std::size_t{1} << 30);
-  if (!data) return data.error();
-  cv::Mat mat;
-  try {
-    mat = cv::imdecode(cv::Mat(1, static_cast<int>(data->size()), CV_8U, data->data()), cv::IMREAD_UNCHANGED);
-  } catch (const cv::Exception& e) {
-    return Error(ErrorCode::corrupt_data, path.string() + " is not a readable image: " + e.what());
-  }
-  if (mat.empty()) return Error(ErrorCode::corrupt_data, path.string() + " is not a readable image");
-  if (mat.type() != type) return Error(ErrorCode::corrupt_data, path.string() + " is not " + expected);
-  return mat;
+Result<DecodedImage> read_png(const std::filesystem::path& path, int channels, const char* expected) {
+  auto decoded = read_decoded(path);
+  if (!decoded) return decoded.error();
+  if (decoded->bits != 8 || decoded->channels != channels) return Error(ErrorCode::corrupt_data, path.string() + " is not " + expected);
+  return decoded;
 }
 
 }  // namespace
@@ -37,42 +25,39 @@ Result<cv::Mat> read_png(const std::filesystem::path& path, int type, const char
 Status write_png8(const std::filesystem::path& path, int width, int height, std::span<const std::uint8_t> pixels) {
   if (width <= 0 || height <= 0 || pixels.size() != static_cast<std::size_t>(width) * height)
     return Error(ErrorCode::invalid_argument, path.string() + ": pixel count does not match the size");
-  return write_png(path, cv::Mat(height, width, CV_8UC1, const_cast<std::uint8_t*>(pixels.data())));
+  return write_png(path, width, height, 1, pixels);
 }
 
 Result<LabelImage> read_png8(const std::filesystem::path& path) {
-  auto mat = read_png(path, CV_8UC1, "an 8-bit single-channel image");
-  if (!mat) return mat.error();
-  LabelImage out{mat->cols, mat->rows, {}};
-  out.pixels.reserve(static_cast<std::size_t>(mat->cols) * mat->rows);
-  for (int y = 0; y < mat->rows; ++y)
-    for (int x = 0; x < mat->cols; ++x) out.pixels.push_back(mat->at<std::uint8_t>(y, x));
-  return out;
+  auto decoded = read_png(path, 1, "an 8-bit single-channel image");
+  if (!decoded) return decoded.error();
+  return LabelImage{decoded->width, decoded->height, {decoded->bytes.begin(), decoded->bytes.end()}};
 }
 
+// SceneNN packs a 32-bit label into a pixel as (R, G, B, A) = (id >> 8, id >> 16, id >> 24, id):
+// the BGRA byte order of the tools that wrote the dataset.
 Status write_packed_label_png(const std::filesystem::path& path, const LabelImage& image) {
   if (image.width <= 0 || image.height <= 0 || image.pixels.size() != static_cast<std::size_t>(image.width) * image.height)
     return Error(ErrorCode::invalid_argument, path.string() + ": pixel count does not match the size");
-  cv::Mat mat(image.height, image.width, CV_8UC4);
-  for (int y = 0; y < image.height; ++y)
-    for (int x = 0; x < image.width; ++x) {
-      const std::uint32_t id = image.pixels[static_cast<std::size_t>(y) * image.width + x];
-      mat.at<cv::Vec4b>(y, x) = cv::Vec4b(static_cast<uchar>(id >> 24), static_cast<uchar>(id >> 16),
-                                          static_cast<uchar>(id >> 8), static_cast<uchar>(id));
-    }
-  return write_png(path, mat);
+  std::vector<std::uint8_t> rgba(image.pixels.size() * 4);
+  for (std::size_t i = 0; i < image.pixels.size(); ++i) {
+    const std::uint32_t id = image.pixels[i];
+    rgba[4 * i + 0] = static_cast<std::uint8_t>(id >> 8);
+    rgba[4 * i + 1] = static_cast<std::uint8_t>(id >> 16);
+    rgba[4 * i + 2] = static_cast<std::uint8_t>(id >> 24);
+    rgba[4 * i + 3] = static_cast<std::uint8_t>(id);
+  }
+  return write_png(path, image.width, image.height, 4, rgba);
 }
 
 Result<LabelImage> read_packed_label_png(const std::filesystem::path& path) {
-  auto mat = read_png(path, CV_8UC4, "an 8-bit 4-channel image (SceneNN's packed labels)");
-  if (!mat) return mat.error();
-  LabelImage out{mat->cols, mat->rows, {}};
-  out.pixels.reserve(static_cast<std::size_t>(mat->cols) * mat->rows);
-  for (int y = 0; y < mat->rows; ++y)
-    for (int x = 0; x < mat->cols; ++x) {
-      const cv::Vec4b c = mat->at<cv::Vec4b>(y, x);
-      out.pixels.push_back(std::uint32_t{c[0]} << 24 | std::uint32_t{c[1]} << 16 | std::uint32_t{c[2]} << 8 | c[3]);
-    }
+  auto decoded = read_png(path, 4, "an 8-bit 4-channel image (SceneNN's packed labels)");
+  if (!decoded) return decoded.error();
+  LabelImage out{decoded->width, decoded->height, {}};
+  const auto& p = decoded->bytes;
+  out.pixels.resize(p.size() / 4);
+  for (std::size_t i = 0; i < out.pixels.size(); ++i)
+    out.pixels[i] = std::uint32_t{p[4 * i + 2]} << 24 | std::uint32_t{p[4 * i + 1]} << 16 | std::uint32_t{p[4 * i]} << 8 | p[4 * i + 3];
   return out;
 }
 

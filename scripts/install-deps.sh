@@ -3,7 +3,7 @@
 set -euo pipefail
 packages=(
   build-essential cmake ninja-build pkg-config ccache mold clang
-  libeigen3-dev libopenmesh-dev libopencv-dev libceres-dev libtbb-dev
+  libeigen3-dev libopenmesh-dev libopencv-dev libceres-dev libtbb-dev libpng-dev libjpeg62-turbo-dev
   capnproto libcapnp-dev libzstd-dev libxxhash-dev
   nlohmann-json3-dev libpugixml-dev libcli11-dev doctest-dev
   # the desktop app (app/) and its tests under Xvfb with Mesa's software renderer

@@ -51,6 +51,8 @@ sm_test_suite(sm_format_tests
   format/test_label_table.cpp
   format/test_scannet_interop.cpp
   format/test_scenenn_interop.cpp
+  # -- image files (PNG, JPEG, PGM) --
+  format/test_image_codec.cpp
 )
 target_link_libraries(sm_format_tests PRIVATE sm_format)
 add_executable(sm_crash_worker format/crash_worker.cpp)

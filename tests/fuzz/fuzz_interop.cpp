@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <string_view>
 
+#include "format/image_codec.hpp"
 #include "format/label_table.hpp"
 #include "format/scannet_files.hpp"
 #include "format/scenenn_interop.hpp"
@@ -36,5 +37,6 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       if (g.segments.size() > size) fail("more segments than the text has bytes");
   check(sm::format::parse_scenenn_xml(text, "fuzz.xml"));
   check(sm::format::parse_label_table(text, "fuzz.tsv"));
+  check(sm::format::decode_image({data, size}, "fuzz.png"));
   return 0;
 }
