@@ -9,6 +9,7 @@ pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy)
 add_executable(scenemark-app
   main.cpp
   app_options.cpp
+  background_job.cpp
   change_meta.cpp
   coverage.cpp
   document_preload.cpp
@@ -25,6 +26,7 @@ add_executable(scenemark-app
   refine_tools.cpp
   scene_renderer.cpp
   scene_view.cpp
+  search_panel.cpp
   segment_task.cpp
   self_test.cpp
   bench_mode.cpp

@@ -50,9 +50,28 @@ MainFrame::MainFrame(wxSize size) : wxFrame(nullptr, wxID_ANY, "scenemark", wxDe
   history_ = section("History (double-click a change to go back to it)", [&](wxWindow* p) {
     return new HistoryPanel(p, session_, [this](std::size_t row) { go_to_change(row); });
   }, 2);
-  frames_ = section("Frame", [&](wxWindow* p) {
-    return new FramePanel(p, session_, [this](std::optional<std::size_t> f) { view_->set_frame(f); });
-  }, 2);
+  // The 2D panel and the search panel share a notebook below the history.
+  auto* tabs_box = new wxStaticBoxSizer(wxVERTICAL, side, "Frames and search");
+  tabs_ = new wxNotebook(tabs_box->GetStaticBox(), wxID_ANY);
+  FramePanelHooks frame_hooks;
+  frame_hooks.frame_changed = [this](std::optional<std::size_t> f) { view_->set_frame(f); };
+  frame_hooks.selected = [this] { return view_->selected(); };
+  frame_hooks.status = [this](const std::string& s) { status(s); };
+  frame_hooks.failed = [this](const std::string& what, const Error& e) { command_failed(what, e); };
+  frame_hooks.document_busy = [this] { return busy(); };
+  frames_ = new FramePanel(tabs_, session_, std::move(frame_hooks));
+  SearchPanelHooks search_hooks;
+  search_hooks.selected = [this] { return view_->selected(); };
+  search_hooks.highlight = [this](std::vector<model::RegionId> r) { view_->set_highlighted(std::move(r)); };
+  search_hooks.frame = [this](const std::vector<model::RegionId>& r) { view_->show_regions(r); };
+  search_hooks.status = [this](const std::string& s) { status(s); };
+  search_hooks.failed = [this](const std::string& what, const Error& e) { command_failed(what, e); };
+  search_hooks.document_busy = [this] { return busy(); };
+  search_ = new SearchPanel(tabs_, session_, std::move(search_hooks));
+  tabs_->AddPage(frames_, "Frame");
+  tabs_->AddPage(search_, "Search");
+  tabs_box->Add(tabs_, 1, wxEXPAND);
+  column->Add(tabs_box, 3, wxEXPAND | wxALL, 3);
   side->SetSizer(column);
   split->SplitVertically(view_, side, -330);
   split->SetSashGravity(1.0);
@@ -72,8 +91,13 @@ MainFrame::MainFrame(wxSize size) : wxFrame(nullptr, wxID_ANY, "scenemark", wxDe
 
 MainFrame::~MainFrame() {
   segment_.reset();  // joins the worker before the session goes
+  // The panels' jobs are joined by the panels, which the window destroys after this body.
   session_.set_listener({});
 }
+
+bool MainFrame::busy() const { return segmenting() || frames_->projecting(); }
+
+void MainFrame::show_tab(Tab tab) { tabs_->SetSelection(tab == Tab::frame ? 0 : 1); }
 
 void MainFrame::status(const std::string& text) {
   SetStatusText(wxString::FromUTF8(text), 0);
@@ -81,7 +105,7 @@ void MainFrame::status(const std::string& text) {
 }
 
 bool MainFrame::open_path(const std::string& path) {
-  if (segmenting()) return false;
+  if (busy()) return false;
   wxBusyCursor busy;
   if (Status s = session_.open(path); !s) {
     show_error(this, "Cannot open " + path, s.error());
@@ -92,7 +116,7 @@ bool MainFrame::open_path(const std::string& path) {
 }
 
 bool MainFrame::open_preloaded(PreloadedDocument loaded) {
-  if (segmenting()) return false;
+  if (busy()) return false;
   wxBusyCursor busy;
   if (loaded.store) view_->set_prepared_mesh(std::move(loaded.upload));
   if (Status s = session_.open_store(std::move(loaded.store)); !s) {
@@ -136,21 +160,21 @@ bool MainFrame::save() {
 }
 
 void MainFrame::undo() {
-  if (!session_.is_open() || !session_.history().can_undo() || segmenting()) return;
+  if (!session_.is_open() || !session_.history().can_undo() || busy()) return;
   const std::string title = session_.history().undo_title();
   if (Status s = session_.undo(); !s) return command_failed("Cannot undo " + title, s.error());
   status("Undid " + title);
 }
 
 void MainFrame::redo() {
-  if (!session_.is_open() || !session_.history().can_redo() || segmenting()) return;
+  if (!session_.is_open() || !session_.history().can_redo() || busy()) return;
   const std::string title = session_.history().redo_title();
   if (Status s = session_.redo(); !s) return command_failed("Cannot redo " + title, s.error());
   status("Redid " + title);
 }
 
 void MainFrame::go_to_change(std::size_t row) {
-  if (!session_.is_open() || segmenting() || row >= session_.history().changes().size()) return;
+  if (!session_.is_open() || busy() || row >= session_.history().changes().size()) return;
   const std::string title = session_.history().changes()[row].title;
   const std::string name = "#" + std::to_string(row + 1) + " " + title;
   const auto point = history_->point_of(row);
@@ -212,7 +236,7 @@ void MainFrame::command_failed(const std::string& what, const Error& error) {
 }
 
 void MainFrame::stroke(StrokeTool tool, std::vector<model::VertexIndex> vertices) {
-  if (segmenting()) return;
+  if (busy()) return;
   const char* names[] = {"Merge", "Extract", "Split"};
   auto done = apply_stroke(session_, tool, vertices);
   if (!done) return command_failed(std::string(names[static_cast<int>(tool)]) + " failed", done.error());
@@ -234,7 +258,7 @@ void MainFrame::pick(std::optional<model::RegionId> region) {
 }
 
 void MainFrame::assign_label(model::LabelId label) {
-  if (segmenting()) return;
+  if (busy()) return;
   const auto region = view_->selected();
   if (!region) {
     status("Pick a region first (click it)");
@@ -247,7 +271,7 @@ void MainFrame::assign_label(model::LabelId label) {
 }
 
 void MainFrame::start_segmentation() {
-  if (!session_.is_open() || segmenting()) return;
+  if (!session_.is_open() || busy()) return;
   ops::SegmentRequest request;
   if (auto problem = request.validate(); !problem.empty())
     return show_error(this, "Cannot segment", Error(ErrorCode::invalid_argument, problem));

@@ -4,6 +4,7 @@
 
 #include <wx/docview.h>
 #include <wx/frame.h>
+#include <wx/notebook.h>
 #include <wx/progdlg.h>
 #include <wx/timer.h>
 
@@ -15,6 +16,7 @@
 #include "app/history_panel.hpp"
 #include "app/label_panel.hpp"
 #include "app/scene_view.hpp"
+#include "app/search_panel.hpp"
 #include "app/segment_task.hpp"
 
 namespace sm::app {
@@ -36,11 +38,18 @@ class MainFrame : public wxFrame {
   void assign_label(model::LabelId label);
   void start_segmentation();
   bool segmenting() const { return segment_ != nullptr; }
+  // A background job will change the document (segmentation, projection): edits wait for it,
+  // since the change it brings follows the head it started from.
+  bool busy() const;
+  // The tabs below the history: the 2D panel and the search panel.
+  enum class Tab { frame, search };
+  void show_tab(Tab tab);
 
   DocumentSession& session() { return session_; }
   SceneView& view() { return *view_; }
   LabelPanel& labels() { return *labels_; }
   FramePanel& frames() { return *frames_; }
+  SearchPanel& search() { return *search_; }
   HistoryPanel& history() { return *history_; }
   void status(const std::string& text);
   // Unattended runs (self-test, bench) also print the status line to stderr, for their logs.
@@ -69,6 +78,8 @@ class MainFrame : public wxFrame {
   LabelPanel* labels_ = nullptr;
   HistoryPanel* history_ = nullptr;
   FramePanel* frames_ = nullptr;
+  SearchPanel* search_ = nullptr;
+  wxNotebook* tabs_ = nullptr;
   wxFileHistory recent_;
   wxMenu* recent_menu_ = nullptr;
   std::unique_ptr<SegmentTask> segment_;

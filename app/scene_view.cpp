@@ -2,6 +2,7 @@
 
 #include <wx/dcclient.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <set>
@@ -159,7 +160,8 @@ void SceneView::update_flags() {
     const model::RegionId r = doc.region_of(s);
     std::uint8_t f = 0;
     if (hide_labelled_ && doc.region(r)->annotation.label != model::LabelId::none) f |= flag::hidden;
-    if (selected_ && r == *selected_) f |= flag::selected;
+    if ((selected_ && r == *selected_) || std::binary_search(highlighted_.begin(), highlighted_.end(), r))
+      f |= flag::selected;
     if (hovered_ && r == *hovered_) f |= flag::hovered;
     flags[s] = f;
   }
@@ -256,6 +258,28 @@ void SceneView::show_region(model::RegionId region) {
   camera_.frame(box);
   ids_valid_ = false;
   set_selected(region);
+}
+
+void SceneView::set_highlighted(std::vector<model::RegionId> regions) {
+  std::sort(regions.begin(), regions.end());
+  highlighted_ = std::move(regions);
+  if (!make_current()) return;
+  update_flags();
+  Refresh(false);
+}
+
+void SceneView::show_regions(const std::vector<model::RegionId>& regions) {
+  if (!session_.is_open()) return;
+  Eigen::AlignedBox3f box;
+  const auto& positions = session_.document().mesh().positions();
+  for (const auto r : regions)
+    if (session_.document().has_region(r))
+      for (const auto v : session_.document().vertices_of(r)) box.extend(positions[v]);
+  if (box.isEmpty()) return;
+  const Eigen::Vector3f half = box.sizes();  // the box grown by half its size on every side
+  camera_.frame(Eigen::AlignedBox3f(box.min() - 0.5f * half, box.max() + 0.5f * half));
+  ids_valid_ = false;
+  navigated();
 }
 
 void SceneView::on_paint(wxPaintEvent&) {

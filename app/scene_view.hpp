@@ -52,6 +52,12 @@ class SceneView : public wxGLCanvas {
   void fit();
   void set_preset(OrbitCamera::Preset preset);
   void show_region(model::RegionId region);  // frames it and selects it
+  // Regions tinted like the selection besides it (a search proposal, a guided merge's result);
+  // empty: none. Ids that no longer exist are ignored.
+  void set_highlighted(std::vector<model::RegionId> regions);
+  const std::vector<model::RegionId>& highlighted() const { return highlighted_; }
+  // Frames these regions with about as much of their surroundings again around them.
+  void show_regions(const std::vector<model::RegionId>& regions);
 
   // Drawing on demand (tests, screenshots, benchmarks): draws now and waits for the GPU.
   struct Timing {
@@ -111,6 +117,7 @@ class SceneView : public wxGLCanvas {
   bool wireframe_ = false, hide_labelled_ = false;
   std::optional<std::size_t> frame_;
   std::optional<model::RegionId> selected_, hovered_;
+  std::vector<model::RegionId> highlighted_;  // sorted
   std::size_t last_upload_vertices_ = 0;
 
   // Gesture state.

@@ -1,5 +1,6 @@
 #include "app/self_test.hpp"
 
+#include <wx/anybutton.h>
 #include <wx/app.h>
 #include <wx/menu.h>
 #include <wx/settings.h>
@@ -12,6 +13,7 @@
 
 #include "app/error_dialog.hpp"
 #include "app/history_panel.hpp"
+#include "app/search_panel.hpp"
 #include "app/main_frame.hpp"
 #include "format/image_io.hpp"
 
@@ -24,6 +26,22 @@ constexpr int kStableTicks = 3;        // a view size unchanged this many ticks 
 
 double seconds_since(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+}
+
+// The shown, enabled button under `root` whose label reads `label`.
+wxAnyButton* find_button(wxWindow* root, const wxString& label) {
+  for (wxWindow* child : root->GetChildren()) {
+    if (auto* b = dynamic_cast<wxAnyButton*>(child); b && b->GetLabel() == label && b->IsShownOnScreen() && b->IsEnabled())
+      return b;
+    if (auto* found = find_button(child, label)) return found;
+  }
+  return nullptr;
+}
+
+std::optional<model::RegionId> parse_region(const std::string& text) {
+  const auto id = model::id_from_hex(text);
+  if (!id) return std::nullopt;
+  return model::RegionId{*id};
 }
 
 bool parse_key(const std::string& spec, int& code, int& modifiers) {
@@ -245,6 +263,86 @@ SelfTest::Step SelfTest::run(const std::string& line) {
     if (!by) return fail("unknown colouring " + arg), Step::failed;
     view.set_color_by(*by);
     return Step::next;
+  }
+  if (command == "tab") {
+    if (arg != "frame" && arg != "search") return fail("tab wants frame or search"), Step::failed;
+    frame_.show_tab(arg == "frame" ? MainFrame::Tab::frame : MainFrame::Tab::search);
+    return Step::next;
+  }
+  if (command == "click-button") {
+    wxAnyButton* button = find_button(&frame_, wxString::FromUTF8(arg));
+    if (!button) {
+      phase_ = 0;
+      return waiting(false, "a shown, enabled button " + arg);
+    }
+    switch (phase_++) {
+      case 0: sim_.MouseMove(button->ClientToScreen(wxPoint(button->GetClientSize().x / 2, button->GetClientSize().y / 2))); return Step::again;
+      default:
+        if (!click_allowed()) return Step::again;
+        sim_.MouseClick();
+        last_click_ = std::chrono::steady_clock::now();
+        return Step::next;
+    }
+  }
+  if (command == "select-region") {
+    const auto region = parse_region(arg);
+    if (!region || !frame_.session().is_open() || !frame_.session().document().has_region(*region))
+      return fail("no region " + arg), Step::failed;
+    view.set_selected(*region);
+    return Step::next;
+  }
+  if (command == "search-template") {
+    std::vector<model::RegionId> regions;
+    std::istringstream ids(arg);
+    for (std::string id; std::getline(ids, id, ',');) {
+      const auto region = parse_region(id);
+      if (!region) return fail("cannot read region " + id), Step::failed;
+      regions.push_back(*region);
+    }
+    frame_.search().set_template(std::move(regions));
+    return Step::next;
+  }
+  if (command == "expect-searches") {
+    const std::size_t n = static_cast<std::size_t>(std::atol(arg.c_str()));
+    const SearchPanel& search = frame_.search();
+    return waiting(search.searches_finished() >= n && !search.running(),
+                   std::to_string(n) + " finished searches (have " + std::to_string(search.searches_finished()) + ")");
+  }
+  if (command == "expect-proposals" || command == "expect-accepted") {
+    const std::size_t n = static_cast<std::size_t>(std::atol(arg.c_str()));
+    const bool accepted = command == "expect-accepted";
+    std::size_t have = 0;
+    for (const auto& row : frame_.search().rows())
+      have += !accepted || row.state == SearchPanel::Row::State::accepted;
+    return waiting(accepted ? have == n : have >= n,
+                   std::to_string(n) + (accepted ? " accepted proposals" : " proposals") + " (have " + std::to_string(have) + ")");
+  }
+  if (command == "expect-masks") {
+    const std::size_t n = static_cast<std::size_t>(std::atol(arg.c_str()));
+    const std::size_t have = frame_.session().is_open() ? frame_.session().document().masks().size() : 0;
+    return waiting(have == n, std::to_string(n) + " frame masks (have " + std::to_string(have) + ")");
+  }
+  if (command == "brush-stroke") {
+    FramePanel& frames = frame_.frames();
+    if (!frames.brush()) return fail("the brush is off (click-button Brush first)"), Step::failed;
+    const auto& doc = frame_.session().document();
+    if (!frames.current()) return fail("no frame is shown"), Step::failed;
+    const auto& k = doc.frames()[*frames.current()].intrinsics;
+    const auto a = frames.canvas_point({static_cast<int>(k.width / 4), static_cast<int>(k.height / 2)});
+    const auto b = frames.canvas_point({static_cast<int>(3 * k.width / 4), static_cast<int>(k.height / 2)});
+    if (!a || !b) {
+      phase_ = 0;
+      return waiting(false, "the frame image to show");
+    }
+    const wxPoint from = frames.canvas().ClientToScreen(*a), to = frames.canvas().ClientToScreen(*b);
+    switch (phase_++) {
+      case 0: sim_.MouseMove(from); return Step::again;
+      case 1: sim_.MouseDown(); return Step::again;
+      case 2: sim_.MouseMove(wxPoint((2 * from.x + to.x) / 3, (2 * from.y + to.y) / 3)); return Step::again;
+      case 3: sim_.MouseMove(wxPoint((from.x + 2 * to.x) / 3, (from.y + 2 * to.y) / 3)); return Step::again;
+      case 4: sim_.MouseMove(to); return Step::again;
+      default: sim_.MouseUp(); return Step::next;
+    }
   }
   if (command == "screenshot") {
     if (!view_ready()) return waiting(false, "the 3D view to show the document");

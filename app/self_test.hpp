@@ -25,6 +25,17 @@
 //                                has the keyboard, and wait until it has closed
 //   expect-no-dialog             wait until no error dialog is open
 //   color-by rgb|supervertex|region|label
+//   tab frame|search             show that tab of the side panel's notebook
+//   click-button LABEL           a real click on the shown, enabled button (or toggle) reading
+//                                LABEL (waits until there is one)
+//   select-region ID             select a region in the 3D view (as a click on it does)
+//   search-template ID,ID…       the search panel's template (as Add selected on each does)
+//   expect-searches N            wait until the search panel has finished N runs (search or guided)
+//   expect-proposals N           wait until the search panel lists at least N proposals
+//   expect-accepted N            wait until N proposals of the search panel are accepted
+//   expect-masks N               wait until the document holds masks of N frames
+//   brush-stroke                 with the 2D panel's brush on: a real drag across the middle of
+//                                the frame image, from a quarter to three quarters of its width
 //   screenshot PATH              the 3D view's pixels as PNG
 //   ready PATH                   write PATH (tells a test the edits are done)
 //   wait-file PATH               wait until PATH exists (another program is done with the window)
