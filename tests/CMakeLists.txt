@@ -90,7 +90,7 @@ if(SM_BUILD_APP)
   # Alone: an input-event test whose app starves for CPU beside another suite misses its
   # deadlines (APP-1 failed that way under ctest -j2, and passes alone).
   set(SM_SUITE_PROPERTIES RUN_SERIAL TRUE)
-  sm_test_suite(sm_app_tests app/test_app.cpp)
+  sm_test_suite(sm_app_tests app/test_app.cpp app/test_app_panels.cpp)
   unset(SM_SUITE_PROPERTIES)
   target_link_libraries(sm_app_tests PRIVATE sm_format sm_app_test_support)
   target_compile_definitions(sm_app_tests PRIVATE SM_CLI_PATH="$<TARGET_FILE:scenemark>"
