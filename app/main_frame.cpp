@@ -97,6 +97,14 @@ MainFrame::~MainFrame() {
 
 bool MainFrame::busy() const { return segmenting() || frames_->projecting(); }
 
+bool MainFrame::refused_while_busy() {
+  if (!busy()) return false;
+  status(std::string("Wait until the ") + (segmenting() ? "segmentation" : "projection") +
+         " is done: its change follows the document as it was when it started");
+  wxBell();
+  return true;
+}
+
 void MainFrame::show_tab(Tab tab) { tabs_->SetSelection(tab == Tab::frame ? 0 : 1); }
 
 void MainFrame::status(const std::string& text) {
@@ -105,7 +113,7 @@ void MainFrame::status(const std::string& text) {
 }
 
 bool MainFrame::open_path(const std::string& path) {
-  if (busy()) return false;
+  if (refused_while_busy()) return false;
   wxBusyCursor busy;
   if (Status s = session_.open(path); !s) {
     show_error(this, "Cannot open " + path, s.error());
@@ -116,7 +124,7 @@ bool MainFrame::open_path(const std::string& path) {
 }
 
 bool MainFrame::open_preloaded(PreloadedDocument loaded) {
-  if (busy()) return false;
+  if (refused_while_busy()) return false;
   wxBusyCursor busy;
   if (loaded.store) view_->set_prepared_mesh(std::move(loaded.upload));
   if (Status s = session_.open_store(std::move(loaded.store)); !s) {
@@ -160,21 +168,21 @@ bool MainFrame::save() {
 }
 
 void MainFrame::undo() {
-  if (!session_.is_open() || !session_.history().can_undo() || busy()) return;
+  if (!session_.is_open() || !session_.history().can_undo() || refused_while_busy()) return;
   const std::string title = session_.history().undo_title();
   if (Status s = session_.undo(); !s) return command_failed("Cannot undo " + title, s.error());
   status("Undid " + title);
 }
 
 void MainFrame::redo() {
-  if (!session_.is_open() || !session_.history().can_redo() || busy()) return;
+  if (!session_.is_open() || !session_.history().can_redo() || refused_while_busy()) return;
   const std::string title = session_.history().redo_title();
   if (Status s = session_.redo(); !s) return command_failed("Cannot redo " + title, s.error());
   status("Redid " + title);
 }
 
 void MainFrame::go_to_change(std::size_t row) {
-  if (!session_.is_open() || busy() || row >= session_.history().changes().size()) return;
+  if (!session_.is_open() || refused_while_busy() || row >= session_.history().changes().size()) return;
   const std::string title = session_.history().changes()[row].title;
   const std::string name = "#" + std::to_string(row + 1) + " " + title;
   const auto point = history_->point_of(row);
@@ -236,7 +244,7 @@ void MainFrame::command_failed(const std::string& what, const Error& error) {
 }
 
 void MainFrame::stroke(StrokeTool tool, std::vector<model::VertexIndex> vertices) {
-  if (busy()) return;
+  if (refused_while_busy()) return;
   const char* names[] = {"Merge", "Extract", "Split"};
   auto done = apply_stroke(session_, tool, vertices);
   if (!done) return command_failed(std::string(names[static_cast<int>(tool)]) + " failed", done.error());
@@ -258,7 +266,7 @@ void MainFrame::pick(std::optional<model::RegionId> region) {
 }
 
 void MainFrame::assign_label(model::LabelId label) {
-  if (busy()) return;
+  if (refused_while_busy()) return;
   const auto region = view_->selected();
   if (!region) {
     status("Pick a region first (click it)");
@@ -271,7 +279,7 @@ void MainFrame::assign_label(model::LabelId label) {
 }
 
 void MainFrame::start_segmentation() {
-  if (!session_.is_open() || busy()) return;
+  if (!session_.is_open() || refused_while_busy()) return;
   ops::SegmentRequest request;
   if (auto problem = request.validate(); !problem.empty())
     return show_error(this, "Cannot segment", Error(ErrorCode::invalid_argument, problem));

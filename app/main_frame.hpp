@@ -41,6 +41,7 @@ class MainFrame : public wxFrame {
   // A background job will change the document (segmentation, projection): edits wait for it,
   // since the change it brings follows the head it started from.
   bool busy() const;
+  bool refused_while_busy();  // busy: says so in the status bar
   // The tabs below the history: the 2D panel and the search panel.
   enum class Tab { frame, search };
   void show_tab(Tab tab);

@@ -291,6 +291,21 @@ SelfTest::Step SelfTest::run(const std::string& line) {
     view.set_selected(*region);
     return Step::next;
   }
+  if (command == "select-point") {
+    // The region of the vertex nearest to a 3D point (the docs script's chair, as the CLI's --points).
+    float xyz[3];
+    if (std::sscanf(arg.c_str(), "%f,%f,%f", &xyz[0], &xyz[1], &xyz[2]) != 3) return fail("select-point wants X,Y,Z"), Step::failed;
+    if (!frame_.session().is_open()) return waiting(false, "a document");
+    const model::Document& doc = frame_.session().document();
+    const Eigen::Vector3f p(xyz[0], xyz[1], xyz[2]);
+    const auto& positions = doc.mesh().positions();
+    if (positions.empty() || !doc.is_segmented()) return fail("the document has no regions"), Step::failed;
+    std::size_t best = 0;
+    for (std::size_t v = 1; v < positions.size(); ++v)
+      if ((positions[v] - p).squaredNorm() < (positions[best] - p).squaredNorm()) best = v;
+    view.set_selected(doc.region_of_vertex(static_cast<model::VertexIndex>(best)));
+    return Step::next;
+  }
   if (command == "search-template") {
     std::vector<model::RegionId> regions;
     std::istringstream ids(arg);

@@ -29,6 +29,7 @@
 //   click-button LABEL           a real click on the shown, enabled button (or toggle) reading
 //                                LABEL (waits until there is one)
 //   select-region ID             select a region in the 3D view (as a click on it does)
+//   select-point X,Y,Z           select the region of the vertex nearest to a 3D point
 //   search-template ID,ID…       the search panel's template (as Add selected on each does)
 //   expect-searches N            wait until the search panel has finished N runs (search or guided)
 //   expect-proposals N           wait until the search panel lists at least N proposals

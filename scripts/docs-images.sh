@@ -40,6 +40,9 @@ if [ -x "$app" ] && command -v Xvfb >/dev/null && command -v import >/dev/null; 
   trap 'kill "$xvfb"; rm -rf "$work"' EXIT
   for i in 1 2 3 4 5 6 7 8 9 10; do [ -e "/tmp/.X11-unix/X${display#:}" ] && break; sleep 0.3; done
   $sm -q save "$work/scene.smk"
+  # The 2D panel needs a segmented document with frames: the generated room itself.
+  $sm -q segment "$work/room/scene.smk"
+  $sm -q save "$work/room/scene.smk"
   n=$($sm log "$work/scene.smk" | grep -c '^ *[0-9]')
   cat > "$work/app.txt" <<SCRIPT
 expect-changes $n
@@ -60,12 +63,27 @@ expect-changes $((n + 4))
 color-by region
 ready $work/shot-history
 wait-file $work/shot-history-done
+tab search
+select-point 2.37,1.11,0.46
+click-button Add selected
+click-button Search
+expect-searches 1
+expect-proposals 1
+ready $work/shot-search
+wait-file $work/shot-search-done
+open $work/room/scene.smk
+expect-view-ready
+tab frame
+click-button Project
+expect-masks 12
+ready $work/shot-frame
+wait-file $work/shot-frame-done
 quit
 SCRIPT
   DISPLAY=$display LIBGL_ALWAYS_SOFTWARE=1 GDK_BACKEND=x11 NO_AT_BRIDGE=1 \
     "$app" "$work/scene.smk" --size 1280x860 --self-test "$work/app.txt" &
   pid=$!
-  for shot in regions labels history; do
+  for shot in regions labels history search frame; do
     while [ ! -e "$work/shot-$shot" ]; do kill -0 "$pid" || exit 1; sleep 0.2; done
     sleep 0.5  # the last repaint
     DISPLAY=$display import -window root "docs/images/app_$shot.png"
