@@ -245,12 +245,16 @@ void FramePanel::on_mouse(wxMouseEvent& event) {
     stroke_ = {pixel()};
     if (!canvas_->HasCapture()) canvas_->CaptureMouse();
   } else if (event.Dragging() && !stroke_.empty()) {
-    if (const auto q = pixel(); !(q == stroke_.back())) stroke_.push_back(q);
+    const auto q = pixel();
+    if (q == stroke_.back()) return;
+    stroke_.push_back(q);
   } else if (event.LeftUp() && !stroke_.empty()) {
     if (canvas_->HasCapture()) canvas_->ReleaseMouse();
     const auto path = std::move(stroke_);
     stroke_.clear();
     paint(path);
+  } else {
+    return;  // a move without the button: nothing to draw
   }
   canvas_->Refresh();
 }
