@@ -205,6 +205,7 @@ void MainFrame::document_changed() {
   labels_->document_changed();
   history_->document_changed();
   frames_->document_changed();
+  search_->document_changed();
   update_title();
   update_menus();
   update_coverage();

@@ -28,12 +28,16 @@ double seconds_since(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
 }
 
-// The shown, enabled button under `root` whose label reads `label`.
-wxAnyButton* find_button(wxWindow* root, const wxString& label) {
+// The shown, enabled button under `root` whose label reads `label`; `seen` says what the
+// buttons of that label are like when none is both.
+wxAnyButton* find_button(wxWindow* root, const wxString& label, std::string& seen) {
   for (wxWindow* child : root->GetChildren()) {
-    if (auto* b = dynamic_cast<wxAnyButton*>(child); b && b->GetLabel() == label && b->IsShownOnScreen() && b->IsEnabled())
-      return b;
-    if (auto* found = find_button(child, label)) return found;
+    if (auto* b = dynamic_cast<wxAnyButton*>(child); b && b->GetLabel() == label) {
+      if (b->IsShownOnScreen() && b->IsEnabled()) return b;
+      seen += std::string(seen.empty() ? " (" : ", ") + (b->IsShownOnScreen() ? "shown" : "hidden") + " and " +
+              (b->IsEnabled() ? "enabled" : "disabled");
+    }
+    if (auto* found = find_button(child, label, seen)) return found;
   }
   return nullptr;
 }
@@ -270,10 +274,11 @@ SelfTest::Step SelfTest::run(const std::string& line) {
     return Step::next;
   }
   if (command == "click-button") {
-    wxAnyButton* button = find_button(&frame_, wxString::FromUTF8(arg));
+    std::string seen;
+    wxAnyButton* button = find_button(&frame_, wxString::FromUTF8(arg), seen);
     if (!button) {
       phase_ = 0;
-      return waiting(false, "a shown, enabled button " + arg);
+      return waiting(false, "a shown, enabled button " + arg + (seen.empty() ? " (none of that label)" : seen + ")"));
     }
     switch (phase_++) {
       case 0: sim_.MouseMove(button->ClientToScreen(wxPoint(button->GetClientSize().x / 2, button->GetClientSize().y / 2))); return Step::again;
