@@ -71,7 +71,10 @@ FramePanel::FramePanel(wxWindow* parent, DocumentSession& session, FramePanelHoo
   show_mask_->SetValue(true);
   brush_ = new wxToggleButton(this, wxID_ANY, "Brush", wxDefaultPosition, wxDefaultSize, wxBU_EXACTFIT);
   brush_->SetToolTip("Drag on the image to paint the region selected in the 3D view (or erase); one change a stroke");
-  radius_ = new wxSpinCtrl(this, wxID_ANY, "", wxDefaultPosition, wxSize(90, -1), wxSP_ARROW_KEYS, 1, 100, 5);
+  // A few radii in a choice: GTK's spin button needs more width than the side panel has.
+  const wxString radii[] = {"r 2", "r 5", "r 10", "r 20", "r 40"};
+  radius_ = new wxChoice(this, wxID_ANY, wxDefaultPosition, wxDefaultSize, 5, radii);
+  radius_->SetSelection(1);
   radius_->SetToolTip("Brush radius, image pixels");
   erase_ = new wxCheckBox(this, wxID_ANY, "Erase");
   painting->Add(show_mask_, 0, wxALIGN_CENTER_VERTICAL | wxRIGHT, 4);
@@ -202,7 +205,7 @@ void FramePanel::on_paint(wxPaintEvent&) {
     dc.DrawBitmap(wxBitmap(shown_.Scale(p->width, p->height, wxIMAGE_QUALITY_BILINEAR)), p->x, p->y);
     if (stroke_.size() > 0) {
       // The stroke being drawn, at the brush's width.
-      const int width = std::max(1, static_cast<int>(std::lround(2 * radius_->GetValue() * p->scale)));
+      const int width = std::max(1, static_cast<int>(std::lround(2 * radius() * p->scale)));
       dc.SetPen(wxPen(erase_->GetValue() ? wxColour(20, 20, 20) : wxColour(255, 230, 60), width));
       for (std::size_t i = 0; i < stroke_.size(); ++i) {
         const wxPoint a = *canvas_point(stroke_[i]), b = *canvas_point(stroke_[i + 1 < stroke_.size() ? i + 1 : i]);
@@ -214,6 +217,12 @@ void FramePanel::on_paint(wxPaintEvent&) {
     dc.SetTextForeground(wxColour(230, 120, 100));
     dc.DrawText(wxString::FromUTF8(problem_), 6, 6);
   }
+}
+
+int FramePanel::radius() const {
+  static constexpr int kRadii[] = {2, 5, 10, 20, 40};
+  const int at = radius_->GetSelection();
+  return at < 0 ? 5 : kRadii[at];
 }
 
 bool FramePanel::brush() const { return brush_->GetValue(); }
@@ -270,7 +279,7 @@ void FramePanel::paint(const std::vector<algo::PixelPoint>& path) {
   edit.frame = *current_;
   edit.shape = ops::MaskEdit::Shape::brush;
   edit.points = path;
-  edit.radius = radius_->GetValue();
+  edit.radius = radius();
   if (!erase_->GetValue()) {
     const auto region = hooks_.selected ? hooks_.selected() : std::nullopt;
     if (!region) {

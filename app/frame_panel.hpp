@@ -14,7 +14,7 @@
 #include <wx/gauge.h>
 #include <wx/panel.h>
 #include <wx/radiobox.h>
-#include <wx/spinctrl.h>
+#include <wx/choice.h>
 #include <wx/stattext.h>
 #include <wx/timer.h>
 #include <wx/tglbtn.h>
@@ -84,7 +84,8 @@ class FramePanel : public wxPanel {
   wxRadioBox* method_ = nullptr;
   wxCheckBox *show_mask_ = nullptr, *erase_ = nullptr;
   wxToggleButton* brush_ = nullptr;
-  wxSpinCtrl* radius_ = nullptr;
+  wxChoice* radius_ = nullptr;  // brush radius in image pixels
+  int radius() const;
   wxGauge* gauge_ = nullptr;
   algo::RgbImage rgb_;   // the frame's colour image (width 0: none)
   wxImage shown_;        // the colour image, or the overlay when the frame has a mask
