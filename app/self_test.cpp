@@ -337,6 +337,11 @@ SelfTest::Step SelfTest::run(const std::string& line) {
     return waiting(accepted ? have == n : have >= n,
                    std::to_string(n) + (accepted ? " accepted proposals" : " proposals") + " (have " + std::to_string(have) + ")");
   }
+  if (command == "projection") {
+    if (arg != "projected" && arg != "aligned") return fail("projection wants projected or aligned"), Step::failed;
+    frame_.frames().set_aligned(arg == "aligned");
+    return Step::next;
+  }
   if (command == "expect-masks") {
     const std::size_t n = static_cast<std::size_t>(std::atol(arg.c_str()));
     const std::size_t have = frame_.session().is_open() ? frame_.session().document().masks().size() : 0;

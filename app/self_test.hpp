@@ -34,6 +34,7 @@
 //   expect-searches N            wait until the search panel has finished N runs (search or guided)
 //   expect-proposals N           wait until the search panel lists at least N proposals
 //   expect-accepted N            wait until N proposals of the search panel are accepted
+//   projection projected|aligned the 2D panel's Projected / Aligned choice (as a click on it)
 //   expect-masks N               wait until the document holds masks of N frames
 //   brush-stroke                 with the 2D panel's brush on: a real drag across the middle of
 //                                the frame image, from a quarter to three quarters of its width

@@ -27,7 +27,9 @@ std::string hex(model::RegionId r) { return model::id_to_hex(model::raw(r)); }
 
 format::DocumentStore open_store(const std::filesystem::path& doc) {
   auto store = format::DocumentStore::open(doc, format::OpenMode::read);
-  REQUIRE_MESSAGE(store.has_value(), store.error().what());
+  // (Not REQUIRE_MESSAGE: with -s doctest evaluates the message on success too, and a Result
+  // that holds a value has no error to read.)
+  if (!store) FAIL(store.error().what());
   return std::move(*store);
 }
 
@@ -226,9 +228,9 @@ TEST_CASE("APP-11: guided merge grows the selected region in the background, and
   CHECK(label->name == "chair");
 }
 
-TEST_CASE("APP-13: the 2D panel projects the frames in the background, a brush stroke paints the mask, and undo restores it") {
+TEST_CASE("APP-13: the 2D panel projects the frames in the background, a brush stroke paints the mask, undo restores it, and Aligned projects again with alignment") {
   testing::TempDir dir;
-  const auto doc = dir.path() / "scene.smk", copy = dir.path() / "cli.smk";
+  const auto doc = dir.path() / "scene.smk", copy = dir.path() / "cli.smk", aligned_copy = dir.path() / "cli_aligned.smk";
   auto g = scenemark({"--quiet", "generate", "--seed", "2", "--vertices", "20000", "--frames", "2", "--width", "320",
                       "--height", "240", "-o", dir.path().string()});
   REQUIRE_MESSAGE(g.exit_code == 0, g.err);
@@ -236,9 +238,12 @@ TEST_CASE("APP-13: the 2D panel projects the frames in the background, a brush s
   REQUIRE_MESSAGE(s.exit_code == 0, s.err);
   save(doc);
   std::filesystem::copy_file(doc, copy);
-  // The CLI's projection of the same document: the app must record the same masks.
+  std::filesystem::copy_file(doc, aligned_copy);
+  // The CLI's projections of the same document: the app must record the same masks.
   auto p = scenemark({"--quiet", "project", copy.string()});
   REQUIRE_MESSAGE(p.exit_code == 0, p.err);
+  auto pa = scenemark({"--quiet", "project", aligned_copy.string(), "--align"});
+  REQUIRE_MESSAGE(pa.exit_code == 0, pa.err);
 
   const auto before = open_store(doc);
   const model::Document& start = before.history().current();
@@ -264,12 +269,17 @@ TEST_CASE("APP-13: the 2D panel projects the frames in the background, a brush s
                          "expect-undo Paint mask of frame 0\n"
                          "key ctrl+z\n"
                          "expect-changes " + std::to_string(changes + 3) + "\n"
+                         "click-button Brush\n"
+                         "projection aligned\n"
+                         "click-button Project\n"
+                         "expect-changes " + std::to_string(changes + 4) + "\n"
+                         "expect-undo Project and align regions into frames\n"
                          "quit\n";
   run_app(doc, path);
 
   const auto after = open_store(doc);
   const ops::History& history = after.history();
-  REQUIRE(history.changes().size() == changes + 3);
+  REQUIRE(history.changes().size() == changes + 4);
   CHECK(history.changes()[changes].title == "Project regions into frames");
   CHECK(history.changes()[changes + 1].title == "Paint mask of frame 0");
   CHECK(history.changes()[changes + 2].title == "Undo Paint mask of frame 0");
@@ -294,7 +304,21 @@ TEST_CASE("APP-13: the 2D panel projects the frames in the background, a brush s
   CHECK(stroked.at(was.width() / 2, was.height() / 8) == was.at(was.width() / 2, was.height() / 8));  // far from it
   CHECK(stroked.content_hash() != was.content_hash());
   // Undo restored the projected mask exactly; the other frame was never touched.
-  const model::Document& now = history.current();
-  CHECK(now.mask(frame0)->content_hash() == was.content_hash());
-  CHECK(now.mask(start.frames()[1].id)->content_hash() == projected->mask(start.frames()[1].id)->content_hash());
+  auto undone = history.state_at(changes + 3);
+  REQUIRE(undone.has_value());
+  CHECK(undone->mask(frame0)->content_hash() == was.content_hash());
+  CHECK(undone->mask(start.frames()[1].id)->content_hash() == projected->mask(start.frames()[1].id)->content_hash());
+  // Aligned: the masks of `scenemark project --align`, in one more change.
+  CHECK(history.changes()[changes + 3].title == "Project and align regions into frames");
+  const auto cli_aligned = open_store(aligned_copy);
+  std::size_t moved = 0;
+  for (const auto& f : start.frames()) {
+    const model::Mask* mine = history.current().mask(f.id);
+    const model::Mask* theirs = cli_aligned.history().current().mask(f.id);
+    REQUIRE(mine != nullptr);
+    REQUIRE(theirs != nullptr);
+    CHECK(mine->content_hash() == theirs->content_hash());
+    moved += mine->content_hash() != projected->mask(f.id)->content_hash();
+  }
+  MESSAGE(moved << " of " << start.frames().size() << " frames changed by the alignment");
 }
