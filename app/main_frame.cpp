@@ -46,10 +46,13 @@ MainFrame::MainFrame(wxSize size) : wxFrame(nullptr, wxID_ANY, "scenemark", wxDe
     return new LabelPanel(p, session_, [this](model::LabelId l) { assign_label(l); },
                           [this](const std::string& what, const Error& e) { command_failed(what, e); },
                           [this](const std::string& said) { status(said); });
-  }, 3);
+  }, 2);
   history_ = section("History (double-click a change to go back to it)", [&](wxWindow* p) {
     return new HistoryPanel(p, session_, [this](std::size_t row) { go_to_change(row); });
-  }, 2);
+  }, 1);
+  // The lists scroll: small minimum heights leave the tabs below room for the frame image.
+  labels_->SetMinSize(wxSize(-1, 140));
+  history_->SetMinSize(wxSize(-1, 90));
   // The 2D panel and the search panel share a notebook below the history.
   auto* tabs_box = new wxStaticBoxSizer(wxVERTICAL, side, "Frames and search");
   tabs_ = new wxNotebook(tabs_box->GetStaticBox(), wxID_ANY);

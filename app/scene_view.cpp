@@ -276,8 +276,10 @@ void SceneView::show_regions(const std::vector<model::RegionId>& regions) {
     if (session_.document().has_region(r))
       for (const auto v : session_.document().vertices_of(r)) box.extend(positions[v]);
   if (box.isEmpty()) return;
-  const Eigen::Vector3f half = box.sizes();  // the box grown by half its size on every side
-  camera_.frame(Eigen::AlignedBox3f(box.min() - 0.5f * half, box.max() + 0.5f * half));
+  // The box grown by its size on every side (at least half a metre): the object with its
+  // neighbours around it, so the annotator sees where it is.
+  const Eigen::Vector3f margin = box.sizes().cwiseMax(Eigen::Vector3f::Constant(0.5f));
+  camera_.frame(Eigen::AlignedBox3f(box.min() - margin, box.max() + margin));
   ids_valid_ = false;
   navigated();
 }

@@ -56,7 +56,7 @@ class SceneView : public wxGLCanvas {
   // empty: none. Ids that no longer exist are ignored.
   void set_highlighted(std::vector<model::RegionId> regions);
   const std::vector<model::RegionId>& highlighted() const { return highlighted_; }
-  // Frames these regions with about as much of their surroundings again around them.
+  // Frames these regions with their surroundings: their box grown by its size on every side.
   void show_regions(const std::vector<model::RegionId>& regions);
 
   // Drawing on demand (tests, screenshots, benchmarks): draws now and waits for the GPU.

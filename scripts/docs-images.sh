@@ -63,6 +63,7 @@ expect-changes $((n + 4))
 color-by region
 ready $work/shot-history
 wait-file $work/shot-history-done
+color-by rgb
 tab search
 select-point 2.37,1.11,0.46
 click-button Add selected
