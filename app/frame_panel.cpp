@@ -15,7 +15,6 @@
 #include "ops/mask_edit.hpp"
 #include "ops/mask_overlay.hpp"
 #include "ops/project_masks.hpp"
-#include "ops/uuid_generator.hpp"
 
 namespace sm::app {
 
@@ -321,12 +320,7 @@ void FramePanel::start_projection() {
                                           meta = change_meta(title), request, folder = session_.folder()](
                                              BackgroundJob::Control& control) mutable {
     auto outcome = std::make_shared<Outcome>();
-    ops::Change change;
-    change.id = ops::UuidGenerator::random().next();
-    change.parent = parent;
-    change.author = meta.author;
-    change.time_ms = meta.time_ms;
-    change.title = meta.title;
+    ops::Change change = background_change(parent, meta);
     ops::ChangeBuilder builder(doc, change.id);  // entity ids derive from the id the change will carry
     auto report = ops::project_masks(builder, request, format::frame_image_source(folder, builder.document()),
                                      [&control](std::size_t done, std::size_t total) { control.progress(done, total); });

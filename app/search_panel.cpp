@@ -146,15 +146,6 @@ void SearchPanel::refresh_template() {
   }
   std::uint64_t vertices = 0;
   std::string label;
-  const std::filesystem::path now = session_.is_open() ? session_.path() : std::filesystem::path();
-  if (now != document_) {
-    // Another document: its region ids mean nothing here.
-    document_ = now;
-    template_.clear();
-    rows_.clear();
-    current_.reset();
-    refresh_list();
-  }
   if (session_.is_open()) {
     const model::Document& doc = session_.document();
     for (const auto r : template_)

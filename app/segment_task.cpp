@@ -1,18 +1,13 @@
 #include "app/segment_task.hpp"
 
-#include "ops/uuid_generator.hpp"
+#include "app/change_meta.hpp"
 
 namespace sm::app {
 
 SegmentTask::SegmentTask(model::Document copy, ops::Uuid parent, ops::ChangeMeta meta, ops::SegmentRequest request,
                          Done done) {
   worker_ = std::thread([copy = std::move(copy), parent, meta = std::move(meta), request, done = std::move(done)]() mutable {
-    ops::Change change;
-    change.id = ops::UuidGenerator::random().next();
-    change.parent = parent;
-    change.author = meta.author;
-    change.time_ms = meta.time_ms;
-    change.title = meta.title;
+    ops::Change change = background_change(parent, meta);
     ops::ChangeBuilder builder(copy, change.id);  // entity ids derive from the id the change will carry
     auto report = ops::segment(builder, request);
     if (!report) {

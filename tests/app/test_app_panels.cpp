@@ -93,6 +93,20 @@ struct SearchRoom {
   }
 };
 
+// The room as the app opens it, with what the library needs to search it for the template.
+struct LibrarySearch {
+  format::DocumentStore store;
+  Result<ops::RegionSamples> samples;
+  ops::SearchRequest request;
+  explicit LibrarySearch(const SearchRoom& room)
+      : store(open_store(room.doc)), samples(ops::sample_regions(store.history().current())) {
+    REQUIRE(samples.has_value());
+    request.template_regions = room.chair;
+  }
+  const model::Document& start() const { return store.history().current(); }
+  std::size_t changes() const { return store.history().changes().size(); }
+};
+
 // Runs the app on `doc` with `script` under its own Xvfb; it must pass every step.
 void run_app(const std::filesystem::path& doc, const std::filesystem::path& script) {
   testing::VirtualDisplay display;
@@ -124,15 +138,11 @@ std::optional<model::RegionId> region_with(const model::Document& doc, const std
 
 TEST_CASE("APP-10: the search panel runs the search in the background and an accepted proposal is merged and labelled like the template, one change") {
   SearchRoom room;
-  const auto before = open_store(room.doc);
-  const model::Document& start = before.history().current();
-  const std::size_t changes = before.history().changes().size();
+  const LibrarySearch lib(room);
+  const model::Document& start = lib.start();
+  const std::size_t changes = lib.changes();
   // What the library proposes for the same template: the app must accept exactly the first.
-  auto samples = ops::sample_regions(start);
-  REQUIRE(samples.has_value());
-  ops::SearchRequest request;
-  request.template_regions = room.chair;
-  auto found = ops::search_objects(start, *samples, request);
+  auto found = ops::search_objects(start, *lib.samples, lib.request);
   REQUIRE(found.has_value());
   REQUIRE_MESSAGE(!found->proposals.empty(), "the library finds no copy of the template: nothing for the app to accept");
   const ops::Proposal& first = found->proposals.front();
@@ -177,19 +187,15 @@ TEST_CASE("APP-10: the search panel runs the search in the background and an acc
 
 TEST_CASE("APP-11: guided merge grows the selected region in the background, and accepting its result is one change") {
   SearchRoom room;
-  const auto before = open_store(room.doc);
-  const model::Document& start = before.history().current();
-  const std::size_t changes = before.history().changes().size();
-  auto samples = ops::sample_regions(start);
-  REQUIRE(samples.has_value());
-  ops::SearchRequest request;
-  request.template_regions = room.chair;
+  const LibrarySearch lib(room);
+  const model::Document& start = lib.start();
+  const std::size_t changes = lib.changes();
   // A seed in another copy of the chair that the library grows beyond itself.
   std::optional<model::RegionId> seed;
   ops::Proposal grown;
   for (const auto& instance : room.others) {
     for (const auto r : instance) {
-      auto g = ops::guided_merge(start, *samples, request, r);
+      auto g = ops::guided_merge(start, *lib.samples, lib.request, r);
       if (!g) {
         MESSAGE("region " << hex(r) << " cannot seed a guided merge: " << g.error().what());
         continue;
