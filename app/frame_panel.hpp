@@ -23,11 +23,11 @@
 #include <memory>
 #include <optional>
 
-#include "algorithms/contour_trace.hpp"
-#include "algorithms/image.hpp"
 #include "app/background_job.hpp"
 #include "app/document_session.hpp"
 #include "ops/change.hpp"
+#include "ops/mask_edit.hpp"     // algo::PixelPoint, the brush path
+#include "ops/mask_overlay.hpp"  // algo::RgbImage
 
 namespace sm::app {
 
