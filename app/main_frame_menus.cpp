@@ -36,6 +36,9 @@ enum MenuId {
   id_frame_previous,
   id_frame_next,
   id_segment,
+  id_search,
+  id_guided_merge,
+  id_project,
   id_label_new,
   id_label_rename,
   id_label_recolor,
@@ -90,6 +93,10 @@ void MainFrame::build_menus() {
 
   auto* tools = new wxMenu;
   tools->Append(id_segment, ui("&Segment automatically…"), ui("Graph segmentation and MRF grouping (paper §5), in the background"));
+  tools->Append(id_search, ui("Search for &objects like the template"), ui("The Search tab's Search (paper §7), in the background"));
+  tools->Append(id_guided_merge, ui("&Guided merge from the selection"), ui("The Search tab's Guided merge"));
+  tools->Append(id_project, ui("&Project regions into the frames"),
+                ui("The Frame tab's Project: every frame's mask (paper §8), in the background"));
 
   auto* labels = new wxMenu;
   labels->Append(id_label_new, ui("&New label…"));
@@ -157,13 +164,14 @@ void MainFrame::update_menus() {
                 wxString::FromUTF8(can_redo ? "&Redo " + session_.history().redo_title() : "&Redo") + "\tCtrl+Shift+Z");
   bar->Enable(wxID_UNDO, can_undo);
   bar->Enable(wxID_REDO, can_redo);
-  for (int id : {int(wxID_SAVE), int(wxID_SAVEAS), int(id_segment), int(id_fit), int(id_view_top), int(id_view_front),
+  for (int id : {int(wxID_SAVE), int(wxID_SAVEAS), int(id_segment), int(id_search), int(id_guided_merge), int(id_fit), int(id_view_top), int(id_view_front),
                  int(id_view_side), int(id_view_iso), int(id_largest_unlabelled), int(id_label_new), int(id_label_rename),
                  int(id_label_recolor), int(id_label_delete), int(id_label_clear), int(id_label_load)})
     bar->Enable(id, open);
   const bool frames = open && !session_.document().frames().empty();
   bar->Enable(id_frame_previous, frames);
   bar->Enable(id_frame_next, frames);
+  bar->Enable(id_project, frames);
 }
 
 void MainFrame::on_menu(wxCommandEvent& event) {
@@ -223,6 +231,18 @@ void MainFrame::on_menu(wxCommandEvent& event) {
       start_segmentation();
       return;
     }
+    case id_search:
+      show_tab(Tab::search);
+      search_->start_search();
+      return;
+    case id_guided_merge:
+      show_tab(Tab::search);
+      search_->start_guided_merge();
+      return;
+    case id_project:
+      show_tab(Tab::frame);
+      frames_->start_projection();
+      return;
     case id_label_new: labels_->create_label(); return;
     case id_label_rename: labels_->rename_label(); return;
     case id_label_recolor: labels_->recolor_label(); return;
