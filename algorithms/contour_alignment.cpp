@@ -18,6 +18,7 @@ namespace {
 
 struct Offset {
   int dx, dy;
+  std::ptrdiff_t delta = 0;  // dy · (padded width) + dx in the padded edge index
 };
 
 // Offsets within `radius`, nearest first (ties in a fixed order), so that scanning them and
@@ -81,14 +82,22 @@ ContourAlignmentResult align_contours(int width, int height, std::span<const std
   const float k1 = o.continuity ? static_cast<float>(o.kappa1 / scale) : 0.0f;  // per 640-scale pixel
   const float k2 = o.smoothness ? static_cast<float>(o.kappa2) : 0.0f;
   const OrientationHistograms histograms(half_window, o.bins);
-  const auto offsets = offsets_by_distance(radius);
+  auto offsets = offsets_by_distance(radius);
 
-  // Edge histograms, once per edge pixel (the set E is the frame's whole edge map).
-  std::vector<std::int32_t> edge_index(npix, -1);
+  // Edge histograms, once per edge pixel (the set E is the frame's whole edge map). The edge
+  // index has a border of the search radius, so that the candidate scan (the k nearest of
+  // thousands of offsets, per contour point) reads one entry per offset with no bounds test.
+  const int pad = static_cast<int>(std::floor(radius)) + 1, padded_width = width + 2 * pad;
+  std::vector<std::int32_t> edge_index(static_cast<std::size_t>(padded_width) * static_cast<std::size_t>(height + 2 * pad), -1);
+  const auto padded_at = [&](int x, int y) {
+    return static_cast<std::size_t>(y + pad) * static_cast<std::size_t>(padded_width) + static_cast<std::size_t>(x + pad);
+  };
+  for (auto& d : offsets) d.delta = static_cast<std::ptrdiff_t>(d.dy) * padded_width + d.dx;
   std::vector<std::size_t> edge_pixels;
   for (std::size_t p = 0; p < npix; ++p)
     if (edges[p]) {
-      edge_index[p] = static_cast<std::int32_t>(edge_pixels.size());
+      edge_index[padded_at(static_cast<int>(p % static_cast<std::size_t>(width)), static_cast<int>(p / static_cast<std::size_t>(width)))] =
+          static_cast<std::int32_t>(edge_pixels.size());
       edge_pixels.push_back(p);
     }
   const auto bins = static_cast<std::size_t>(o.bins);
@@ -162,11 +171,14 @@ ContourAlignmentResult align_contours(int width, int height, std::span<const std
     claim.in.assign(static_cast<std::size_t>(claim.w) * static_cast<std::size_t>(claim.h), 0);
     claim.hole.assign(claim.in.size(), 0);
 
-    // U: every contour point of this object, for its histograms.
-    std::vector<std::uint8_t> on_contour(o.local_shape ? npix : 0, 0);
+    // U: every contour point of this object, for its histograms, in the object's box grown by
+    // the histogram window (what lies beyond holds no contour point, as beyond the frame).
+    const int ux0 = ob.x0 - half_window, uy0 = ob.y0 - half_window;
+    const int uw = bw + 2 * half_window, uh = bh + 2 * half_window;
+    std::vector<std::uint8_t> on_contour(o.local_shape ? static_cast<std::size_t>(uw) * static_cast<std::size_t>(uh) : 0, 0);
     if (o.local_shape)
       for (const auto& c : contours)
-        for (const auto& q : c) on_contour[at(q.x, q.y)] = 1;
+        for (const auto& q : c) on_contour[static_cast<std::size_t>(q.y - uy0) * static_cast<std::size_t>(uw) + static_cast<std::size_t>(q.x - ux0)] = 1;
 
     // The object's holes: inside its projected outline, projected as something else.
     cv::Mat outer = cv::Mat::zeros(claim.h, claim.w, CV_8UC1);
@@ -205,12 +217,12 @@ ContourAlignmentResult align_contours(int width, int height, std::span<const std
         const bool border = u.x == 0 || u.y == 0 || u.x == width - 1 || u.y == height - 1;
         std::size_t found = 0;
         if (!border) {
-          if (o.local_shape) histograms.at(on_contour, width, height, u.x, u.y, hu.data());
+          if (o.local_shape) histograms.at(on_contour, uw, uh, u.x - ux0, u.y - uy0, hu.data());
+          const std::int32_t* around = edge_index.data() + padded_at(u.x, u.y);
           for (const Offset& d : offsets) {
-            const int ex = u.x + d.dx, ey = u.y + d.dy;
-            if (ex < 0 || ey < 0 || ex >= width || ey >= height) continue;
-            const std::int32_t e = edge_index[at(ex, ey)];
+            const std::int32_t e = around[d.delta];
             if (e < 0) continue;
+            const int ex = u.x + d.dx, ey = u.y + d.dy;
             problem.x.push_back(static_cast<float>(ex));
             problem.y.push_back(static_cast<float>(ey));
             problem.cost.push_back(o.local_shape ? chi_square(hu.data(), edge_hist.data() + static_cast<std::size_t>(e) * bins, o.bins) : 0.0f);

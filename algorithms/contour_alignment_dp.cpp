@@ -4,6 +4,10 @@
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#include <immintrin.h>
+#define SM_DP_AVX2 1
+#endif
 #include <cmath>
 #include <limits>
 #include <string>
@@ -24,9 +28,94 @@ inline double cosine(double ux, double uy, double vx, double vy) {
 struct Unit {
   float x, y;
 };
+// As one reciprocal and two products (not two divisions): the DP's vector code computes it the
+// same way, with the same IEEE operations, so the walk back sees the forward pass's values.
 inline Unit unit(float dx, float dy) {
   const float l = std::sqrt(dx * dx + dy * dy);
-  return l > 0 ? Unit{dx / l, dy / l} : Unit{0, 0};
+  if (!(l > 0)) return Unit{0, 0};
+  const float inv = 1.0f / l;
+  return Unit{dx * inv, dy * inv};
+}
+
+#if defined(SM_DP_AVX2)
+// The same with eight lanes, on machines that have AVX2 (chosen at run time; the build targets
+// baseline x86-64). Multiplications, additions and minima only — no fused multiply-add, which
+// would round differently — so the results are those of the four-lane and scalar loops.
+// ukx, uky and best have room for a multiple of eight c.
+__attribute__((target("avx2"))) void best_predecessors_avx2(const float* f, const float* tx, const float* ty,
+                                                           std::uint32_t na, const float* ukx, const float* uky,
+                                                           std::uint32_t nc, float* best) {
+  const std::uint32_t padded = (nc + 7) & ~7u;
+  std::uint32_t c = 0;
+  for (; c + 32 <= padded; c += 32) {
+    const __m256 x0 = _mm256_loadu_ps(ukx + c), x1 = _mm256_loadu_ps(ukx + c + 8), x2 = _mm256_loadu_ps(ukx + c + 16),
+                 x3 = _mm256_loadu_ps(ukx + c + 24);
+    const __m256 y0 = _mm256_loadu_ps(uky + c), y1 = _mm256_loadu_ps(uky + c + 8), y2 = _mm256_loadu_ps(uky + c + 16),
+                 y3 = _mm256_loadu_ps(uky + c + 24);
+    __m256 b0 = _mm256_set1_ps(kInf), b1 = b0, b2 = b0, b3 = b0;
+    for (std::uint32_t a = 0; a < na; ++a) {
+      const __m256 fa = _mm256_set1_ps(f[a]), ta = _mm256_set1_ps(tx[a]), sa = _mm256_set1_ps(ty[a]);
+      b0 = _mm256_min_ps(b0, _mm256_add_ps(fa, _mm256_add_ps(_mm256_mul_ps(x0, ta), _mm256_mul_ps(y0, sa))));
+      b1 = _mm256_min_ps(b1, _mm256_add_ps(fa, _mm256_add_ps(_mm256_mul_ps(x1, ta), _mm256_mul_ps(y1, sa))));
+      b2 = _mm256_min_ps(b2, _mm256_add_ps(fa, _mm256_add_ps(_mm256_mul_ps(x2, ta), _mm256_mul_ps(y2, sa))));
+      b3 = _mm256_min_ps(b3, _mm256_add_ps(fa, _mm256_add_ps(_mm256_mul_ps(x3, ta), _mm256_mul_ps(y3, sa))));
+    }
+    _mm256_storeu_ps(best + c, b0);
+    _mm256_storeu_ps(best + c + 8, b1);
+    _mm256_storeu_ps(best + c + 16, b2);
+    _mm256_storeu_ps(best + c + 24, b3);
+  }
+  for (; c < padded; c += 8) {
+    const __m256 x0 = _mm256_loadu_ps(ukx + c), y0 = _mm256_loadu_ps(uky + c);
+    __m256 b0 = _mm256_set1_ps(kInf);
+    for (std::uint32_t a = 0; a < na; ++a)
+      b0 = _mm256_min_ps(b0, _mm256_add_ps(_mm256_set1_ps(f[a]), _mm256_add_ps(_mm256_mul_ps(x0, _mm256_set1_ps(tx[a])),
+                                                                              _mm256_mul_ps(y0, _mm256_set1_ps(ty[a])))));
+    _mm256_storeu_ps(best + c, b0);
+  }
+}
+
+const bool kHasAvx2 = __builtin_cpu_supports("avx2");
+#endif
+
+// ux[i], uy[i] = unit(xs[i] − x0, ys[i] − y0) for i < n, and the lengths when `length` is given;
+// four at a time with the same IEEE operations as unit() (sqrt, one division, two products).
+inline void unit_row(float x0, float y0, const float* xs, const float* ys, std::uint32_t n, float* ux, float* uy,
+                     float* length) {
+  std::uint32_t i = 0;
+#if defined(__SSE2__)
+  const __m128 vx0 = _mm_set1_ps(x0), vy0 = _mm_set1_ps(y0), zero = _mm_setzero_ps(), one = _mm_set1_ps(1.0f);
+  for (; i + 4 <= n; i += 4) {
+    const __m128 dx = _mm_sub_ps(_mm_loadu_ps(xs + i), vx0), dy = _mm_sub_ps(_mm_loadu_ps(ys + i), vy0);
+    const __m128 l = _mm_sqrt_ps(_mm_add_ps(_mm_mul_ps(dx, dx), _mm_mul_ps(dy, dy)));
+    const __m128 some = _mm_cmpgt_ps(l, zero);
+    const __m128 inv = _mm_div_ps(one, _mm_or_ps(l, _mm_andnot_ps(some, one)));  // 1/1 where l = 0, then masked
+    _mm_storeu_ps(ux + i, _mm_and_ps(some, _mm_mul_ps(dx, inv)));
+    _mm_storeu_ps(uy + i, _mm_and_ps(some, _mm_mul_ps(dy, inv)));
+    if (length) _mm_storeu_ps(length + i, l);
+  }
+#endif
+  for (; i < n; ++i) {
+    const float dx = xs[i] - x0, dy = ys[i] - y0;
+    const Unit u = unit(dx, dy);
+    ux[i] = u.x, uy[i] = u.y;
+    if (length) length[i] = std::sqrt(dx * dx + dy * dy);
+  }
+}
+
+// min of f[0 … n), n ≥ 1, four lanes at a time (min is exact, so this is the scalar loop's).
+inline float minimum(const float* f, std::uint32_t n) {
+  float m = kInf;
+  std::uint32_t a = 0;
+#if defined(__SSE2__)
+  __m128 v = _mm_set1_ps(kInf);
+  for (; a + 4 <= n; a += 4) v = _mm_min_ps(v, _mm_loadu_ps(f + a));
+  v = _mm_min_ps(v, _mm_shuffle_ps(v, v, _MM_SHUFFLE(1, 0, 3, 2)));
+  v = _mm_min_ps(v, _mm_shuffle_ps(v, v, _MM_SHUFFLE(2, 3, 0, 1)));
+  m = _mm_cvtss_f32(v);
+#endif
+  for (; a < n; ++a) m = std::min(m, f[a]);
+  return m;
 }
 
 }  // namespace
@@ -62,26 +151,59 @@ double contour_dp_objective(const ContourDpProblem& p, std::span<const std::uint
 
 namespace {
 
-// min over a of f[a] + k2 · (ux · tx[a] + uy · ty[a]): the inner loop of the smoothness step,
-// four lanes at a time (min and add are exact, so the result equals the scalar loop's).
-inline float best_predecessor(const float* f, const float* tx, const float* ty, std::uint32_t n, float ux, float uy,
-                              float k2) {
-  float best = kInf;
-  std::uint32_t a = 0;
+// The smoothness step for one f_{j−1} = b, vectorised over f_j = c:
+//   best[c] = min over a of f[a] + ((ukx[c] · tx[a]) + (uky[c] · ty[a]))
+// with ukx, uky = κ₂ · unit(c − b) and tx, ty = unit(a − b). Four lanes of c at a time, sixteen c
+// per sweep over a so that the predecessors' values are broadcast once per sixteen c. The
+// operations and their order are the scalar expression's (no fused multiply-add), so every
+// best[c] equals the scalar loop's bit for bit, which the walk back relies on.
+// ukx, uky and best have room for a multiple of four c (padding lanes are computed and ignored).
+// (best_predecessors picks this or the eight-lane version.)
+inline void best_predecessors_sse(const float* f, const float* tx, const float* ty, std::uint32_t na, const float* ukx,
+                                  const float* uky, std::uint32_t nc, float* best) {
+  std::uint32_t c = 0;
 #if defined(__SSE2__)
-  __m128 vbest = _mm_set1_ps(kInf);
-  const __m128 vux = _mm_set1_ps(ux * k2), vuy = _mm_set1_ps(uy * k2);
-  for (; a + 4 <= n; a += 4) {
-    const __m128 v = _mm_add_ps(_mm_loadu_ps(f + a),
-                                _mm_add_ps(_mm_mul_ps(vux, _mm_loadu_ps(tx + a)), _mm_mul_ps(vuy, _mm_loadu_ps(ty + a))));
-    vbest = _mm_min_ps(vbest, v);
+  const std::uint32_t padded = (nc + 3) & ~3u;
+  for (; c + 16 <= padded; c += 16) {
+    const __m128 x0 = _mm_loadu_ps(ukx + c), x1 = _mm_loadu_ps(ukx + c + 4), x2 = _mm_loadu_ps(ukx + c + 8),
+                 x3 = _mm_loadu_ps(ukx + c + 12);
+    const __m128 y0 = _mm_loadu_ps(uky + c), y1 = _mm_loadu_ps(uky + c + 4), y2 = _mm_loadu_ps(uky + c + 8),
+                 y3 = _mm_loadu_ps(uky + c + 12);
+    __m128 b0 = _mm_set1_ps(kInf), b1 = b0, b2 = b0, b3 = b0;
+    for (std::uint32_t a = 0; a < na; ++a) {
+      const __m128 fa = _mm_set1_ps(f[a]), ta = _mm_set1_ps(tx[a]), sa = _mm_set1_ps(ty[a]);
+      b0 = _mm_min_ps(b0, _mm_add_ps(fa, _mm_add_ps(_mm_mul_ps(x0, ta), _mm_mul_ps(y0, sa))));
+      b1 = _mm_min_ps(b1, _mm_add_ps(fa, _mm_add_ps(_mm_mul_ps(x1, ta), _mm_mul_ps(y1, sa))));
+      b2 = _mm_min_ps(b2, _mm_add_ps(fa, _mm_add_ps(_mm_mul_ps(x2, ta), _mm_mul_ps(y2, sa))));
+      b3 = _mm_min_ps(b3, _mm_add_ps(fa, _mm_add_ps(_mm_mul_ps(x3, ta), _mm_mul_ps(y3, sa))));
+    }
+    _mm_storeu_ps(best + c, b0);
+    _mm_storeu_ps(best + c + 4, b1);
+    _mm_storeu_ps(best + c + 8, b2);
+    _mm_storeu_ps(best + c + 12, b3);
   }
-  alignas(16) float lanes[4];
-  _mm_store_ps(lanes, vbest);
-  best = std::min(std::min(lanes[0], lanes[1]), std::min(lanes[2], lanes[3]));
+  for (; c < padded; c += 4) {
+    const __m128 x0 = _mm_loadu_ps(ukx + c), y0 = _mm_loadu_ps(uky + c);
+    __m128 b0 = _mm_set1_ps(kInf);
+    for (std::uint32_t a = 0; a < na; ++a)
+      b0 = _mm_min_ps(b0, _mm_add_ps(_mm_set1_ps(f[a]), _mm_add_ps(_mm_mul_ps(x0, _mm_set1_ps(tx[a])),
+                                                                   _mm_mul_ps(y0, _mm_set1_ps(ty[a])))));
+    _mm_storeu_ps(best + c, b0);
+  }
 #endif
-  for (; a < n; ++a) best = std::min(best, f[a] + ((ux * k2) * tx[a] + (uy * k2) * ty[a]));
-  return best;
+  for (; c < nc; ++c) {
+    float v = kInf;
+    for (std::uint32_t a = 0; a < na; ++a) v = std::min(v, f[a] + (ukx[c] * tx[a] + uky[c] * ty[a]));
+    best[c] = v;
+  }
+}
+
+inline void best_predecessors(const float* f, const float* tx, const float* ty, std::uint32_t na, const float* ukx,
+                              const float* uky, std::uint32_t nc, float* best) {
+#if defined(SM_DP_AVX2)
+  if (kHasAvx2) return best_predecessors_avx2(f, tx, ty, na, ukx, uky, nc, best);
+#endif
+  best_predecessors_sse(f, tx, ty, na, ukx, uky, nc, best);
 }
 
 }  // namespace
@@ -130,7 +252,38 @@ ContourDpResult solve_contour_dp_from(const ContourDpProblem& p, std::size_t sta
       if (fixed && (ga != fixed[0] || gb != fixed[1])) continue;
       layer[1][std::size_t{b} * count(0) + a] = p.cost[ga] + p.cost[gb] + k1 * dist(ga, gb);
     }
-  std::vector<float> tx, ty, fk;
+  // Directions between consecutive points' candidates, each computed once per pass: for step j,
+  // on[b · count(j) + c] = unit(f_j = c − f_{j−1} = b) and its length (the way on, row b), and
+  // back[c · count(j − 1) + b] = unit(b − c) = −unit(c − b) exactly (the way back of step j + 1,
+  // row c, contiguous over its predecessors). These are the values step_cost recomputes.
+  struct Directions {
+    std::vector<float> x, y, length, back_x, back_y;
+  };
+  Directions back_dirs, on_dirs;
+  const auto directions_into = [&](std::size_t j, Directions& d) {
+    const std::uint32_t nb = count(j - 1), nc = count(j), bb = begin(j - 1), bc = begin(j);
+    const std::size_t size = std::size_t{nb} * nc;
+    d.x.resize(size);
+    d.y.resize(size);
+    d.length.resize(size);
+    d.back_x.resize(size);
+    d.back_y.resize(size);
+    for (std::uint32_t b = 0; b < nb; ++b)
+      unit_row(p.x[bb + b], p.y[bb + b], p.x.data() + bc, p.y.data() + bc, nc, d.x.data() + std::size_t{b} * nc,
+               d.y.data() + std::size_t{b} * nc, d.length.data() + std::size_t{b} * nc);
+    // unit(b − c) from b − c = −(c − b) (negation is exact, the length the same): −unit(c − b) bit
+    // for bit, computed in rows rather than scattered from the rows above.
+    for (std::uint32_t c = 0; c < nc; ++c)
+      unit_row(p.x[bc + c], p.y[bc + c], p.x.data() + bb, p.y.data() + bb, nb, d.back_x.data() + std::size_t{c} * nb,
+               d.back_y.data() + std::size_t{c} * nb, nullptr);
+  };
+  if (n >= 3 && k2 != 0) directions_into(1, back_dirs);
+  std::vector<float> tx, ty, fk, ukx, uky, best_of;
+  std::vector<std::uint8_t> keep, row_done;
+  std::vector<float> by_b;
+  // The largest |κ₂·cos| can be in float arithmetic: κ₂ and a margin for the rounding of the unit
+  // vectors and the products (a few ulp; 1e-5 relative is ample).
+  const float reach = k2 * (1 + 1e-5f) + 1e-6f;
   // The step's cost of f_{j−2} = a given (b, c), for the scalar walk back.
   const auto step_cost = [&](std::size_t j, std::uint32_t a, std::uint32_t b, std::uint32_t c) {
     const std::uint32_t ga = begin(j - 2) + a, gb = begin(j - 1) + b, gc = begin(j) + c;
@@ -139,38 +292,68 @@ ContourDpResult solve_contour_dp_from(const ContourDpProblem& p, std::size_t sta
   };
   for (std::size_t j = 2; j < n; ++j) {
     const std::uint32_t na = count(j - 2), nb = count(j - 1), nc = count(j);
-    const std::uint32_t ba = begin(j - 2), bb = begin(j - 1), bc = begin(j);
+    const std::uint32_t bb = begin(j - 1), bc = begin(j);
     const Layer next = layer[j];
     std::fill(next.data, next.data + std::size_t{nc} * nb, kInf);
+    if (k2 != 0) directions_into(j, on_dirs);
     tx.resize(na);
     ty.resize(na);
     fk.resize(na);
+    keep.resize(na);
+    const std::size_t padded = (std::size_t{nc} + 7) & ~std::size_t{7};  // room for eight lanes
+    ukx.assign(padded, 0.0f);
+    uky.assign(padded, 0.0f);
+    best_of.resize(padded);
+    by_b.resize(std::size_t{nb} * nc);
+    row_done.assign(nb, 0);
     for (std::uint32_t b = 0; b < nb; ++b) {
       const std::uint32_t gb = bb + b;
       const float* f = layer[j - 1].data + std::size_t{b} * na;
-      if (std::all_of(f, f + na, [](float v) { return v == kInf; })) continue;
-      float without = kInf;  // without smoothness the best predecessor does not depend on c
-      for (std::uint32_t a = 0; a < na; ++a) without = std::min(without, f[a]);
-      // With smoothness, κ₂·cos lies in [−κ₂, κ₂]: a predecessor more than 2κ₂ above the
-      // cheapest can never win, whatever c is. Keeping only the others is exact.
-      std::uint32_t kept = 0;
-      if (k2 != 0)
-        for (std::uint32_t a = 0; a < na; ++a) {
-          if (!(f[a] <= without + 2 * k2)) continue;
-          const Unit t = unit(p.x[ba + a] - p.x[gb], p.y[ba + a] - p.y[gb]);
-          fk[kept] = f[a], tx[kept] = t.x, ty[kept] = t.y;
-          ++kept;
-        }
-      for (std::uint32_t c = 0; c < nc; ++c) {
-        const std::uint32_t gc = bc + c;
-        float best = without;
-        if (k2 != 0) {
-          const Unit u = unit(p.x[gc] - p.x[gb], p.y[gc] - p.y[gb]);
-          best = best_predecessor(fk.data(), tx.data(), ty.data(), kept, u.x, u.y, k2);
-        }
-        next[std::size_t{c} * nb + b] = best + p.cost[gc] + k1 * dist(gb, gc);
+      const float without = minimum(f, na);  // without smoothness the best predecessor does not depend on c
+      if (without == kInf) continue;
+      if (k2 == 0) {
+        for (std::uint32_t c = 0; c < nc; ++c) next[std::size_t{c} * nb + b] = without + p.cost[bc + c] + k1 * dist(gb, bc + c);
+        continue;
       }
+      // Dominance, exact: with a* the cheapest predecessor, a can lower no best[c] when
+      //   f[a] − f[a*] > κ₂ · ‖t_a − t_a*‖,
+      // since for every c, κ₂·cos(c − b, a − b) − κ₂·cos(c − b, a* − b) = κ₂·⟨u_c, t_a − t_a*⟩
+      // ≤ κ₂·‖t_a − t_a*‖ (‖u_c‖ ≤ 1; t = 0 for a point on b). It keeps about half of the
+      // predecessors where the bound ‖t_a − t_a*‖ ≤ 2 (the 2κ₂ rule) kept 95 %. The margin
+      // covers float rounding: the sums are of the size of f, so it is relative to |f|.
+      // Squared to avoid a root; branch-free (half are dropped, unpredictably): every
+      // predecessor is written and the count advances only for kept ones.
+      const float* bx = back_dirs.back_x.data() + std::size_t{b} * na;  // unit(a − b), contiguous
+      const float* by = back_dirs.back_y.data() + std::size_t{b} * na;
+      std::uint32_t cheapest = 0;
+      while (!(f[cheapest] == without)) ++cheapest;
+      const float sx = bx[cheapest], sy = by[cheapest], reach2 = reach * reach;
+      for (std::uint32_t a = 0; a < na; ++a) {
+        const float dx = bx[a] - sx, dy = by[a] - sy;
+        const float excess = f[a] - without - (1e-6f * (std::abs(f[a]) + std::abs(without) + k2) + 1e-6f);
+        keep[a] = (excess <= 0.0f) | (excess * excess <= reach2 * (dx * dx + dy * dy));
+      }
+      std::uint32_t kept = 0;
+      for (std::uint32_t a = 0; a < na; ++a) {
+        fk[kept] = f[a], tx[kept] = bx[a], ty[kept] = by[a];
+        kept += keep[a];
+      }
+      const float* ox = on_dirs.x.data() + std::size_t{b} * nc;
+      const float* oy = on_dirs.y.data() + std::size_t{b} * nc;
+      for (std::uint32_t c = 0; c < nc; ++c) ukx[c] = ox[c] * k2, uky[c] = oy[c] * k2;
+      best_predecessors(fk.data(), tx.data(), ty.data(), kept, ukx.data(), uky.data(), nc, best_of.data());
+      // The step's other terms, in b-major rows; transposed into the layer below (scattering
+      // each row into the layer's c-major order stalls on reading back the vector stores).
+      const float* length = on_dirs.length.data() + std::size_t{b} * nc;
+      float* row = by_b.data() + std::size_t{b} * nc;
+      for (std::uint32_t c = 0; c < nc; ++c) row[c] = best_of[c] + p.cost[bc + c] + k1 * length[c];
+      row_done[b] = 1;
     }
+    if (k2 != 0)
+      for (std::uint32_t c = 0; c < nc; ++c)
+        for (std::uint32_t b = 0; b < nb; ++b)
+          if (row_done[b]) next[std::size_t{c} * nb + b] = by_b[std::size_t{b} * nc + c];
+    if (k2 != 0) std::swap(back_dirs, on_dirs);
   }
   // The last pair, with the closing terms when the first pair is fixed.
   const std::uint32_t nb = count(n - 2), nc = count(n - 1);

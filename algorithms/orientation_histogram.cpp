@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 namespace sm::algo {
 
@@ -37,7 +40,30 @@ void OrientationHistograms::at(std::span<const std::uint8_t> occupied, int width
 
 float chi_square(const float* a, const float* b, int bins) {
   float sa = 0, sb = 0, sum = 0;
-  for (int k = 0; k < bins; ++k) {
+  int k = 0;
+#if defined(__SSE2__)
+  // Four bins at a time, no branch (alignment computes k of these per contour point); empty
+  // bins (a + b = 0) add nothing, as below.
+  __m128 vsa = _mm_setzero_ps(), vsb = vsa, vsum = vsa;
+  const __m128 zero = _mm_setzero_ps(), one = _mm_set1_ps(1.0f);
+  for (; k + 4 <= bins; k += 4) {
+    const __m128 x = _mm_loadu_ps(a + k), y = _mm_loadu_ps(b + k);
+    const __m128 s = _mm_add_ps(x, y), d = _mm_sub_ps(x, y);
+    const __m128 some = _mm_cmpgt_ps(s, zero);
+    const __m128 q = _mm_div_ps(_mm_mul_ps(d, d), _mm_or_ps(_mm_and_ps(some, s), _mm_andnot_ps(some, one)));
+    vsa = _mm_add_ps(vsa, x);
+    vsb = _mm_add_ps(vsb, y);
+    vsum = _mm_add_ps(vsum, _mm_and_ps(some, q));
+  }
+  alignas(16) float lanes[3][4];
+  _mm_store_ps(lanes[0], vsa);
+  _mm_store_ps(lanes[1], vsb);
+  _mm_store_ps(lanes[2], vsum);
+  sa = (lanes[0][0] + lanes[0][1]) + (lanes[0][2] + lanes[0][3]);
+  sb = (lanes[1][0] + lanes[1][1]) + (lanes[1][2] + lanes[1][3]);
+  sum = (lanes[2][0] + lanes[2][1]) + (lanes[2][2] + lanes[2][3]);
+#endif
+  for (; k < bins; ++k) {
     sa += a[k];
     sb += b[k];
     const float s = a[k] + b[k];

@@ -5,11 +5,17 @@
 //   canny_640x480                 Canny of the colour frame
 //   align_640x480                 contour alignment of one frame (Canny included), about ten objects      target 50 ms
 //   align_640x480_objects, align_640x480_contour_points   what that frame held
+//   align_640x480_cpu_per_frame   CPU time (all threads) of one alignment: its work, less sensitive to other load
 //   sequence_1000_frames_total    `project --align` of 1,000 frames end to end: PNGs read from disk, both
 //                                 cores, masks recorded in one change (the files are generated first, not timed)
 //   sequence_1000_frames_per_frame
-// Medians of 10 frames each. `--quick`: 150k vertices, 100 frames.
+// Medians of 10 frames each. `--quick`: 150k vertices, 100 frames. `--no-sequence`: the per-frame
+// figures only (for profiling). `--vertices N`, `--frames N`: another scene size or sequence length.
+#include <sys/resource.h>
 #include <unistd.h>
+
+#include <cstdlib>
+#include <cstring>
 
 #include <chrono>
 #include <cstdio>
@@ -35,11 +41,18 @@ using namespace sm;
 
 int main(int argc, char** argv) {
   const bool quick = bench::quick_mode(argc, argv);
+  bool sequence = true;
+  std::size_t vertices = quick ? 150'000 : 1'500'000, frame_count = quick ? 100 : 1000;
+  for (int i = 1; i < argc; ++i) {
+    if (std::strcmp(argv[i], "--no-sequence") == 0) sequence = false;
+    if (std::strcmp(argv[i], "--vertices") == 0 && i + 1 < argc) vertices = std::strtoull(argv[++i], nullptr, 10);
+    if (std::strcmp(argv[i], "--frames") == 0 && i + 1 < argc) frame_count = std::strtoull(argv[++i], nullptr, 10);
+  }
   bench::Report report("frames");
   ops::GenerateRequest request;
   request.scene.seed = 3;
-  request.scene.target_vertices = quick ? 150'000 : 1'500'000;
-  request.frames.count = quick ? 100 : 1000;
+  request.scene.target_vertices = vertices;
+  request.frames.count = frame_count;
   request.frames.misregistration = 4;
   request.frames.pose_drift = 0.02;
   auto scene = ops::generate(request);
@@ -97,15 +110,25 @@ int main(int argc, char** argv) {
                   SM_ASSERT_BENCH(!algo::canny_edges(frames[next++ % 10].color, align.canny).empty());
                 }), "ms");
   std::size_t objects = 0, points = 0;
+  // CPU time of the process (all threads) over the ten alignments: what a frame costs in work,
+  // whatever else the machine runs; the wall-clock median is the target's figure.
+  const auto cpu_seconds = [] {
+    rusage u{};
+    getrusage(RUSAGE_SELF, &u);
+    return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) + 1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+  };
+  const double cpu_before = cpu_seconds();
   report.figure("align_640x480", 1e3 * bench::median_seconds(10, [&] {
                   const auto& f = frames[next++ % 10];
                   const auto r = algo::align_contours(640, 480, f.labels, algo::canny_edges(f.color, align.canny), align);
                   objects += r.objects;
                   points += r.contour_points;
                 }), "ms", 50.0);
+  report.figure("align_640x480_cpu_per_frame", 1e3 * (cpu_seconds() - cpu_before) / 10.0, "ms");
   report.figure("align_640x480_objects", static_cast<double>(objects) / 10.0, "objects");
   report.figure("align_640x480_contour_points", static_cast<double>(points) / 10.0, "points");
 
+  if (!sequence) return 0;
   // The whole sequence, from files.
   const auto dir = std::filesystem::temp_directory_path() / ("scenemark_frames_bench_" + std::to_string(::getpid()));
   std::printf("# writing %zu frames to %s (not timed)\n", request.frames.count, dir.string().c_str());
