@@ -133,4 +133,43 @@ std::vector<std::int32_t> without_label_boundaries(std::span<const std::int32_t>
   return out;
 }
 
+std::vector<std::int32_t> without_label_boundaries(int width, int height, std::span<const std::int32_t> labels,
+                                                   unsigned rings) {
+  std::vector<std::int32_t> out(labels.begin(), labels.end());
+  if (rings == 0 || width <= 0 || height <= 0 ||
+      labels.size() != static_cast<std::size_t>(width) * static_cast<std::size_t>(height))
+    return out;
+  const auto at = [&](int x, int y) { return static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x); };
+  std::vector<std::uint8_t> band(labels.size(), 0), next;
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; ++x)
+      for (int dy = -1; dy <= 1 && !band[at(x, y)]; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int nx = x + dx, ny = y + dy;
+          if (nx < 0 || ny < 0 || nx >= width || ny >= height) continue;
+          if (labels[at(nx, ny)] != labels[at(x, y)]) {
+            band[at(x, y)] = 1;
+            break;
+          }
+        }
+  // Within distance r of a pixel labelled otherwise ⇔ within r − 1 of ring 1: on the way there
+  // the label changes between two neighbours, the nearer of which is in ring 1.
+  for (unsigned r = 1; r < rings; ++r) {
+    next = band;
+    for (int y = 0; y < height; ++y)
+      for (int x = 0; x < width; ++x) {
+        if (!band[at(x, y)]) continue;
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dx = -1; dx <= 1; ++dx) {
+            const int nx = x + dx, ny = y + dy;
+            if (nx >= 0 && ny >= 0 && nx < width && ny < height) next[at(nx, ny)] = 1;
+          }
+      }
+    band.swap(next);
+  }
+  for (std::size_t i = 0; i < out.size(); ++i)
+    if (band[i]) out[i] = -1;
+  return out;
+}
+
 }  // namespace sm::algo

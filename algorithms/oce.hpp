@@ -44,6 +44,13 @@ std::vector<std::int32_t> without_label_boundaries(std::span<const std::int32_t>
                                                    std::span<const std::array<std::uint32_t, 3>> faces,
                                                    unsigned rings);
 
+// The same on an image (width × height labels, row-major), for 2D OCE (spec/frames2d.md
+// FR2D-32): ring 1 is every pixel with an 8-neighbour of another label (−1 included; the frame's
+// edge is no boundary), ring r + 1 adds the 8-neighbours of ring r — every pixel within
+// Chebyshev distance `rings` of a pixel labelled otherwise. Other sizes give the labels back.
+std::vector<std::int32_t> without_label_boundaries(int width, int height, std::span<const std::int32_t> labels,
+                                                   unsigned rings);
+
 // The same for unsigned segment ids (supervertex or region ids), which are never unlabelled.
 OceResult oce(std::span<const std::int32_t> ground_truth, std::span<const std::uint32_t> segmentation,
               std::span<const double> weight = {});

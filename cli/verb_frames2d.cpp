@@ -2,7 +2,7 @@
 // scenemark mask paint DOC --frame N (--object R | --erase) (--polygon "x,y;…" | --brush "x,y;…" [--radius R])
 // scenemark mask overlay DOC --frame N -o PNG [--color-by region|label]
 // scenemark export masks DOC -o DIR [--packing scannet|scenenn] [--tsv TABLE] [--force]
-// scenemark eval oce2d DOC --truth DIR [--frames …] [--depth-test] [--filter] [--json]
+// scenemark eval oce2d DOC --truth DIR [--frames …] [--depth-test] [--filter] [--boundary-tolerance R] [--json]
 #include <cstdio>
 #include <mutex>
 
@@ -252,6 +252,7 @@ namespace {
 struct Oce2dArgs {
   std::string document, truth;
   ProjectionArgs projection;
+  unsigned boundary_tolerance = 0;
   bool json = false;
 };
 }  // namespace
@@ -262,6 +263,9 @@ Verb add_eval_oce2d(CLI::App& eval, const GlobalOptions& options) {
   cmd->add_option("document", args->document, "Segmented document with frames (.smk); not changed")->required();
   cmd->add_option("--truth", args->truth, "Folder of ground-truth instance PNGs (generate's or ScanNet's instance/)")->required();
   add_projection_options(*cmd, args->projection, false);
+  cmd->add_option("--boundary-tolerance", args->boundary_tolerance,
+                  "Leave out truth pixels within R pixels of a truth boundary (default 0: Polak's OCE)")
+      ->check(CLI::Range(0u, 64u));
   cmd->add_flag("--json", args->json, "Print one JSON object");
   return {cmd, [args, &options]() -> VerbResult {
             auto request = projection_request(args->projection, false);
@@ -274,6 +278,7 @@ Verb add_eval_oce2d(CLI::App& eval, const GlobalOptions& options) {
             ops::Oce2dRequest r;
             r.projection = *request;
             r.alignment = request->alignment;
+            r.boundary_tolerance = args->boundary_tolerance;
             Progress evaluating(options, "evaluating 2D segmentation of " + args->document);
             auto rows = ops::evaluate_oce_2d(doc, r, format::frame_image_source(folder_of(args->document), doc),
                                              format::truth_mask_source(args->truth), frame_progress(options));

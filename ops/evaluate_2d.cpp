@@ -81,6 +81,7 @@ Result<std::vector<Oce2dRow>> evaluate_oce_2d(const model::Document& doc, const 
       const int w = static_cast<int>(frame.intrinsics.width), h = static_cast<int>(frame.intrinsics.height);
       auto t = truth(position, w, h);
       if (!t) return t.error().within("frame " + std::to_string(position));
+      if (request.boundary_tolerance > 0) *t = algo::without_label_boundaries(w, h, *t, request.boundary_tolerance);
       auto img = projector->images_for(position, projection, images, true);
       if (!img) return img.error();
       auto projected = projector->project(position, projection, *img);

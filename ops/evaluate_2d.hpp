@@ -25,6 +25,9 @@ struct Oce2dRow {
 struct Oce2dRequest {
   ProjectRequest projection;  // frames, depth test, filter; `align` and the terms are ignored
   algo::ContourAlignmentOptions alignment;  // κ₁, κ₂, k, δ, …; the rows switch the terms
+  // Truth pixels within this many pixels (Chebyshev) of a truth boundary are left out of OCE and
+  // IoU (FR2D-32, the 2D form of SEG-34); 0 = Polak's OCE exactly.
+  unsigned boundary_tolerance = 0;
 };
 
 // The methods of Table 3 as alignment options (nullopt: projection alone).

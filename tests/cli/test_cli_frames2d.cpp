@@ -83,6 +83,14 @@ TEST_CASE("FR2D-30: eval oce2d prints Table 3's rows, and the document's masks a
   CHECK(j["methods"][0]["method"] == "projection");
   CHECK(j["methods"][4]["method"] == "local shape + continuity + smoothness");
   CHECK(j["frames"] == 3);
+  // FR2D-32: leaving out the truth boundary pixels changes the projection's row (a misregistered
+  // projection errs most along boundaries) and keeps every row.
+  auto tolerant = scenemark({"eval", "oce2d", g.truth, "--truth", g.scene.string(), "--boundary-tolerance", "1", "--json"});
+  REQUIRE_MESSAGE(tolerant.exit_code == 0, tolerant.err);
+  const auto t = nlohmann::json::parse(tolerant.out);
+  REQUIRE(t["methods"].size() == 5);
+  CHECK(t["methods"][0]["oce"] != j["methods"][0]["oce"]);
+  CHECK(scenemark({"eval", "oce2d", g.truth, "--truth", g.scene.string(), "--boundary-tolerance", "-1"}).exit_code != 0);
   REQUIRE(scenemark({"--quiet", "project", g.truth}).exit_code == 0);
   r = scenemark({"eval", "oce2d", g.truth, "--truth", g.scene.string()});
   REQUIRE_MESSAGE(r.exit_code == 0, r.err);

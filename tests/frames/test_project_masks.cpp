@@ -4,6 +4,7 @@
 
 #include <optional>
 
+#include "algorithms/oce.hpp"
 #include "ops/evaluate_2d.hpp"
 #include "ops/generate.hpp"
 #include "ops/mask_edit.hpp"
@@ -82,22 +83,58 @@ TEST_CASE("FR2D-2: without misalignment the projection matches the ground-truth 
   }
 }
 
-TEST_CASE("FR2D-14: with misregistration and drift, alignment raises the mean IoU over projection, and every Table 3 row is reported") {
+TEST_CASE("FR2D-30: with misregistration and drift, aligned OCE is below projected OCE once truth boundary pixels are left out, and every term's row is reported") {
   const auto g = make(22, 3, 4.0, 0.05);
-  ops::Oce2dRequest request;
-  auto rows = ops::evaluate_oce_2d(g.truth->current(), request, memory_images(g), memory_truth(g));
-  REQUIRE(rows);
-  REQUIRE(rows->size() == 5);  // Table 3's rows; the document has no masks of its own
-  for (const auto& r : *rows) {
-    MESSAGE(r.method, ": OCE ", r.oce, ", mean IoU ", r.mean_iou);
-    CHECK(r.frames == 3);
+  std::vector<ops::Oce2dRow> polak, tolerant;
+  for (const unsigned tolerance : {0u, 1u}) {
+    ops::Oce2dRequest request;
+    request.boundary_tolerance = tolerance;
+    auto rows = ops::evaluate_oce_2d(g.truth->current(), request, memory_images(g), memory_truth(g));
+    REQUIRE(rows);
+    REQUIRE(rows->size() == 5);  // Table 3's rows; the document has no masks of its own
+    for (const auto& r : *rows) {
+      MESSAGE("boundary tolerance ", tolerance, " px, ", r.method, ": OCE ", r.oce, ", mean IoU ", r.mean_iou);
+      CHECK(r.frames == 3);
+      CHECK((r.oce >= 0 && r.oce <= 1));
+    }
+    (tolerance == 0 ? polak : tolerant) = *rows;
   }
-  CHECK((*rows)[0].method == "projection");
-  CHECK((*rows)[4].method == "local shape + continuity + smoothness");
-  // 2D OCE does not improve on these frames (spec/frames2d.md FR2D-30 notes why); the mean
-  // best IoU of the truth objects does, for every aligned row.
-  for (std::size_t m = 1; m < 5; ++m) CHECK((*rows)[m].mean_iou > (*rows)[0].mean_iou);
-  for (const auto& r : *rows) CHECK((r.oce >= 0 && r.oce <= 1));
+  CHECK(polak[0].method == "projection");
+  CHECK(polak[4].method == "local shape + continuity + smoothness");
+  // Alignment raises the mean best IoU of the truth objects for every aligned row.
+  for (std::size_t m = 1; m < 5; ++m) CHECK(polak[m].mean_iou > polak[0].mean_iou);
+  // With every truth pixel next to a truth boundary left out (FR2D-32), the aligned masks'
+  // OCE is below the projection's for the full method and for local shape with continuity or
+  // smoothness; local shape alone only ties with the projection (measured 0.5405 against
+  // 0.5396, so it is reported, not checked). Polak's OCE itself (tolerance 0) rises: the aligned
+  // boundaries lie within a pixel of the truth but cross it both ways, and each crossing makes
+  // a whole segment touch an object (FR2D-30 records the measured contributions).
+  for (std::size_t m = 2; m < 5; ++m) {
+    CAPTURE(tolerant[m].method);
+    CHECK(tolerant[m].oce < tolerant[0].oce);
+  }
+}
+
+TEST_CASE("FR2D-32: the boundary tolerance leaves out exactly the pixels within R of another truth label") {
+  // Two labels split at x = 4 on an 8 × 3 image, and a void pixel in the corner.
+  std::vector<std::int32_t> labels(24);
+  for (int y = 0; y < 3; ++y)
+    for (int x = 0; x < 8; ++x) labels[static_cast<std::size_t>(y * 8 + x)] = x < 4 ? 1 : 2;
+  labels[7] = -1;
+  CHECK(algo::without_label_boundaries(8, 3, labels, 0) == labels);
+  const auto one = algo::without_label_boundaries(8, 3, labels, 1);
+  const auto two = algo::without_label_boundaries(8, 3, labels, 2);
+  for (int y = 0; y < 3; ++y)
+    for (int x = 0; x < 8; ++x) {
+      const auto i = static_cast<std::size_t>(y * 8 + x);
+      CAPTURE(x);
+      CAPTURE(y);
+      const bool near_split_1 = x == 3 || x == 4, near_void_1 = x >= 6 && y <= 1;
+      CHECK((one[i] == -1) == (near_split_1 || near_void_1 || i == 7));
+      const bool near_split_2 = x >= 2 && x <= 5, near_void_2 = x >= 5 && y <= 2;
+      CHECK((two[i] == -1) == (near_split_2 || near_void_2 || i == 7));
+    }
+  CHECK(algo::without_label_boundaries(8, 4, labels, 1) == labels);  // wrong size: unchanged
 }
 
 TEST_CASE("FR2D-1: project records one SetMask per frame as one change, which undoes whole") {
