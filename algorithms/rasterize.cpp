@@ -45,16 +45,13 @@ inline Packed pack(float z, std::uint32_t face) {
   return (Packed{bits} << 32) | face;
 }
 
-// Writes every vertex's screen position into `out` (resized; its memory is reused from call to
-// call by the caller, so that a large mesh does not fault in tens of megabytes of fresh pages
-// per view — on a VM that was a fifth of a 1.5M-vertex projection).
-void project(const PositionsView& p, const RasterOptions& o, std::vector<ScreenVertex>& out) {
+std::vector<ScreenVertex> project(const PositionsView& p, const RasterOptions& o) {
   const Eigen::Matrix4f m = o.camera.world_to_camera.cast<float>();
   const float fx = static_cast<float>(o.camera.fx), fy = static_cast<float>(o.camera.fy);
   const float cx = static_cast<float>(o.camera.cx), cy = static_cast<float>(o.camera.cy);
   const float near = static_cast<float>(o.near), far = static_cast<float>(o.far);
   const float max_x = static_cast<float>(o.camera.width - 1), max_y = static_cast<float>(o.camera.height - 1);
-  out.resize(static_cast<std::size_t>(p.rows()));
+  std::vector<ScreenVertex> out(static_cast<std::size_t>(p.rows()));
   tbb::parallel_for(tbb::blocked_range<Eigen::Index>(0, p.rows(), 1 << 14), [&](const auto& range) {
     for (Eigen::Index i = range.begin(); i != range.end(); ++i) {
       const Eigen::Vector3f c = m.topLeftCorner<3, 3>() * p.row(i).transpose() + m.topRightCorner<3, 1>();
@@ -68,6 +65,7 @@ void project(const PositionsView& p, const RasterOptions& o, std::vector<ScreenV
       out[static_cast<std::size_t>(i)] = {sx, sy, iz, outside};
     }
   });
+  return out;
 }
 
 // Draws faces [begin, end) into `buffer` (width × height packed depths).
@@ -166,16 +164,9 @@ RasterResult rasterize(const PositionsView& positions, const FacesView& faces, c
   const std::size_t pixels = static_cast<std::size_t>(w) * h;
   const int threads = options.threads > 0 ? options.threads : tbb::this_task_arena::max_concurrency();
   tbb::task_arena arena(threads);
-  // Scratch kept per calling thread (frames are projected in parallel, each on its thread). Named
-  // through references: inside the tasks below, which other threads run, the thread_local names
-  // would be those threads' own.
-  thread_local std::vector<std::vector<Packed>> kept_buffers;
-  thread_local std::vector<ScreenVertex> kept_screen;
-  std::vector<std::vector<Packed>>& buffers = kept_buffers;
-  std::vector<ScreenVertex>& screen = kept_screen;
-  if (buffers.size() < static_cast<std::size_t>(threads)) buffers.resize(static_cast<std::size_t>(threads));
+  std::vector<std::vector<Packed>> buffers(static_cast<std::size_t>(threads));
   arena.execute([&] {
-    project(positions, options, screen);
+    const auto screen = project(positions, options);
     const std::size_t nf = static_cast<std::size_t>(faces.rows());
     // One z-buffer per slice of faces, merged by minimum: no locks in the inner loop, and the
     // result does not depend on scheduling (the minimum is unique).
@@ -203,7 +194,7 @@ RasterResult rasterize(const PositionsView& positions, const FacesView& faces, c
   r.face.assign(pixels, -1);
   for (std::size_t i = 0; i < pixels; ++i) {
     Packed best = kEmpty;
-    for (int t = 0; t < threads; ++t) best = std::min(best, buffers[static_cast<std::size_t>(t)][i]);
+    for (const auto& b : buffers) best = std::min(best, b[i]);
     if (best == kEmpty) continue;
     const std::uint32_t bits = static_cast<std::uint32_t>(best >> 32);
     std::memcpy(&r.depth[i], &bits, 4);
