@@ -75,7 +75,15 @@ __attribute__((target("avx2"))) void best_predecessors_avx2(const float* f, cons
   }
 }
 
-const bool kHasAvx2 = __builtin_cpu_supports("avx2");
+// Asked once; __builtin_cpu_init first, as the feature test may otherwise run before the
+// runtime's own CPU detection when called during static initialisation.
+bool has_avx2() {
+  static const bool yes = [] {
+    __builtin_cpu_init();
+    return __builtin_cpu_supports("avx2") != 0;
+  }();
+  return yes;
+}
 #endif
 
 // ux[i], uy[i] = unit(xs[i] − x0, ys[i] − y0) for i < n, and the lengths when `length` is given;
@@ -201,7 +209,7 @@ inline void best_predecessors_sse(const float* f, const float* tx, const float* 
 inline void best_predecessors(const float* f, const float* tx, const float* ty, std::uint32_t na, const float* ukx,
                               const float* uky, std::uint32_t nc, float* best) {
 #if defined(SM_DP_AVX2)
-  if (kHasAvx2) return best_predecessors_avx2(f, tx, ty, na, ukx, uky, nc, best);
+  if (has_avx2()) return best_predecessors_avx2(f, tx, ty, na, ukx, uky, nc, best);
 #endif
   best_predecessors_sse(f, tx, ty, na, ukx, uky, nc, best);
 }
