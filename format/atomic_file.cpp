@@ -28,6 +28,25 @@ Status write_all(int fd, std::span<const std::byte> bytes, const std::string& wh
   return {};
 }
 
+namespace {
+thread_local bool flush_deferred = false;
+}  // namespace
+
+DeferredFlush::DeferredFlush() : outer_(!flush_deferred) { flush_deferred = true; }
+DeferredFlush::~DeferredFlush() {
+  if (outer_) flush_deferred = false;
+}
+bool DeferredFlush::active() { return flush_deferred; }
+
+Status flush_filesystem(const std::filesystem::path& path) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return os_error("cannot open", path);
+  const bool flushed = ::syncfs(fd) == 0;
+  ::close(fd);
+  if (!flushed) return os_error("cannot flush the filesystem of", path);
+  return {};
+}
+
 Status write_atomically(const std::filesystem::path& target, const std::function<Status(int fd)>& write) {
   const std::filesystem::path dir = target.has_parent_path() ? target.parent_path() : std::filesystem::path(".");
   std::random_device entropy;
@@ -36,13 +55,15 @@ Status write_atomically(const std::filesystem::path& target, const std::function
   const int fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
   if (fd < 0) return os_error("cannot create", temp);
   Status status = write(fd);
-  if (status && ::fsync(fd) != 0) status = os_error("cannot flush", temp);
+  const bool flush = !DeferredFlush::active();
+  if (status && flush && ::fsync(fd) != 0) status = os_error("cannot flush", temp);
   if (::close(fd) != 0 && status) status = os_error("cannot close", temp);
   if (status && ::rename(temp.c_str(), target.c_str()) != 0) status = os_error("cannot replace", target);
   if (!status) {
     ::unlink(temp.c_str());
     return status;
   }
+  if (!flush) return {};
   const int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
   if (dfd >= 0) {
     ::fsync(dfd);  // makes the rename itself durable

@@ -1,6 +1,11 @@
 #include "format/staged_folder.hpp"
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <random>
+
+#include "format/atomic_file.hpp"
 
 namespace sm::format {
 
@@ -18,7 +23,14 @@ Status write_folder_atomically(const std::filesystem::path& dir, bool overwrite,
   const auto staging = parent / ("." + dir.filename().string() + ".partial" + std::to_string(entropy() % 1000000));
   if (!std::filesystem::create_directory(staging, ec))
     return Error(ErrorCode::io, "cannot create " + staging.string() + ": " + ec.message());
-  if (Status written = write(staging); !written) {
+  // Every file of the staging folder is flushed at once, before the folder takes its place.
+  Status written;
+  {
+    DeferredFlush deferred;
+    written = write(staging);
+  }
+  if (written && !DeferredFlush::active()) written = flush_filesystem(staging);
+  if (!written) {
     std::filesystem::remove_all(staging, ec);
     return written;
   }
@@ -37,6 +49,11 @@ Status write_folder_atomically(const std::filesystem::path& dir, bool overwrite,
     return Error(ErrorCode::io, "cannot create " + dir.string() + ": " + problem);
   }
   if (had_old) std::filesystem::remove_all(old, ec);
+  if (!DeferredFlush::active())
+    if (const int dfd = ::open(parent.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC); dfd >= 0) {
+      ::fsync(dfd);  // makes the rename itself durable
+      ::close(dfd);
+    }
   return {};
 }
 
