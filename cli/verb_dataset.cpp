@@ -123,20 +123,7 @@ VerbResult run_one_task(const DatasetArgs& a, const GlobalOptions& options) {
   dataset::TaskRunOptions o;
   o.force = a.force;
   if (!options.quiet) o.progress = [](const std::string& line) { std::fprintf(stderr, "  %s\n", line.c_str()); };
-  auto outcome = dataset::run_task(a.work, *plan, a.task, o);
-  if (!outcome) return report(outcome.error());
-  const auto& r = outcome->result;
-  if (outcome->skipped) {
-    std::printf("task %zu (%s): skipped, its result is current\n", r.task, r.scene.c_str());
-    return ok;
-  }
-  if (r.status != "ok") {
-    std::fprintf(stderr, "scenemark: error: task %zu (%s): %s\n", r.task, r.scene.c_str(), r.error.c_str());
-    return invalid_input;
-  }
-  for (const auto& w : r.warnings) std::fprintf(stderr, "scenemark: warning: %s\n", w.c_str());
-  std::printf("task %zu (%s): ok in %.2f s\n", r.task, r.scene.c_str(), r.seconds);
-  return ok;
+  return static_cast<VerbResult>(dataset::run_task_reporting(a.work, *plan, a.task, o));
 }
 
 VerbResult run_slurm(DatasetArgs a, const GlobalOptions& options) {

@@ -9,6 +9,8 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <csignal>
+#include <cstdio>
 #include <cstring>
 #include <algorithm>
 #include <tuple>
@@ -38,6 +40,17 @@ ChildExit exit_of(int status, const rusage& usage) {
 std::string ChildExit::describe() const {
   if (signal) return "killed by signal " + std::to_string(signal) + " (" + strsignal(signal) + ")";
   return "exit " + std::to_string(exit_code);
+}
+
+bool single_threaded() {
+  std::FILE* status = std::fopen("/proc/self/status", "r");
+  if (!status) return false;
+  char line[256];
+  int threads = 0;
+  while (std::fgets(line, sizeof line, status))
+    if (std::sscanf(line, "Threads: %d", &threads) == 1) break;
+  std::fclose(status);
+  return threads == 1;
 }
 
 std::vector<int> allowed_cpus() {
@@ -74,6 +87,14 @@ Result<pid_t> spawn_child(const ChildSpec& spec) {
     if (null >= 0) ::dup2(null, STDIN_FILENO);
     if (spec.memory_limit_bytes) ::setrlimit(RLIMIT_AS, &limit);
     if (!spec.cpus.empty()) ::sched_setaffinity(0, sizeof cpus, &cpus);
+    if (spec.body) {
+      // What exec would have reset: the runner's stop handlers are not the task's.
+      ::signal(SIGINT, SIG_DFL);
+      ::signal(SIGTERM, SIG_DFL);
+      const int code = spec.body();
+      std::fflush(nullptr);
+      ::_exit(code);  // not exit(): the parent's atexit handlers and static objects are not the child's
+    }
     ::execv(spec.program.c_str(), argv.data());
     static const char message[] = "scenemark: error: cannot run the task program\n";
     [[maybe_unused]] auto n = ::write(STDERR_FILENO, message, sizeof message - 1);

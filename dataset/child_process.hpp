@@ -5,6 +5,7 @@
 #include <sys/types.h>
 
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -19,7 +20,15 @@ struct ChildSpec {
   std::filesystem::path log;           // stdout and stderr (truncated first)
   std::uint64_t memory_limit_bytes = 0;  // RLIMIT_AS; 0: none
   std::vector<int> cpus;                 // the CPUs it may run on; empty: those of this process
+  // When set, the child runs this instead of exec'ing `program` and exits with what it returns:
+  // a fork of a process that has every library loaded already starts in a millisecond, where an
+  // exec spends ~30 ms loading them again (and starts do not overlap on the test VM).
+  // The parent must be single-threaded when it forks.
+  std::function<int()> body;
 };
+
+// Whether this process runs one thread only (a fork of it is then safe to run more code in).
+bool single_threaded();
 
 // The CPUs this process may run on, in order.
 std::vector<int> allowed_cpus();

@@ -95,6 +95,7 @@ Result<LocalRunReport> run_locally(const fs::path& work, const LocalRunOptions& 
   }
 
   std::vector<Running> running;
+  const bool fork_tasks = single_threaded();
   const auto slots = cpu_slots(options.jobs);
   std::vector<bool> slot_busy(options.jobs, false);
   auto stopping = [&] { return options.stop && options.stop->load(); };
@@ -117,6 +118,14 @@ Result<LocalRunReport> run_locally(const fs::path& work, const LocalRunOptions& 
       spec.program = options.executable;
       spec.args = {"--quiet", "dataset", "run-task", fs::absolute(work, ec).string(), "--task", std::to_string(i)};
       if (options.force) spec.args.push_back("--force");
+      // A fork of this process runs the task without loading scenemark again (DS-16); a process
+      // with threads (a thread pool that ran before) cannot be forked safely and execs instead.
+      if (fork_tasks)
+        spec.body = [&work, &plan, i, force = options.force] {
+          TaskRunOptions o;
+          o.force = force;
+          return run_task_reporting(work, *plan, i, o);
+        };
       spec.log = log_path(work, task);
       spec.memory_limit_bytes = options.memory_limit_mb << 20;
       const auto slot = static_cast<std::size_t>(std::find(slot_busy.begin(), slot_busy.end(), false) - slot_busy.begin());

@@ -285,6 +285,27 @@ Result<TaskOutcome> run_task(const fs::path& work, const format::DatasetPlan& pl
   return TaskOutcome{std::move(result), false};
 }
 
+int run_task_reporting(const fs::path& work, const format::DatasetPlan& plan, std::size_t index,
+                       const TaskRunOptions& options) {
+  auto outcome = run_task(work, plan, index, options);
+  if (!outcome) {
+    std::fprintf(stderr, "scenemark: error: %s\n", outcome.error().what().c_str());
+    return outcome.error().code == ErrorCode::conflict ? 5 : outcome.error().code == ErrorCode::io ? 3 : 4;
+  }
+  const auto& r = outcome->result;
+  if (outcome->skipped) {
+    std::printf("task %zu (%s): skipped, its result is current\n", r.task, r.scene.c_str());
+    return 0;
+  }
+  if (r.status != "ok") {
+    std::fprintf(stderr, "scenemark: error: task %zu (%s): %s\n", r.task, r.scene.c_str(), r.error.c_str());
+    return 4;
+  }
+  for (const auto& w : r.warnings) std::fprintf(stderr, "scenemark: warning: %s\n", w.c_str());
+  std::printf("task %zu (%s): ok in %.2f s\n", r.task, r.scene.c_str(), r.seconds);
+  return 0;
+}
+
 Status record_dead_task(const fs::path& work, const format::DatasetPlan& plan, std::size_t index, const std::string& why,
                         std::uint64_t peak_rss) {
   if (index >= plan.tasks.size()) return Error(ErrorCode::out_of_range, "task " + std::to_string(index) + " is not in the plan");

@@ -26,6 +26,12 @@ struct TaskOutcome {
 Result<TaskOutcome> run_task(const std::filesystem::path& work, const format::DatasetPlan& plan, std::size_t index,
                              const TaskRunOptions& options = {});
 
+// Runs task `index` as `scenemark dataset run-task` does, saying on stdout / stderr what became of
+// it; returns run-task's exit code: 0 ok or skipped, 4 failed (its result says why), 5 held by
+// another process, 3 an error before the task could be attempted.
+int run_task_reporting(const std::filesystem::path& work, const format::DatasetPlan& plan, std::size_t index,
+                       const TaskRunOptions& options);
+
 // Whether task `index` has a successful result made under `key` (DS-10).
 bool task_is_current(const std::filesystem::path& work, const format::DatasetPlan& plan, std::size_t index,
                      const std::string& key);

@@ -42,7 +42,7 @@ target_link_libraries(reconstruct_bench PRIVATE sm_ops)
 sm_target_warnings(reconstruct_bench)
 # The local dataset runner over generated scenes, -j 1 against -j 2 (spec/dataset.md).
 add_executable(dataset_bench dataset_bench.cpp)
-target_link_libraries(dataset_bench PRIVATE sm_dataset sm_format)
+target_link_libraries(dataset_bench PRIVATE sm_dataset sm_format sm_test_support)
 target_include_directories(dataset_bench PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(dataset_bench PRIVATE SM_CLI_PATH="$<TARGET_FILE:scenemark>")
 add_dependencies(dataset_bench scenemark)

@@ -249,19 +249,41 @@ TEST_CASE("DS-2 DS-7 ScanNet and SceneNN dataset folders are planned one task pe
 }
 
 TEST_CASE("DS-16 DS-17 a task process that dies gets a failed result from the runner, and the next run repairs it") {
-  GeneratedDataset data(2);
+  GeneratedDataset data(2, 30'000);
   REQUIRE(data.plan().exit_code == 0);
-  // 50 MiB of address space cannot even load scenemark's libraries: every child dies at once.
+  // DS-17: 50 MiB of address space is less than a task needs: each fails with "out of memory".
   auto starved = testing::scenemark({"--quiet", "dataset", "run", data.work.string(), "--memory-limit", "50"});
   CHECK(starved.exit_code == 4);
   CHECK(starved.out.find("ran 2 tasks (0 ok, 2 failed)") != std::string::npos);
-  const auto dead = testing::result_of(data.work, "scene_01");
+  CHECK(testing::result_of(data.work, "scene_00").error.find("out of memory") != std::string::npos);
+
+  // DS-16: a task process killed by a signal writes nothing; the runner writes its failure.
+  const std::string work = data.work.string();
+  const pid_t runner = ::fork();
+  REQUIRE(runner >= 0);
+  if (runner == 0) {
+    ::execl(SM_CLI_PATH, SM_CLI_PATH, "--quiet", "dataset", "run", work.c_str(), "-j", "1", static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  const std::string children = "/proc/" + std::to_string(runner) + "/task/" + std::to_string(runner) + "/children";
+  pid_t task = 0;
+  for (int tries = 0; tries < 20000 && task == 0; ++tries) {
+    std::ifstream in(children);
+    if (!(in >> task)) task = 0;
+    if (task == 0) ::usleep(100);
+  }
+  REQUIRE_MESSAGE(task > 0, "no task process appeared");
+  ::kill(task, SIGKILL);
+  int status = 0;
+  ::waitpid(runner, &status, 0);
+  CHECK(WEXITSTATUS(status) == 4);
+  const auto dead = testing::result_of(data.work, "scene_00");
   CHECK(dead.status == "failed");
   CHECK(dead.error.find("the task process ended abnormally") != std::string::npos);
-  CHECK(dead.error.find("logs/scene_01.log") != std::string::npos);
+  CHECK(dead.error.find("logs/scene_00.log") != std::string::npos);
   CHECK(dead.key.empty());  // never current: the next run retries it
 
   auto repaired = data.run();
   REQUIRE_MESSAGE(repaired.exit_code == 0, (repaired.out + repaired.err));
-  CHECK(repaired.out.find("ran 2 tasks (2 ok, 0 failed)") != std::string::npos);
+  CHECK(repaired.out.find("2 ok, 0 failed") != std::string::npos);
 }
