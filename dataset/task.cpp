@@ -122,14 +122,19 @@ Status digest_outputs(const fs::path& folder, format::TaskResult& result) {
 
 // The document a part of a scene's work starts from: the scene task's, which must have
 // succeeded under its current key (DS-9).
+// A task this one reads the outputs of must have succeeded under its current key.
+Status require_done(const fs::path& work, const format::DatasetPlan& plan, const format::PlannedTask& input) {
+  auto key = current_task_key(plan, input.index);
+  if (key && task_is_current(work, plan, input.index, *key)) return {};
+  return Error(ErrorCode::precondition, "it needs task " + std::to_string(input.index) + " (" + input.name() +
+                                            ") done first, and that has no current successful result",
+               result_path(work, input).string());
+}
+
 Result<ops::History> scene_document(const fs::path& work, const format::DatasetPlan& plan, const format::PlannedTask& task,
                                     ops::UuidGenerator ids) {
   const auto& scene_task = plan.tasks.at(task.after.front());
-  const std::string what = "task " + std::to_string(scene_task.index) + " (" + scene_task.name() + ")";
-  auto key = current_task_key(plan, scene_task.index);
-  if (!key || !task_is_current(work, plan, scene_task.index, *key))
-    return Error(ErrorCode::precondition, "it needs " + what + " done first, and that has no current successful result",
-                 result_path(work, scene_task).string());
+  SM_TRY(require_done(work, plan, scene_task));
   auto store = format::DocumentStore::open(scene_output(work, scene_task) / "scene.smk", format::OpenMode::read);
   if (!store) return store.error();
   const auto& h = store->history();
@@ -143,11 +148,7 @@ Status gather_chunks(const fs::path& work, const format::DatasetPlan& plan, cons
   std::size_t frames = 0;
   for (std::size_t k = 1; k < task.after.size(); ++k) {
     const auto& chunk = plan.tasks.at(task.after[k]);
-    const std::string what = "task " + std::to_string(chunk.index) + " (" + chunk.name() + ")";
-    auto key = current_task_key(plan, chunk.index);
-    if (!key || !task_is_current(work, plan, chunk.index, *key))
-      return Error(ErrorCode::precondition, "it needs " + what + " done first, and that has no current successful result",
-                   result_path(work, chunk).string());
+    SM_TRY(require_done(work, plan, chunk));
     const fs::path file = scene_output(work, chunk) / kChunkMasksFile;
     std::error_code ec;
     if (!fs::exists(file, ec)) continue;  // a chunk without frames
@@ -159,11 +160,12 @@ Status gather_chunks(const fs::path& work, const format::DatasetPlan& plan, cons
       return Error(ErrorCode::corrupt_data, "does not hold exactly one whole change" +
                                                 (journal->torn_reason.empty() ? "" : ": " + journal->torn_reason), file.string());
     if (journal->base_head != context.document->head())
-      return Error(ErrorCode::conflict, "was made over another version of the scene's document (run " + what + " again)",
+      return Error(ErrorCode::conflict, "was made over another version of the scene's document (run task " +
+                                            std::to_string(chunk.index) + " again)",
                    file.string());
     const auto& change = journal->changes.front();
     ops.insert(ops.end(), change.ops.begin(), change.ops.end());
-    frames += change.ops.size();
+    frames += change.ops.size();  // one mask op a frame
   }
   if (ops.empty()) return {};
   auto done = context.document->edit(context.meta("Project masks into " + std::to_string(frames) + " frames"),
