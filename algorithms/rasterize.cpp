@@ -164,42 +164,51 @@ RasterResult rasterize(const PositionsView& positions, const FacesView& faces, c
   const std::size_t pixels = static_cast<std::size_t>(w) * h;
   const int threads = options.threads > 0 ? options.threads : tbb::this_task_arena::max_concurrency();
   tbb::task_arena arena(threads);
+  // One z-buffer per worker thread, merged by minimum: no locks in the inner loop, and the result
+  // does not depend on scheduling (the minimum is unique). The faces are dealt out in runs of
+  // chunks as the threads ask for them: a static split by face index left one thread with the
+  // visible half of the room and the other idle.
   std::vector<std::vector<Packed>> buffers(static_cast<std::size_t>(threads));
-  arena.execute([&] {
-    const auto screen = project(positions, options);
-    const std::size_t nf = static_cast<std::size_t>(faces.rows());
-    // One z-buffer per slice of faces, merged by minimum: no locks in the inner loop, and the
-    // result does not depend on scheduling (the minimum is unique).
-    tbb::parallel_for(0, threads, [&](int t) {
-      auto& buffer = buffers[static_cast<std::size_t>(t)];
-      buffer.assign(pixels, kEmpty);
-      const std::size_t begin = nf * t / threads, end = nf * (t + 1) / threads;
-      if (!chunks) {
-        draw(screen, faces, begin, end, options, buffer);
-        return;
-      }
-      SM_RASTER_CHECK(chunks->bounds.size() * chunks->chunk_size >= nf);
-      for (std::size_t f = begin; f < end;) {
-        const std::size_t chunk = f / chunks->chunk_size;
-        const std::size_t stop = std::min(end, (chunk + 1) * chunks->chunk_size);
-        if (box_visible(chunks->bounds[chunk], options)) draw(screen, faces, f, stop, options, buffer);
-        f = stop;
-      }
-    });
-  });
   RasterResult r;
   r.width = w;
   r.height = h;
   r.depth.assign(pixels, 0.0f);
   r.face.assign(pixels, -1);
-  for (std::size_t i = 0; i < pixels; ++i) {
-    Packed best = kEmpty;
-    for (const auto& b : buffers) best = std::min(best, b[i]);
-    if (best == kEmpty) continue;
-    const std::uint32_t bits = static_cast<std::uint32_t>(best >> 32);
-    std::memcpy(&r.depth[i], &bits, 4);
-    r.face[i] = static_cast<std::int32_t>(best & 0xFFFFFFFFu);
-  }
+  arena.execute([&] {
+    const auto screen = project(positions, options);
+    const std::size_t nf = static_cast<std::size_t>(faces.rows());
+    const auto buffer_of_this_thread = [&]() -> std::vector<Packed>& {
+      auto& buffer = buffers[static_cast<std::size_t>(tbb::this_task_arena::current_thread_index())];
+      if (buffer.empty()) buffer.assign(pixels, kEmpty);
+      return buffer;
+    };
+    if (chunks) {
+      SM_RASTER_CHECK(chunks->bounds.size() * chunks->chunk_size >= nf);
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, chunks->bounds.size(), 16), [&](const auto& range) {
+        std::vector<Packed>* buffer = nullptr;
+        for (std::size_t chunk = range.begin(); chunk != range.end(); ++chunk) {
+          if (!box_visible(chunks->bounds[chunk], options)) continue;
+          if (!buffer) buffer = &buffer_of_this_thread();
+          draw(screen, faces, chunk * chunks->chunk_size, std::min(nf, (chunk + 1) * chunks->chunk_size), options, *buffer);
+        }
+      });
+    } else {
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nf, 8192), [&](const auto& range) {
+        draw(screen, faces, range.begin(), range.end(), options, buffer_of_this_thread());
+      });
+    }
+    tbb::parallel_for(0, h, [&](int y) {
+      for (std::size_t i = static_cast<std::size_t>(y) * w, end = i + static_cast<std::size_t>(w); i < end; ++i) {
+        Packed best = kEmpty;
+        for (const auto& b : buffers)
+          if (!b.empty()) best = std::min(best, b[i]);
+        if (best == kEmpty) continue;
+        const std::uint32_t bits = static_cast<std::uint32_t>(best >> 32);
+        std::memcpy(&r.depth[i], &bits, 4);
+        r.face[i] = static_cast<std::int32_t>(best & 0xFFFFFFFFu);
+      }
+    });
+  });
   return r;
 }
 
