@@ -3,6 +3,7 @@
 # sbatch job-array script for Slurm, and the collected summary. Sits between format and cli.
 add_library(sm_dataset STATIC
   child_process.cpp
+  task_workers.cpp
   collect.cpp
   layouts.cpp
   local_runner.cpp

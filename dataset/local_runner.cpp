@@ -6,6 +6,7 @@
 #include <chrono>
 #include <deque>
 #include <fstream>
+#include <optional>
 #include <thread>
 #include <vector>
 
@@ -13,6 +14,7 @@
 #include "dataset/plan.hpp"
 #include "dataset/task.hpp"
 #include "dataset/task_key.hpp"
+#include "dataset/task_workers.hpp"
 
 namespace sm::dataset {
 
@@ -95,8 +97,18 @@ Result<LocalRunReport> run_locally(const fs::path& work, const LocalRunOptions& 
   }
 
   std::vector<Running> running;
-  const bool fork_tasks = single_threaded();
   const auto slots = cpu_slots(options.jobs);
+  // Long-lived task processes forked from this one (DS-16); a process with threads (a thread
+  // pool that ran before) cannot be forked safely and execs `run-task` for each task instead.
+  std::optional<TaskWorkers> workers;
+  if (single_threaded())
+    workers.emplace(
+        [&work, &plan, force = options.force](std::size_t task) {
+          TaskRunOptions o;
+          o.force = force;
+          return run_task_reporting(work, *plan, task, o);
+        },
+        options.memory_limit_mb << 20, slots);
   std::vector<bool> slot_busy(options.jobs, false);
   auto stopping = [&] { return options.stop && options.stop->load(); };
   while (!pending.empty() || !running.empty()) {
@@ -118,19 +130,11 @@ Result<LocalRunReport> run_locally(const fs::path& work, const LocalRunOptions& 
       spec.program = options.executable;
       spec.args = {"--quiet", "dataset", "run-task", fs::absolute(work, ec).string(), "--task", std::to_string(i)};
       if (options.force) spec.args.push_back("--force");
-      // A fork of this process runs the task without loading scenemark again (DS-16); a process
-      // with threads (a thread pool that ran before) cannot be forked safely and execs instead.
-      if (fork_tasks)
-        spec.body = [&work, &plan, i, force = options.force] {
-          TaskRunOptions o;
-          o.force = force;
-          return run_task_reporting(work, *plan, i, o);
-        };
       spec.log = log_path(work, task);
       spec.memory_limit_bytes = options.memory_limit_mb << 20;
       const auto slot = static_cast<std::size_t>(std::find(slot_busy.begin(), slot_busy.end(), false) - slot_busy.begin());
       spec.cpus = slots[slot];
-      auto pid = spawn_child(spec);
+      auto pid = workers ? workers->start(slot, i, spec.log) : spawn_child(spec);
       if (!pid) {  // the machine refuses processes: stop starting, let the running ones end
         pending.clear();
         for (const auto& r : running) ::kill(r.pid, SIGTERM);
@@ -152,7 +156,7 @@ Result<LocalRunReport> run_locally(const fs::path& work, const LocalRunOptions& 
     }
     bool reaped = false;
     for (std::size_t r = 0; r < running.size();) {
-      auto exit = poll_child(running[r].pid);
+      auto exit = workers ? workers->poll(running[r].slot) : poll_child(running[r].pid);
       if (!exit) {
         ++r;
         continue;

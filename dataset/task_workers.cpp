@@ -1,0 +1,193 @@
+#include "dataset/task_workers.hpp"
+
+#include <fcntl.h>
+#include <malloc.h>
+#include <sched.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <climits>
+#include <csignal>
+#include <cstdio>
+#include <cstring>
+
+namespace sm::dataset {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// One request or reply is one write of a fixed size, under PIPE_BUF: it arrives whole.
+struct Request {
+  std::uint64_t task = 0;
+  char log[4000] = {};
+};
+struct Reply {
+  std::uint64_t task = 0;
+  std::int64_t exit_code = 0;
+  std::uint64_t peak_rss_kib = 0;
+};
+static_assert(sizeof(Request) <= PIPE_BUF && sizeof(Reply) <= PIPE_BUF);
+
+bool read_whole(int fd, void* data, std::size_t size) {
+  auto* p = static_cast<char*>(data);
+  std::size_t done = 0;
+  while (done < size) {
+    const ssize_t n = ::read(fd, p + done, size - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) return false;
+    done += static_cast<std::size_t>(n);
+  }
+  return true;
+}
+
+// The peak resident set since the last reset (VmHWM), in KiB.
+std::uint64_t peak_since_reset() {
+  std::FILE* status = std::fopen("/proc/self/status", "r");
+  if (!status) return 0;
+  char line[256];
+  unsigned long long kib = 0;
+  while (std::fgets(line, sizeof line, status))
+    if (std::sscanf(line, "VmHWM: %llu kB", &kib) == 1) break;
+  std::fclose(status);
+  return kib;
+}
+
+void reset_peak() {
+  const int fd = ::open("/proc/self/clear_refs", O_WRONLY | O_CLOEXEC);
+  if (fd < 0) return;
+  [[maybe_unused]] auto n = ::write(fd, "5", 1);  // resets VmHWM to the current resident set
+  ::close(fd);
+}
+
+[[noreturn]] void worker_main(int in, int out, const std::function<int(std::size_t)>& run) {
+  // Freed memory stays in the heap for the next task: its pages are already mapped.
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
+  Request request;
+  while (read_whole(in, &request, sizeof request)) {
+    request.log[sizeof request.log - 1] = 0;
+    const int log = ::open(request.log, O_CREAT | O_WRONLY | O_TRUNC | O_CLOEXEC, 0644);
+    if (log >= 0) {
+      ::dup2(log, STDOUT_FILENO);
+      ::dup2(log, STDERR_FILENO);
+      ::close(log);
+    }
+    reset_peak();
+    Reply reply;
+    reply.task = request.task;
+    reply.exit_code = run(static_cast<std::size_t>(request.task));
+    std::fflush(nullptr);
+    reply.peak_rss_kib = peak_since_reset();
+    if (::write(out, &reply, sizeof reply) != static_cast<ssize_t>(sizeof reply)) break;
+  }
+  std::fflush(nullptr);
+  ::_exit(0);  // not exit(): the runner's static objects and atexit handlers are not the worker's
+}
+
+}  // namespace
+
+TaskWorkers::TaskWorkers(std::function<int(std::size_t)> run, std::uint64_t memory_limit_bytes,
+                         std::vector<std::vector<int>> cpus_of_slot)
+    : run_(std::move(run)), memory_limit_(memory_limit_bytes), cpus_(std::move(cpus_of_slot)), workers_(cpus_.size()) {
+  // A request written to a worker that has just died must fail with EPIPE, not end the runner.
+  previous_sigpipe_ = ::signal(SIGPIPE, SIG_IGN);
+}
+
+TaskWorkers::~TaskWorkers() {
+  for (auto& w : workers_) retire(w);
+  ::signal(SIGPIPE, previous_sigpipe_);
+}
+
+void TaskWorkers::retire(Worker& w) {
+  if (w.to >= 0) ::close(w.to);  // the worker reads the end and exits
+  if (w.from >= 0) ::close(w.from);
+  if (w.pid > 0) ::waitpid(w.pid, nullptr, 0);
+  w = Worker{};
+}
+
+Status TaskWorkers::launch(std::size_t slot) {
+  int request[2], reply[2];
+  if (::pipe2(request, O_CLOEXEC) != 0) return Error(ErrorCode::io, std::string("pipe: ") + std::strerror(errno));
+  if (::pipe2(reply, O_CLOEXEC) != 0) {
+    ::close(request[0]);
+    ::close(request[1]);
+    return Error(ErrorCode::io, std::string("pipe: ") + std::strerror(errno));
+  }
+  const rlimit limit{static_cast<rlim_t>(memory_limit_), static_cast<rlim_t>(memory_limit_)};
+  cpu_set_t cpus;
+  CPU_ZERO(&cpus);
+  for (const int c : cpus_[slot])
+    if (c >= 0 && c < CPU_SETSIZE) CPU_SET(c, &cpus);
+  const pid_t pid = ::fork();
+  if (pid < 0) {
+    const int error = errno;
+    for (const int fd : {request[0], request[1], reply[0], reply[1]}) ::close(fd);
+    return Error(ErrorCode::io, std::string("cannot start a task process: ") + std::strerror(error));
+  }
+  if (pid == 0) {
+    ::close(request[1]);
+    ::close(reply[0]);
+    // The other slots' pipes stay open in this copy of the runner; closing them lets those
+    // workers see the end of their requests when the runner closes its side.
+    for (const auto& other : workers_) {
+      if (other.to >= 0) ::close(other.to);
+      if (other.from >= 0) ::close(other.from);
+    }
+    const int null = ::open("/dev/null", O_RDONLY);
+    if (null >= 0) ::dup2(null, STDIN_FILENO);
+    ::signal(SIGINT, SIG_DFL);  // what exec would have reset: the runner's stop handlers
+    ::signal(SIGTERM, SIG_DFL);
+    ::signal(SIGPIPE, SIG_DFL);
+    if (memory_limit_) ::setrlimit(RLIMIT_AS, &limit);
+    if (!cpus_[slot].empty()) ::sched_setaffinity(0, sizeof cpus, &cpus);
+    worker_main(request[0], reply[1], run_);
+  }
+  ::close(request[0]);
+  ::close(reply[1]);
+  ::fcntl(reply[0], F_SETFL, ::fcntl(reply[0], F_GETFL) | O_NONBLOCK);
+  workers_[slot] = Worker{pid, request[1], reply[0]};
+  return {};
+}
+
+Result<pid_t> TaskWorkers::start(std::size_t slot, std::size_t task, const fs::path& log) {
+  Request request;
+  request.task = task;
+  const std::string path = log.string();
+  if (path.size() >= sizeof request.log) return Error(ErrorCode::invalid_argument, "the log path is too long", path);
+  std::memcpy(request.log, path.c_str(), path.size() + 1);
+  for (int attempt = 0; attempt < 2; ++attempt) {
+    if (workers_[slot].pid == 0) SM_TRY(launch(slot));
+    if (::write(workers_[slot].to, &request, sizeof request) == static_cast<ssize_t>(sizeof request))
+      return workers_[slot].pid;
+    retire(workers_[slot]);  // it had died since its last task: a new one takes this task
+  }
+  return Error(ErrorCode::io, std::string("cannot hand the task to a task process: ") + std::strerror(errno));
+}
+
+std::optional<ChildExit> TaskWorkers::poll(std::size_t slot) {
+  Worker& w = workers_[slot];
+  if (w.pid == 0) return ChildExit{-1, 0, 0};
+  const auto reply = [&]() -> std::optional<ChildExit> {
+    Reply r;
+    const ssize_t n = ::read(w.from, &r, sizeof r);
+    if (n != static_cast<ssize_t>(sizeof r)) return std::nullopt;
+    return ChildExit{static_cast<int>(r.exit_code), 0, r.peak_rss_kib};
+  };
+  if (auto done = reply()) return done;
+  auto exit = poll_child(w.pid);
+  if (!exit) return std::nullopt;
+  w.pid = 0;  // reaped
+  auto last = reply();  // it may have answered just before it ended
+  retire(w);
+  return last ? last : exit;
+}
+
+void TaskWorkers::kill_all(int signal) {
+  for (const auto& w : workers_)
+    if (w.pid > 0) ::kill(w.pid, signal);
+}
+
+}  // namespace sm::dataset
