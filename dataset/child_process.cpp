@@ -9,7 +9,6 @@
 #include <unistd.h>
 
 #include <cerrno>
-#include <csignal>
 #include <cstdio>
 #include <cstring>
 #include <algorithm>
@@ -63,17 +62,30 @@ std::vector<int> allowed_cpus() {
   return cpus;
 }
 
+ChildLimits::ChildLimits(std::uint64_t memory_limit_bytes, const std::vector<int>& cpus)
+    : memory_limit_(memory_limit_bytes), pinned_(!cpus.empty()) {
+  CPU_ZERO(&cpus_);
+  for (const int c : cpus)
+    if (c >= 0 && c < CPU_SETSIZE) CPU_SET(c, &cpus_);
+}
+
+void ChildLimits::apply() const {
+  const int null = ::open("/dev/null", O_RDONLY);
+  if (null >= 0) ::dup2(null, STDIN_FILENO);
+  if (memory_limit_) {
+    const rlimit limit{static_cast<rlim_t>(memory_limit_), static_cast<rlim_t>(memory_limit_)};
+    ::setrlimit(RLIMIT_AS, &limit);
+  }
+  if (pinned_) ::sched_setaffinity(0, sizeof cpus_, &cpus_);
+}
+
 Result<pid_t> spawn_child(const ChildSpec& spec) {
   // Everything the child needs is prepared here: between fork and exec only async-signal-safe
   // calls are allowed.
   const int log = ::open(spec.log.c_str(), O_CREAT | O_WRONLY | O_TRUNC | O_CLOEXEC, 0644);
   if (log < 0) return Error(ErrorCode::io, std::string("cannot open the log: ") + std::strerror(errno), spec.log.string());
   auto argv = argv_of(spec.program, spec.args);
-  rlimit limit{static_cast<rlim_t>(spec.memory_limit_bytes), static_cast<rlim_t>(spec.memory_limit_bytes)};
-  cpu_set_t cpus;
-  CPU_ZERO(&cpus);
-  for (const int c : spec.cpus)
-    if (c >= 0 && c < CPU_SETSIZE) CPU_SET(c, &cpus);
+  const ChildLimits limits(spec.memory_limit_bytes, spec.cpus);
   const pid_t pid = ::fork();
   if (pid < 0) {
     const int error = errno;
@@ -83,18 +95,7 @@ Result<pid_t> spawn_child(const ChildSpec& spec) {
   if (pid == 0) {
     ::dup2(log, STDOUT_FILENO);
     ::dup2(log, STDERR_FILENO);
-    const int null = ::open("/dev/null", O_RDONLY);
-    if (null >= 0) ::dup2(null, STDIN_FILENO);
-    if (spec.memory_limit_bytes) ::setrlimit(RLIMIT_AS, &limit);
-    if (!spec.cpus.empty()) ::sched_setaffinity(0, sizeof cpus, &cpus);
-    if (spec.body) {
-      // What exec would have reset: the runner's stop handlers are not the task's.
-      ::signal(SIGINT, SIG_DFL);
-      ::signal(SIGTERM, SIG_DFL);
-      const int code = spec.body();
-      std::fflush(nullptr);
-      ::_exit(code);  // not exit(): the parent's atexit handlers and static objects are not the child's
-    }
+    limits.apply();
     ::execv(spec.program.c_str(), argv.data());
     static const char message[] = "scenemark: error: cannot run the task program\n";
     [[maybe_unused]] auto n = ::write(STDERR_FILENO, message, sizeof message - 1);

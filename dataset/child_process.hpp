@@ -4,8 +4,9 @@
 
 #include <sys/types.h>
 
+#include <sched.h>
+
 #include <filesystem>
-#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -20,11 +21,19 @@ struct ChildSpec {
   std::filesystem::path log;           // stdout and stderr (truncated first)
   std::uint64_t memory_limit_bytes = 0;  // RLIMIT_AS; 0: none
   std::vector<int> cpus;                 // the CPUs it may run on; empty: those of this process
-  // When set, the child runs this instead of exec'ing `program` and exits with what it returns:
-  // a fork of a process that has every library loaded already starts in a millisecond, where an
-  // exec spends ~30 ms loading them again (and starts do not overlap on the test VM).
-  // The parent must be single-threaded when it forks.
-  std::function<int()> body;
+};
+
+// What a task process gets between fork and its work: stdin from /dev/null, the address-space
+// limit, the CPUs. Prepared before the fork; apply() makes only async-signal-safe calls.
+class ChildLimits {
+ public:
+  ChildLimits(std::uint64_t memory_limit_bytes, const std::vector<int>& cpus);
+  void apply() const;
+
+ private:
+  std::uint64_t memory_limit_;
+  bool pinned_;
+  cpu_set_t cpus_;
 };
 
 // Whether this process runs one thread only (a fork of it is then safe to run more code in).

@@ -2,8 +2,6 @@
 
 #include <fcntl.h>
 #include <malloc.h>
-#include <sched.h>
-#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -116,11 +114,7 @@ Status TaskWorkers::launch(std::size_t slot) {
     ::close(request[1]);
     return Error(ErrorCode::io, std::string("pipe: ") + std::strerror(errno));
   }
-  const rlimit limit{static_cast<rlim_t>(memory_limit_), static_cast<rlim_t>(memory_limit_)};
-  cpu_set_t cpus;
-  CPU_ZERO(&cpus);
-  for (const int c : cpus_[slot])
-    if (c >= 0 && c < CPU_SETSIZE) CPU_SET(c, &cpus);
+  const ChildLimits limits(memory_limit_, cpus_[slot]);
   const pid_t pid = ::fork();
   if (pid < 0) {
     const int error = errno;
@@ -136,13 +130,10 @@ Status TaskWorkers::launch(std::size_t slot) {
       if (other.to >= 0) ::close(other.to);
       if (other.from >= 0) ::close(other.from);
     }
-    const int null = ::open("/dev/null", O_RDONLY);
-    if (null >= 0) ::dup2(null, STDIN_FILENO);
     ::signal(SIGINT, SIG_DFL);  // what exec would have reset: the runner's stop handlers
     ::signal(SIGTERM, SIG_DFL);
     ::signal(SIGPIPE, SIG_DFL);
-    if (memory_limit_) ::setrlimit(RLIMIT_AS, &limit);
-    if (!cpus_[slot].empty()) ::sched_setaffinity(0, sizeof cpus, &cpus);
+    limits.apply();
     worker_main(request[0], reply[1], run_);
   }
   ::close(request[0]);
