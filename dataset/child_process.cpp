@@ -41,6 +41,27 @@ std::string ChildExit::describe() const {
   return "exit " + std::to_string(exit_code);
 }
 
+std::uint64_t peak_rss_kib() {
+  unsigned long long kib = 0;
+  if (std::FILE* status = std::fopen("/proc/self/status", "r")) {
+    char line[256];
+    while (std::fgets(line, sizeof line, status))
+      if (std::sscanf(line, "VmHWM: %llu kB", &kib) == 1) break;
+    std::fclose(status);
+  }
+  if (kib > 0) return kib;
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return static_cast<std::uint64_t>(usage.ru_maxrss);  // KiB on Linux
+}
+
+void reset_peak_rss() {
+  const int fd = ::open("/proc/self/clear_refs", O_WRONLY | O_CLOEXEC);
+  if (fd < 0) return;
+  [[maybe_unused]] auto n = ::write(fd, "5", 1);  // resets VmHWM to the current resident set
+  ::close(fd);
+}
+
 bool single_threaded() {
   std::FILE* status = std::fopen("/proc/self/status", "r");
   if (!status) return false;

@@ -39,6 +39,12 @@ class ChildLimits {
 // Whether this process runs one thread only (a fork of it is then safe to run more code in).
 bool single_threaded();
 
+// This process's peak resident set (VmHWM, KiB) since it started or since the last
+// reset_peak_rss(); getrusage's lifetime peak where /proc has none.
+std::uint64_t peak_rss_kib();
+// Starts the peak over at the current resident set: a worker's next task is measured alone.
+void reset_peak_rss();
+
 // The CPUs this process may run on, in order.
 std::vector<int> allowed_cpus();
 

@@ -13,6 +13,7 @@
 #include <cstdlib>
 #include <ctime>
 
+#include "dataset/child_process.hpp"
 #include "dataset/plan.hpp"
 #include "dataset/stages.hpp"
 #include "dataset/task_key.hpp"
@@ -39,12 +40,6 @@ std::string utc_now() {
   char text[32];
   std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", &tm);
   return text;
-}
-
-std::uint64_t peak_rss_kib() {
-  rusage usage{};
-  getrusage(RUSAGE_SELF, &usage);
-  return static_cast<std::uint64_t>(usage.ru_maxrss);  // KiB on Linux
 }
 
 // Where the attempt ran: the host and, under Slurm, the job and array ids that its accounting

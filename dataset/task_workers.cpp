@@ -41,25 +41,6 @@ bool read_whole(int fd, void* data, std::size_t size) {
   return true;
 }
 
-// The peak resident set since the last reset (VmHWM), in KiB.
-std::uint64_t peak_since_reset() {
-  std::FILE* status = std::fopen("/proc/self/status", "r");
-  if (!status) return 0;
-  char line[256];
-  unsigned long long kib = 0;
-  while (std::fgets(line, sizeof line, status))
-    if (std::sscanf(line, "VmHWM: %llu kB", &kib) == 1) break;
-  std::fclose(status);
-  return kib;
-}
-
-void reset_peak() {
-  const int fd = ::open("/proc/self/clear_refs", O_WRONLY | O_CLOEXEC);
-  if (fd < 0) return;
-  [[maybe_unused]] auto n = ::write(fd, "5", 1);  // resets VmHWM to the current resident set
-  ::close(fd);
-}
-
 [[noreturn]] void worker_main(int in, int out, const std::function<int(std::size_t)>& run) {
   // Freed memory stays in the heap for the next task: its pages are already mapped.
   mallopt(M_MMAP_THRESHOLD, 32 << 20);
@@ -73,12 +54,12 @@ void reset_peak() {
       ::dup2(log, STDERR_FILENO);
       ::close(log);
     }
-    reset_peak();
+    reset_peak_rss();
     Reply reply;
     reply.task = request.task;
     reply.exit_code = run(static_cast<std::size_t>(request.task));
     std::fflush(nullptr);
-    reply.peak_rss_kib = peak_since_reset();
+    reply.peak_rss_kib = peak_rss_kib();
     if (::write(out, &reply, sizeof reply) != static_cast<ssize_t>(sizeof reply)) break;
   }
   std::fflush(nullptr);

@@ -15,14 +15,14 @@ std::string extension_of(const std::filesystem::path& path) {
   return ext;
 }
 
-Status write_bytes(const std::filesystem::path& path, const Result<std::vector<std::uint8_t>>& encoded) {
+}  // namespace
+
+Status write_encoded(const std::filesystem::path& path, const Result<std::vector<std::uint8_t>>& encoded) {
   if (!encoded) return Error(ErrorCode::io, encoded.error().message, path.string());
   return write_atomically(path, [&](int fd) {
     return write_all(fd, std::as_bytes(std::span(encoded->data(), encoded->size())), path.string());
   });
 }
-
-}  // namespace
 
 Result<DecodedImage> read_decoded(const std::filesystem::path& path) {
   auto data = read_file(path, std::size_t{1} << 30);
@@ -32,8 +32,8 @@ Result<DecodedImage> read_decoded(const std::filesystem::path& path) {
 
 Status write_image(const std::filesystem::path& path, const algo::RgbImage& image) {
   const std::string ext = extension_of(path);
-  if (ext == ".png") return write_bytes(path, encode_png(image.width, image.height, 3, image.pixels));
-  if (ext == ".jpg" || ext == ".jpeg") return write_bytes(path, encode_jpeg(image.width, image.height, image.pixels));
+  if (ext == ".png") return write_encoded(path, encode_png(image.width, image.height, 3, image.pixels));
+  if (ext == ".jpg" || ext == ".jpeg") return write_encoded(path, encode_jpeg(image.width, image.height, image.pixels));
   return Error(ErrorCode::invalid_argument, path.string() + ": images are written as .png or .jpg");
 }
 
@@ -41,7 +41,7 @@ Status write_png16(const std::filesystem::path& path, int width, int height, std
   if (pixels.size() != static_cast<std::size_t>(width) * height)
     return Error(ErrorCode::invalid_argument, path.string() + ": pixel count does not match the size");
   if (extension_of(path) != ".png") return Error(ErrorCode::invalid_argument, path.string() + ": 16-bit images are PNG");
-  return write_bytes(path, encode_png16(width, height, pixels));
+  return write_encoded(path, encode_png16(width, height, pixels));
 }
 
 Result<algo::RgbImage> read_image(const std::filesystem::path& path) {

@@ -17,6 +17,9 @@ Status write_image(const std::filesystem::path& path, const algo::RgbImage& imag
 // 16-bit single-channel PNG (depth in millimetres, label ids).
 Status write_png16(const std::filesystem::path& path, int width, int height, std::span<const std::uint16_t> pixels);
 
+// Writes an encoded image file atomically (an encoding error becomes one naming `path`).
+Status write_encoded(const std::filesystem::path& path, const Result<std::vector<std::uint8_t>>& encoded);
+
 // The file's pixels as stored; errors name the file.
 Result<DecodedImage> read_decoded(const std::filesystem::path& path);
 

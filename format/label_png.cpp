@@ -1,6 +1,5 @@
 #include "format/label_png.hpp"
 
-#include "format/atomic_file.hpp"
 #include "format/image_io.hpp"
 
 namespace sm::format {
@@ -8,9 +7,7 @@ namespace sm::format {
 namespace {
 
 Status write_png(const std::filesystem::path& path, int width, int height, int channels, std::span<const std::uint8_t> pixels) {
-  auto bytes = encode_png(width, height, channels, pixels);
-  if (!bytes) return Error(ErrorCode::io, bytes.error().message, path.string());
-  return write_atomically(path, [&](int fd) { return write_all(fd, std::as_bytes(std::span(bytes->data(), bytes->size())), path.string()); });
+  return write_encoded(path, encode_png(width, height, channels, pixels));
 }
 
 Result<DecodedImage> read_png(const std::filesystem::path& path, int channels, const char* expected) {
