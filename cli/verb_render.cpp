@@ -37,7 +37,7 @@ Verb add_render(CLI::App& app, const GlobalOptions& options) {
             Progress rendering(options, "rendering " + args->output);
             auto image = ops::render(store->history().current(), request);
             if (!image) return report(image.error());
-            Status written = format::write_image(args->output, *image);
+            Status written = format::write_image(args->output, *image, format::PngEffort::fast);
             if (!written) return report(written.error());
             rendering.done(std::to_string(image->width) + "×" + std::to_string(image->height));
             return ok;

@@ -70,7 +70,7 @@ Status render_hits(const model::Document& doc, const std::vector<ops::RegionId>&
   }
   auto image = ops::render_vertex_colors(doc, colors, *view, 1280, 960, legend);
   if (!image) return image.error();
-  return format::write_image(path, *image);
+  return format::write_image(path, *image, format::PngEffort::fast);
 }
 
 // The template: --template ids, else the regions under the stroke options.

@@ -80,7 +80,7 @@ Result<CollectReport> collect(const fs::path& work) {
   sheet.tile_width = std::clamp(4000 / columns - sheet.gap, 64, 320);
   sheet.tile_height = sheet.tile_width * 3 / 4;
   sheet.caption_height = std::clamp(sheet.tile_height / 10, 12, 22);
-  SM_TRY(format::write_image(report.contact_sheet, algo::contact_sheet(tiles, sheet)));
+  SM_TRY(format::write_image(report.contact_sheet, algo::contact_sheet(tiles, sheet), format::PngEffort::fast));
   return report;
 }
 

@@ -192,7 +192,12 @@ Result<LocalRunReport> run_locally(const fs::path& work, const LocalRunOptions& 
       e.running = running.size();
       emit(e);
     }
-    if (!reaped && !running.empty()) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    if (!reaped && !running.empty()) {
+      if (workers)
+        workers->wait(10);
+      else
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
   }
   if (stopping()) report.interrupted = true;
   report.wall_seconds = std::chrono::duration<double>(Clock::now() - start).count();

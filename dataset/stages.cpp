@@ -199,7 +199,7 @@ Status run_render(TaskContext& c, const StageParameters& p) {
   request.height = static_cast<int>(*height);
   auto image = ops::render(c.document->current(), request);
   if (!image) return image.error();
-  return format::write_image(c.output / "thumbnail.png", *image);
+  return format::write_image(c.output / "thumbnail.png", *image, format::PngEffort::fast);
 }
 
 Status check_size(const StageParameters& p, const char* name) {

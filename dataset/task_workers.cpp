@@ -1,7 +1,9 @@
 #include "dataset/task_workers.hpp"
 
 #include <fcntl.h>
+#include <poll.h>
 #include <malloc.h>
+#include <sys/mman.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -9,7 +11,10 @@
 #include <climits>
 #include <csignal>
 #include <cstdio>
+#include <cstdint>
+#include <cstdlib>
 #include <cstring>
+#include <vector>
 
 namespace sm::dataset {
 
@@ -41,10 +46,29 @@ bool read_whole(int fd, void* data, std::size_t size) {
   return true;
 }
 
-[[noreturn]] void worker_main(int in, int out, const std::function<int(std::size_t)>& run) {
-  // Freed memory stays in the heap for the next task: its pages are already mapped.
+// The heap the worker's tasks will share, kept and backed by huge pages where the kernel allows
+// them (transparent huge pages in "madvise" mode, Debian's default). Freed memory stays in the
+// heap for the next task, its pages already mapped. The first task still touches every page
+// of its working set once: on the test VM a fresh 4 KiB page costs about 16 µs, and a
+// 100k-vertex task touches 11,000 of them (0.18 s, twice a later task's time); a 2 MiB page
+// takes 512 of them in one fault.
+void prepare_heap() {
+  constexpr std::size_t kHuge = std::size_t{2} << 20, kGrowth = std::size_t{64} << 20;
   mallopt(M_MMAP_THRESHOLD, 32 << 20);
   mallopt(M_TRIM_THRESHOLD, 1 << 30);
+  mallopt(M_TOP_PAD, static_cast<int>(kGrowth));  // the heap grows 64 MiB at a time
+  // A block larger than the runner's free chunks comes from the top of the heap, which grows
+  // by the pad: the fresh range after it is advised before anything touches it.
+  void* block = std::malloc(8 * kHuge);
+  if (!block) return;
+  const auto begin = (reinterpret_cast<std::uintptr_t>(block) + kHuge - 1) & ~(kHuge - 1);
+  const auto end = reinterpret_cast<std::uintptr_t>(::sbrk(0)) & ~(kHuge - 1);
+  if (end > begin) ::madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
+  std::free(block);
+}
+
+[[noreturn]] void worker_main(int in, int out, const std::function<int(std::size_t)>& run) {
+  prepare_heap();
   Request request;
   while (read_whole(in, &request, sizeof request)) {
     request.log[sizeof request.log - 1] = 0;
@@ -155,6 +179,13 @@ std::optional<ChildExit> TaskWorkers::poll(std::size_t slot) {
   auto last = reply();  // it may have answered just before it ended
   retire(w);
   return last ? last : exit;
+}
+
+void TaskWorkers::wait(int timeout_ms) const {
+  std::vector<pollfd> replies;
+  for (const auto& w : workers_)
+    if (w.from >= 0) replies.push_back(pollfd{w.from, POLLIN, 0});
+  (void)::poll(replies.data(), replies.size(), timeout_ms);  // a signal or nothing to wait on: the caller polls anyway
 }
 
 void TaskWorkers::kill_all(int signal) {

@@ -34,6 +34,9 @@ class TaskWorkers {
   // How the slot's task ended, once it has: the exit code its worker reported (with the task's
   // own peak resident set), or how the worker died.
   std::optional<ChildExit> poll(std::size_t slot);
+  // Blocks until a worker replies or ends, or `timeout_ms` passes: the runner hands out the
+  // next task the moment one ends instead of on its next 10 ms tick (5 % of a 0.1 s task).
+  void wait(int timeout_ms) const;
   void kill_all(int signal);
 
  private:

@@ -53,11 +53,11 @@ Result<DecodedImage> decode_png(std::span<const std::uint8_t> file, const std::s
   return out;
 }
 
+// Encoded once, into a buffer of libpng's upper bound for the image (asking for the size first
+// would compress the image twice; deflate is most of a PNG write's time).
 Result<std::vector<std::uint8_t>> write_png(png_image& image, const void* pixels, const char* what) {
-  png_alloc_size_t size = 0;
-  if (!png_image_write_to_memory(&image, nullptr, &size, 0, pixels, 0, nullptr))
-    return Error(ErrorCode::io, std::string("cannot encode the ") + what + " PNG: " + image.message);
-  std::vector<std::uint8_t> bytes(size);
+  std::vector<std::uint8_t> bytes(PNG_IMAGE_PNG_SIZE_MAX(image));
+  png_alloc_size_t size = bytes.size();
   if (!png_image_write_to_memory(&image, bytes.data(), &size, 0, pixels, 0, nullptr))
     return Error(ErrorCode::io, std::string("cannot encode the ") + what + " PNG: " + image.message);
   bytes.resize(size);
@@ -227,12 +227,14 @@ Result<DecodedImage> decode_image(std::span<const std::uint8_t> file, const std:
   return Error(ErrorCode::corrupt_data, what + " is not a readable image (neither PNG, JPEG nor PGM)");
 }
 
-Result<std::vector<std::uint8_t>> encode_png(int width, int height, int channels, std::span<const std::uint8_t> pixels) {
+Result<std::vector<std::uint8_t>> encode_png(int width, int height, int channels, std::span<const std::uint8_t> pixels,
+                                             PngEffort effort) {
   if (!valid_size(width, height) || (channels != 1 && channels != 3 && channels != 4) ||
       pixels.size() != static_cast<std::size_t>(width) * height * static_cast<std::size_t>(channels))
     return Error(ErrorCode::invalid_argument, "the pixels do not match the image's size");
   const png_uint_32 format = channels == 1 ? PNG_FORMAT_GRAY : channels == 3 ? PNG_FORMAT_RGB : PNG_FORMAT_RGBA;
   png_image image = png_header(width, height, format);
+  if (effort == PngEffort::fast) image.flags |= PNG_IMAGE_FLAG_FAST;
   return write_png(image, pixels.data(), "8-bit");
 }
 

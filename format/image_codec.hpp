@@ -25,8 +25,14 @@ struct DecodedImage {
 // 8 or 16 bits: some RGB-D sequences keep depth so). Errors name `what`.
 Result<DecodedImage> decode_image(std::span<const std::uint8_t> file, const std::string& what);
 
+// How hard a PNG's deflate works. `fast` (no row filters, a low zlib level) takes about a third
+// of the time and suits rendered pictures of flat colours, which it compresses as well (the
+// contact sheet of 20 scenes: 597 KB against 610 KB); photographs grow by about a third with it.
+enum class PngEffort { compact, fast };
+
 // PNG of 8-bit 1/3/4-channel or 16-bit 1-channel pixels.
-Result<std::vector<std::uint8_t>> encode_png(int width, int height, int channels, std::span<const std::uint8_t> pixels);
+Result<std::vector<std::uint8_t>> encode_png(int width, int height, int channels, std::span<const std::uint8_t> pixels,
+                                             PngEffort effort = PngEffort::compact);
 Result<std::vector<std::uint8_t>> encode_png16(int width, int height, std::span<const std::uint16_t> pixels);
 // Baseline JPEG of 8-bit RGB pixels.
 Result<std::vector<std::uint8_t>> encode_jpeg(int width, int height, std::span<const std::uint8_t> rgb, int quality = 95);

@@ -30,9 +30,9 @@ Result<DecodedImage> read_decoded(const std::filesystem::path& path) {
   return decode_image(std::span(reinterpret_cast<const std::uint8_t*>(data->data()), data->size()), path.string());
 }
 
-Status write_image(const std::filesystem::path& path, const algo::RgbImage& image) {
+Status write_image(const std::filesystem::path& path, const algo::RgbImage& image, PngEffort effort) {
   const std::string ext = extension_of(path);
-  if (ext == ".png") return write_encoded(path, encode_png(image.width, image.height, 3, image.pixels));
+  if (ext == ".png") return write_encoded(path, encode_png(image.width, image.height, 3, image.pixels, effort));
   if (ext == ".jpg" || ext == ".jpeg") return write_encoded(path, encode_jpeg(image.width, image.height, image.pixels));
   return Error(ErrorCode::invalid_argument, path.string() + ": images are written as .png or .jpg");
 }

@@ -12,8 +12,8 @@
 
 namespace sm::format {
 
-// 8-bit RGB as PNG (or JPEG when the path ends in .jpg/.jpeg).
-Status write_image(const std::filesystem::path& path, const algo::RgbImage& image);
+// 8-bit RGB as PNG (or JPEG when the path ends in .jpg/.jpeg). Renders pass PngEffort::fast.
+Status write_image(const std::filesystem::path& path, const algo::RgbImage& image, PngEffort effort = PngEffort::compact);
 // 16-bit single-channel PNG (depth in millimetres, label ids).
 Status write_png16(const std::filesystem::path& path, int width, int height, std::span<const std::uint16_t> pixels);
 

@@ -27,16 +27,18 @@ std::vector<std::uint8_t> ramp(std::size_t n) {
 }  // namespace
 
 TEST_CASE("IMG-1 8-bit grey, RGB and RGBA PNGs and 16-bit grey PNGs read back exactly as written") {
-  for (const int channels : {1, 3, 4}) {
-    CAPTURE(channels);
-    const auto pixels = ramp(static_cast<std::size_t>(37 * 23 * channels));
-    const DecodedImage back = decoded(format::encode_png(37, 23, channels, pixels));
-    CHECK(back.width == 37);
-    CHECK(back.height == 23);
-    CHECK(back.channels == channels);
-    CHECK(back.bits == 8);
-    CHECK(back.bytes == pixels);
-  }
+  for (const auto effort : {format::PngEffort::compact, format::PngEffort::fast})
+    for (const int channels : {1, 3, 4}) {
+      CAPTURE(channels);
+      CAPTURE(effort == format::PngEffort::fast);
+      const auto pixels = ramp(static_cast<std::size_t>(37 * 23 * channels));
+      const DecodedImage back = decoded(format::encode_png(37, 23, channels, pixels, effort));
+      CHECK(back.width == 37);
+      CHECK(back.height == 23);
+      CHECK(back.channels == channels);
+      CHECK(back.bits == 8);
+      CHECK(back.bytes == pixels);
+    }
   std::vector<std::uint16_t> depth(64 * 48);
   for (std::size_t i = 0; i < depth.size(); ++i) depth[i] = static_cast<std::uint16_t>(i * 977);  // every bit in use
   const DecodedImage back = decoded(format::encode_png16(64, 48, depth));
