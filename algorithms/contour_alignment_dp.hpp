@@ -4,9 +4,11 @@
 // so as to minimise
 //   Σ m_i(f_i) + κ₁ Σ ‖f_i − f_{i−1}‖ + κ₂ Σ cos(f_i − f_{i−1}, f_{i−2} − f_{i−1}).
 // The smoothness term spans three points, so the state is the pair (f_{i−1}, f_i): O(n·k³).
-// A closed contour adds the terms that wrap around (i = 0 after n − 1); it is solved by an open
-// pass, then a pass started halfway round with its first two choices fixed to the open pass's
-// there, which is exact given that pair (spec/frames2d.md FR2D-12).
+// A closed contour adds the terms that wrap around (i = 0 after n − 1). Where two consecutive
+// points have one candidate each (on the frame's border) the pair there is forced, and one pass
+// started at it is the exact optimum; otherwise an open pass, then a pass started halfway round
+// with its first two choices fixed to the open pass's there, exact given that pair
+// (spec/frames2d.md FR2D-12).
 
 #include <cstdint>
 #include <span>
@@ -35,6 +37,12 @@ struct ContourDpResult {
 };
 
 ContourDpResult solve_contour_dp(const ContourDpProblem& problem);
+
+// The instruction sets the DP's kernels may use: the widest the CPU has (AVX-512, AVX2, chosen
+// at run time; the default) or the x86-64 baseline's SSE2. Every set gives the same choices and
+// costs bit for bit; the switch lets tests check that on any machine. Process-wide.
+enum class ContourDpKernels { widest, baseline };
+void set_contour_dp_kernels(ContourDpKernels kernels);
 
 // The objective of a choice (as solve_contour_dp minimises it), for checks and brute force.
 double contour_dp_objective(const ContourDpProblem& problem, std::span<const std::uint32_t> choice);

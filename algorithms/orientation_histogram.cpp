@@ -10,32 +10,57 @@
 namespace sm::algo {
 
 OrientationHistograms::OrientationHistograms(int half_window, int bins) : half_(std::max(half_window, 1)), bins_(std::max(bins, 1)) {
+  const int side = 2 * half_ + 1;
+  sector_.assign(static_cast<std::size_t>(side) * static_cast<std::size_t>(side), bins_);  // the centre: the spare counter
   for (int dy = -half_; dy <= half_; ++dy)
     for (int dx = -half_; dx <= half_; ++dx) {
       if (dx == 0 && dy == 0) continue;
       double angle = std::atan2(static_cast<double>(dy), static_cast<double>(dx));
       if (angle < 0) angle += 2 * std::numbers::pi;
-      const int bin = std::min(bins_ - 1, static_cast<int>(angle / (2 * std::numbers::pi) * bins_));
-      offsets_.push_back({dx, dy, bin});
+      sector_[static_cast<std::size_t>(dy + half_) * static_cast<std::size_t>(side) + static_cast<std::size_t>(dx + half_)] =
+          std::min(bins_ - 1, static_cast<int>(angle / (2 * std::numbers::pi) * bins_));
     }
 }
 
+// Row by row, sixteen pixels tested at a time: a window holds a few dozen points of a contour
+// or an edge map among its 441 pixels, so the set ones are found by their bit masks and only
+// they are binned (about a quarter of the time of testing every offset).
 void OrientationHistograms::at(std::span<const std::uint8_t> occupied, int width, int height, int x, int y,
                                float* out) const {
-  std::fill(out, out + bins_, 0.0f);
-  int count = 0;
-  const bool interior = x >= half_ && y >= half_ && x + half_ < width && y + half_ < height;
-  for (const Offset& o : offsets_) {
-    const int qx = x + o.dx, qy = y + o.dy;
-    if (!interior && (qx < 0 || qy < 0 || qx >= width || qy >= height)) continue;
-    if (occupied[static_cast<std::size_t>(qy) * static_cast<std::size_t>(width) + static_cast<std::size_t>(qx)]) {
-      out[o.bin] += 1.0f;
-      ++count;
+  std::vector<int>& counts = counts_buffer();
+  counts.assign(static_cast<std::size_t>(bins_) + 1, 0);  // + the spare counter of the centre
+  const int side = 2 * half_ + 1;
+  const int x0 = std::max(0, x - half_), x1 = std::min(width - 1, x + half_);
+  for (int qy = std::max(0, y - half_); qy <= std::min(height - 1, y + half_); ++qy) {
+    const std::uint8_t* row = occupied.data() + static_cast<std::size_t>(qy) * static_cast<std::size_t>(width);
+    const int* sector = sector_.data() + static_cast<std::size_t>(qy - y + half_) * static_cast<std::size_t>(side) + half_ - x;
+    int qx = x0;
+#if defined(__SSE2__)
+    const __m128i zero = _mm_setzero_si128();
+    for (; qx + 16 <= x1 + 1; qx += 16) {
+      unsigned set = static_cast<unsigned>(
+                         _mm_movemask_epi8(_mm_cmpeq_epi8(_mm_loadu_si128(reinterpret_cast<const __m128i*>(row + qx)), zero))) ^
+                     0xffffu;
+      while (set) {
+        ++counts[static_cast<std::size_t>(sector[qx + __builtin_ctz(set)])];
+        set &= set - 1;
+      }
     }
+#endif
+    for (; qx <= x1; ++qx)
+      if (row[qx]) ++counts[static_cast<std::size_t>(sector[qx])];
   }
+  int count = 0;
+  for (int b = 0; b < bins_; ++b) count += counts[static_cast<std::size_t>(b)];
+  std::fill(out, out + bins_, 0.0f);
   if (count == 0) return;
   const float inv = 1.0f / static_cast<float>(count);
-  for (int b = 0; b < bins_; ++b) out[b] *= inv;
+  for (int b = 0; b < bins_; ++b) out[b] = static_cast<float>(counts[static_cast<std::size_t>(b)]) * inv;
+}
+
+std::vector<int>& OrientationHistograms::counts_buffer() {
+  thread_local std::vector<int> counts;
+  return counts;
 }
 
 float chi_square(const float* a, const float* b, int bins) {

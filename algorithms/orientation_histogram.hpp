@@ -21,11 +21,11 @@ class OrientationHistograms {
   void at(std::span<const std::uint8_t> occupied, int width, int height, int x, int y, float* out) const;
 
  private:
-  struct Offset {
-    int dx, dy, bin;
-  };
+  static std::vector<int>& counts_buffer();  // per thread
   int half_ = 10, bins_ = 16;
-  std::vector<Offset> offsets_;  // every offset of the window but (0, 0), with its sector
+  // The sector of every offset of the window, row by row; the centre's is `bins`, a spare
+  // counter that is not part of the histogram.
+  std::vector<int> sector_;
 };
 
 // χ²(a, b) = ½ Σ (a_k − b_k)² / (a_k + b_k) over bins where a_k + b_k > 0: in [0, 1] for

@@ -130,23 +130,35 @@ algo::ContourDpProblem alignment_like_problem(std::mt19937& rng, std::size_t n, 
 
 }  // namespace
 
-TEST_CASE("FR2D-19: the fast DP step equals the plain O(n·k³) recurrence on alignment-sized problems") {
-  std::mt19937 rng(19);
-  for (int trial = 0; trial < 24; ++trial) {
-    const std::size_t n = 12 + static_cast<std::size_t>(trial) * 3, k = 1 + static_cast<std::size_t>(trial * 7 % 30);
-    const float k1 = trial % 3 == 0 ? 0.0f : 0.1f, k2 = trial % 4 == 1 ? 0.0f : 3.0f;
-    const auto p = alignment_like_problem(rng, n, k, k1, k2, true);
-    REQUIRE(p.validate().empty());
-    CAPTURE(trial);
-    auto as_open = p;
-    as_open.closed = false;  // so that the result's cost is the open objective
-    const auto open = algo::solve_contour_dp_from(as_open, 0, false, nullptr);
-    CHECK(open.cost == doctest::Approx(reference_dp(p, 0, false, nullptr)).epsilon(1e-5));
-    const std::size_t start = n / 2;
-    const std::uint32_t fixed[2] = {open.choice[start], open.choice[(start + 1) % n]};
-    const auto pinned = algo::solve_contour_dp_from(p, start, true, fixed);
-    CHECK(pinned.cost == doctest::Approx(reference_dp(p, start, true, fixed)).epsilon(1e-5));
+TEST_CASE("FR2D-19: the fast DP step equals the plain O(n·k³) recurrence on alignment-sized problems, with every kernel set") {
+  for (const auto kernels : {algo::ContourDpKernels::widest, algo::ContourDpKernels::baseline}) {
+    CAPTURE(kernels == algo::ContourDpKernels::widest);
+    std::mt19937 rng(19);
+    for (int trial = 0; trial < 24; ++trial) {
+      const std::size_t n = 12 + static_cast<std::size_t>(trial) * 3, k = 1 + static_cast<std::size_t>(trial * 7 % 30);
+      const float k1 = trial % 3 == 0 ? 0.0f : 0.1f, k2 = trial % 4 == 1 ? 0.0f : 3.0f;
+      const auto p = alignment_like_problem(rng, n, k, k1, k2, true);
+      REQUIRE(p.validate().empty());
+      CAPTURE(trial);
+      auto as_open = p;
+      as_open.closed = false;  // so that the result's cost is the open objective
+      algo::set_contour_dp_kernels(kernels);
+      const auto open = algo::solve_contour_dp_from(as_open, 0, false, nullptr);
+      CHECK(open.cost == doctest::Approx(reference_dp(p, 0, false, nullptr)).epsilon(1e-5));
+      const std::size_t start = n / 2;
+      const std::uint32_t fixed[2] = {open.choice[start], open.choice[(start + 1) % n]};
+      const auto pinned = algo::solve_contour_dp_from(p, start, true, fixed);
+      CHECK(pinned.cost == doctest::Approx(reference_dp(p, start, true, fixed)).epsilon(1e-5));
+      // The kernel sets agree bit for bit, choices and costs.
+      const auto whole = algo::solve_contour_dp(p);
+      algo::set_contour_dp_kernels(kernels == algo::ContourDpKernels::widest ? algo::ContourDpKernels::baseline
+                                                                              : algo::ContourDpKernels::widest);
+      const auto other = algo::solve_contour_dp(p);
+      CHECK(whole.choice == other.choice);
+      CHECK(whole.cost == other.cost);
+    }
   }
+  algo::set_contour_dp_kernels(algo::ContourDpKernels::widest);
 }
 
 TEST_CASE("FR2D-12: the open-contour DP equals brute force on small cases, with every combination of terms") {
@@ -181,6 +193,32 @@ TEST_CASE("FR2D-12: the closed-contour DP is exact given its fixed pair and neve
     const auto open = algo::solve_contour_dp_from(p, 0, false, nullptr);
     CHECK(r.cost >= brute_force(p) - 1e-4);
     CHECK(r.cost <= algo::contour_dp_objective(p, open.choice) + 1e-4);
+  }
+}
+
+TEST_CASE("FR2D-12: two consecutive points of one candidate force the pair there: the closed DP is the exact optimum") {
+  std::mt19937 rng(23);
+  for (int trial = 0; trial < 40; ++trial) {
+    const std::size_t n = 4 + static_cast<std::size_t>(trial % 5);
+    auto p = random_problem(rng, n, 0.1f, 3.0f, true);
+    // Points i and i + 1 (cyclically) keep only their first candidate, as on the frame's border.
+    const std::size_t i = static_cast<std::size_t>(trial) % n, next = (i + 1) % n;
+    algo::ContourDpProblem forced = p;
+    forced.first = {0};
+    forced.x.clear(), forced.y.clear(), forced.cost.clear();
+    for (std::size_t q = 0; q < n; ++q) {
+      const std::uint32_t end = q == i || q == next ? p.first[q] + 1 : p.first[q + 1];
+      for (std::uint32_t c = p.first[q]; c < end; ++c) {
+        forced.x.push_back(p.x[c]);
+        forced.y.push_back(p.y[c]);
+        forced.cost.push_back(p.cost[c]);
+      }
+      forced.first.push_back(static_cast<std::uint32_t>(forced.cost.size()));
+    }
+    CAPTURE(trial);
+    const auto r = algo::solve_contour_dp(forced);
+    CHECK(r.cost == doctest::Approx(brute_force(forced)).epsilon(1e-5));
+    CHECK(r.cost == doctest::Approx(algo::contour_dp_objective(forced, r.choice)));
   }
 }
 

@@ -2,6 +2,8 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <numbers>
+#include <random>
 #include <set>
 
 #include "algorithms/contour_trace.hpp"
@@ -94,6 +96,40 @@ TEST_CASE("FR2D-13: orientation histograms sum to 1 and χ² is 0 for equal, 1 f
   CHECK(algo::chi_square(a.data(), c.data(), 16) == doctest::Approx(1.0));
   std::vector<float> empty(16, 0.0f);
   CHECK(algo::chi_square(a.data(), empty.data(), 16) == doctest::Approx(1.0));
+}
+
+TEST_CASE("FR2D-13: the histogram equals a count over every offset of the window, inside and at the border") {
+  // Random sparse and dense sets, windows narrower and wider than the sixteen pixels tested at once.
+  std::mt19937 rng(13);
+  for (const int half : {3, 10, 20})
+    for (const double density : {0.05, 0.5}) {
+      const int w = 53, h = 37;
+      std::bernoulli_distribution point(density);
+      std::vector<std::uint8_t> set(static_cast<std::size_t>(w * h));
+      for (auto& v : set) v = point(rng) ? 1 : 0;
+      const algo::OrientationHistograms hist(half, 16);
+      std::vector<float> got(16);
+      for (const auto& where : {std::pair{0, 0}, {w - 1, h - 1}, {26, 18}, {2, 30}, {50, 1}, {half, half}}) {
+        const int x = where.first, y = where.second;
+        CAPTURE(half);
+        CAPTURE(x);
+        CAPTURE(y);
+        std::vector<int> count(16, 0);
+        int total = 0;
+        for (int dy = -half; dy <= half; ++dy)
+          for (int dx = -half; dx <= half; ++dx) {
+            const int qx = x + dx, qy = y + dy;
+            if ((dx == 0 && dy == 0) || qx < 0 || qy < 0 || qx >= w || qy >= h || !set[static_cast<std::size_t>(qy * w + qx)]) continue;
+            double angle = std::atan2(static_cast<double>(dy), static_cast<double>(dx));
+            if (angle < 0) angle += 2 * std::numbers::pi;
+            ++count[static_cast<std::size_t>(std::min(15, static_cast<int>(angle / (2 * std::numbers::pi) * 16)))];
+            ++total;
+          }
+        hist.at(set, w, h, x, y, got.data());
+        for (int b = 0; b < 16; ++b)
+          CHECK(got[static_cast<std::size_t>(b)] == (total ? static_cast<float>(count[static_cast<std::size_t>(b)]) * (1.0f / static_cast<float>(total)) : 0.0f));
+      }
+    }
 }
 
 TEST_CASE("FR2D-11: every contour of a large irregular region is walked once, not around and around") {
