@@ -2,6 +2,7 @@
 
 #include <opencv2/imgproc.hpp>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_invoke.h>
 
 #include <algorithm>
 #include <cmath>
@@ -102,20 +103,24 @@ ContourAlignmentResult align_contours(int width, int height, std::span<const std
     }
   const auto bins = static_cast<std::size_t>(o.bins);
   std::vector<float> edge_hist(o.local_shape ? edge_pixels.size() * bins : 0);
-  if (o.local_shape)
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, edge_pixels.size(), 512), [&](const auto& r) {
-      for (std::size_t e = r.begin(); e != r.end(); ++e)
-        histograms.at(edges, width, height, static_cast<int>(edge_pixels[e] % static_cast<std::size_t>(width)),
-                      static_cast<int>(edge_pixels[e] / static_cast<std::size_t>(width)), edge_hist.data() + e * bins);
-    });
-
-  // Distance of every pixel to the nearest edge pixel, for the edge gate.
+  // And the distance of every pixel to the nearest edge pixel, for the edge gate: OpenCV's
+  // transform is one thread's work, done while the others compute histograms.
   cv::Mat edge_distance;
-  if (o.edge_gate) {
-    cv::Mat not_edge(height, width, CV_8UC1);
-    for (std::size_t p = 0; p < npix; ++p) not_edge.data[p] = edges[p] ? 0 : 255;
-    cv::distanceTransform(not_edge, edge_distance, cv::DIST_L2, 3);
-  }
+  tbb::parallel_invoke(
+      [&] {
+        if (o.local_shape)
+          tbb::parallel_for(tbb::blocked_range<std::size_t>(0, edge_pixels.size(), 512), [&](const auto& r) {
+            for (std::size_t e = r.begin(); e != r.end(); ++e)
+              histograms.at(edges, width, height, static_cast<int>(edge_pixels[e] % static_cast<std::size_t>(width)),
+                            static_cast<int>(edge_pixels[e] / static_cast<std::size_t>(width)), edge_hist.data() + e * bins);
+          });
+      },
+      [&] {
+        if (!o.edge_gate) return;
+        cv::Mat not_edge(height, width, CV_8UC1);
+        for (std::size_t p = 0; p < npix; ++p) not_edge.data[p] = edges[p] ? 0 : 255;
+        cv::distanceTransform(not_edge, edge_distance, cv::DIST_L2, 3);
+      });
   // Mean distance to the edges of the outline of `inside` (a box of the frame at x0, y0).
   const auto outline_distance = [&](const std::vector<std::uint8_t>& inside, int x0, int y0, int w, int h) {
     double sum = 0;
@@ -135,14 +140,20 @@ ContourAlignmentResult align_contours(int width, int height, std::span<const std
   };
 
   // The objects and their boxes.
+  // (Neighbouring pixels mostly share a label: the last one's object is kept at hand rather than
+  // looked up again for every pixel.)
   std::map<std::int32_t, Object> by_label;
+  Object* last = nullptr;
   for (int y = 0; y < height; ++y)
     for (int x = 0; x < width; ++x) {
       const std::int32_t l = labels[at(x, y)];
       if (l < 0) continue;
-      auto [it, fresh] = by_label.try_emplace(l);
-      Object& ob = it->second;
-      if (fresh) ob = {l, x, y, x, y, 0};
+      if (!last || last->label != l) {
+        auto [it, fresh] = by_label.try_emplace(l);
+        if (fresh) it->second = {l, x, y, x, y, 0};
+        last = &it->second;
+      }
+      Object& ob = *last;
       ob.x0 = std::min(ob.x0, x), ob.y0 = std::min(ob.y0, y), ob.x1 = std::max(ob.x1, x), ob.y1 = std::max(ob.y1, y);
       ++ob.pixels;
     }
