@@ -323,12 +323,13 @@ void FramePanel::start_projection() {
     ops::Change change = background_change(parent, meta);
     ops::ChangeBuilder builder(doc, change.id);  // entity ids derive from the id the change will carry
     auto report = ops::project_masks(builder, request, format::frame_image_source(folder, builder.document()),
-                                     [&control](std::size_t done, std::size_t total) { control.progress(done, total); });
-    if (report) {
+                                     [&control](std::size_t done, std::size_t total) { control.progress(done, total); },
+                                     &control.cancel);
+    if (report && !report->cancelled) {
       outcome->report = *report;
       change.ops = builder.finish();
       outcome->change = std::move(change);
-    } else {
+    } else if (!report) {
       outcome->error = report.error();
     }
     CallAfter([this, outcome] { projection_done(outcome); });
@@ -341,10 +342,10 @@ void FramePanel::start_projection() {
 
 void FramePanel::cancel_projection() {
   if (!job_) return;
-  // ops::project_masks cannot stop midway: its result is dropped when it arrives.
+  // ops::project_masks stops after the frames under way; nothing of it is kept.
   job_cancelled_ = true;
   job_->cancel();
-  if (hooks_.status) hooks_.status("Projection cancelled: its result will be discarded");
+  if (hooks_.status) hooks_.status("Projection cancelled");
 }
 
 void FramePanel::on_tick(wxTimerEvent&) {

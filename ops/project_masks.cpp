@@ -116,7 +116,7 @@ Result<model::Mask> FrameProjector::to_mask(int width, int height, std::span<con
 }
 
 Result<ProjectReport> project_masks(ChangeBuilder& b, const ProjectRequest& request, const FrameImageSource& images,
-                                    const FrameProgress& progress) {
+                                    const FrameProgress& progress, const std::atomic<bool>* cancel) {
   if (auto problem = request.validate(); !problem.empty()) return Error(ErrorCode::invalid_argument, problem);
   const auto start = std::chrono::steady_clock::now();
   auto projector = FrameProjector::create(b.document());
@@ -134,6 +134,7 @@ Result<ProjectReport> project_masks(ChangeBuilder& b, const ProjectRequest& requ
   tbb::parallel_for(std::size_t{0}, frames->size(), std::size_t{1}, [&](std::size_t i) {
     const std::size_t position = (*frames)[i];
     Done& d = done[i];
+    if (cancel && cancel->load(std::memory_order_relaxed)) return;
     auto run = [&]() -> Status {
       auto img = projector->images_for(position, request, images, request.align);
       if (!img) return img.error();
@@ -159,6 +160,10 @@ Result<ProjectReport> project_masks(ChangeBuilder& b, const ProjectRequest& requ
     }
   });
   ProjectReport report;
+  if (cancel && cancel->load()) {
+    report.cancelled = true;
+    return report;
+  }
   for (std::size_t i = 0; i < done.size(); ++i) {
     if (done[i].error) return *done[i].error;
     const FrameId id = b.document().frames()[(*frames)[i]].id;

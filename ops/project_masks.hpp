@@ -3,6 +3,7 @@
 // into its frames (depth-tested, optionally checked against the sensor depth and filtered), and
 // optionally aligned to the colour images' edges; recorded as one change of SetMask ops.
 
+#include <atomic>
 #include <functional>
 #include <string>
 #include <vector>
@@ -67,10 +68,13 @@ class FrameProjector {
 struct ProjectReport {
   std::size_t frames = 0, objects = 0, contours = 0;
   double seconds = 0;
+  bool cancelled = false;  // `cancel` was raised: frames not yet started were skipped, nothing was added
 };
 
 // Projects (and aligns) the requested frames, both cores at work, and adds one SetMask per frame.
+// Raising `cancel` (from any thread) stops it after the frames under way: the report says
+// cancelled and the builder is left as it was.
 Result<ProjectReport> project_masks(ChangeBuilder& b, const ProjectRequest& request, const FrameImageSource& images,
-                                    const FrameProgress& progress = {});
+                                    const FrameProgress& progress = {}, const std::atomic<bool>* cancel = nullptr);
 
 }  // namespace sm::ops

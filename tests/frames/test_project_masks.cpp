@@ -2,6 +2,8 @@
 // and mask edits (spec/frames2d.md FR2D-1 … FR2D-5, FR2D-14, FR2D-20, FR2D-30).
 #include <doctest/doctest.h>
 
+#include <atomic>
+
 #include <optional>
 
 #include "algorithms/oce.hpp"
@@ -161,6 +163,32 @@ TEST_CASE("FR2D-1: project records one SetMask per frame as one change, which un
   CHECK(doc.mask(doc.frames()[2].id) != nullptr);
   REQUIRE(h.undo({"test", 0, "Undo", ""}));
   CHECK(h.current().masks().empty());
+}
+
+TEST_CASE("FR2D-6: a projection cancelled midway stops after the frames under way and adds nothing") {
+  const auto g = make(25, 6, 2.0, 0.0, 160);
+  for (const bool before : {true, false}) {
+    CAPTURE(before);
+    ops::History h = *g.truth;
+    ops::ProjectRequest request;
+    request.align = true;
+    std::atomic<bool> cancel{before};
+    std::size_t heard = 0;
+    ops::ProjectReport report;
+    auto done = h.edit({"test", 0, "Project", ""}, [&](ops::ChangeBuilder& b) -> Status {
+      // Raised as the first frame finishes (the app's Cancel button, from another thread).
+      auto r = ops::project_masks(b, request, memory_images(g), [&](std::size_t, std::size_t) { ++heard, cancel = true; }, &cancel);
+      if (!r) return r.error();
+      report = *r;
+      return {};
+    });
+    CHECK((!done || *done == nullptr || (*done)->ops.empty()));  // no change, or an empty one
+    CHECK(report.cancelled);
+    CHECK(report.frames == 0);
+    CHECK(heard < 6);  // the frames not yet started were skipped
+    if (before) CHECK(heard == 0);
+    CHECK(h.current().masks().empty());
+  }
 }
 
 TEST_CASE("FR2D-5: frames missing images or with mismatched sizes give a clear error") {
