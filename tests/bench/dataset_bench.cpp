@@ -1,7 +1,7 @@
 // The local dataset runner (spec/dataset.md): 20 generated 100k-vertex scenes through import,
 // segment, export and render, sequentially (-j 1, the baseline) and with -j 2; the throughput
 // ratio against the target of 1.8 on a 2-core machine, and the peak resident set per task.
-// --quick: 4 scenes of 20k vertices.
+// Three rounds side by side, medians reported. --quick: 4 scenes of 20k vertices, one round.
 #include <sched.h>
 #include <sys/resource.h>
 
@@ -125,33 +125,62 @@ int main(int argc, char** argv) {
   if (!dataset::single_threaded()) std::printf("note: this process has threads, so the runner execs its tasks\n");
 
   const double load_before = load_average();
-  const Run sequential = run(dataset_dir, root / "work_j1", 1);
-  const Run parallel = run(dataset_dir, root / "work_j2", 2);
-  // The same sequential run with every task on one core: what -j 2 gains over tasks that do
-  // not parallelise inside (a task's segmentation and rendering use both cores otherwise).
-  const Run one_core = on_one_cpu([&] { return run(dataset_dir, root / "work_j1_one_core", 1); });
+  // Rounds of the three runs side by side (this VM's speed drifts by 10–30 % from minute to
+  // minute): each ratio is taken within a round, and the figures are medians over the rounds.
+  const int rounds = quick ? 1 : 3;
+  std::vector<double> wall_j1, wall_j2, wall_one, ratio, ratio_one, busy_j1, busy_j2, sum_j1, sum_j2, sum_one;
+  std::vector<double> tasks_j1, tasks_j2, peaks;
+  const auto sum = [](const std::vector<double>& v) {
+    double t = 0;
+    for (const double x : v) t += x;
+    return t;
+  };
+  for (int r = 0; r < rounds; ++r) {
+    const std::string round = std::to_string(r);
+    const Run sequential = run(dataset_dir, root / ("work_j1_" + round), 1);
+    const Run parallel = run(dataset_dir, root / ("work_j2_" + round), 2);
+    // The same sequential run with every task on one core: what -j 2 gains over tasks that do
+    // not parallelise inside (a task's segmentation and rendering use both cores otherwise).
+    const Run one_core = on_one_cpu([&] { return run(dataset_dir, root / ("work_j1_one_core_" + round), 1); });
+    wall_j1.push_back(sequential.wall), wall_j2.push_back(parallel.wall), wall_one.push_back(one_core.wall);
+    ratio.push_back(sequential.wall / parallel.wall), ratio_one.push_back(one_core.wall / parallel.wall);
+    // The sequential run already keeps `cpu / wall` cores busy; -j 2 can at most keep both busy
+    // with the same work, so its ratio is bounded by 2 / (cpu / wall) of the sequential run.
+    busy_j1.push_back(sequential.cpu / sequential.wall), busy_j2.push_back(parallel.cpu / parallel.wall);
+    // The tasks' own time, summed: how much slower a task runs beside another (-j 2) than alone.
+    sum_j1.push_back(sum(sequential.task_seconds)), sum_j2.push_back(sum(parallel.task_seconds));
+    sum_one.push_back(sum(one_core.task_seconds));
+    tasks_j1.insert(tasks_j1.end(), sequential.task_seconds.begin(), sequential.task_seconds.end());
+    tasks_j2.insert(tasks_j2.end(), parallel.task_seconds.begin(), parallel.task_seconds.end());
+    peaks.insert(peaks.end(), parallel.peak_mib.begin(), parallel.peak_mib.end());
+  }
   const double load_after = load_average();
-  const double speedup = sequential.wall / parallel.wall;
-  // The sequential run already keeps `cpu / wall` cores busy; -j 2 can at most keep both busy
-  // with the same work, so its ratio is bounded by 2 / (cpu / wall) of the sequential run.
-  const double busy_j1 = sequential.cpu / sequential.wall, busy_j2 = parallel.cpu / parallel.wall;
 
   bench::Report report("dataset");
   const std::string tag = std::to_string(scenes) + "x" + std::to_string(vertices / 1000) + "k";
-  report.figure("run_" + tag + "_j1_wall (baseline)", sequential.wall, "s");
-  report.figure("run_" + tag + "_j2_wall", parallel.wall, "s");
-  report.figure("throughput_j1", static_cast<double>(scenes) / sequential.wall, "scn/s");
-  report.figure("throughput_j2", static_cast<double>(scenes) / parallel.wall, "scn/s");
-  report.figure("throughput_j2_over_j1", speedup, "x", 1.8, "higher");
-  report.figure("cores_busy_j1", busy_j1, "cores");
-  report.figure("cores_busy_j2", busy_j2, "cores");
-  report.figure("ratio_bound_2_over_busy_j1", 2.0 / busy_j1, "x");
-  report.figure("run_" + tag + "_j1_one_core_wall", one_core.wall, "s");
-  report.figure("throughput_j2_over_j1_one_core", one_core.wall / parallel.wall, "x");
-  report.figure("task_median_j1", median(sequential.task_seconds), "s");
-  report.figure("task_median_j2", median(parallel.task_seconds), "s");
-  report.figure("task_peak_rss_median", median(parallel.peak_mib), "MiB");
-  report.figure("task_peak_rss_max", *std::max_element(parallel.peak_mib.begin(), parallel.peak_mib.end()), "MiB");
+  report.figure("rounds", rounds, "");
+  report.figure("run_" + tag + "_j1_wall (baseline)", median(wall_j1), "s");
+  report.figure("run_" + tag + "_j2_wall", median(wall_j2), "s");
+  report.figure("throughput_j1", static_cast<double>(scenes) / median(wall_j1), "scn/s");
+  report.figure("throughput_j2", static_cast<double>(scenes) / median(wall_j2), "scn/s");
+  report.figure("throughput_j2_over_j1", median(ratio), "x", 1.8, "higher");
+  report.figure("cores_busy_j1", median(busy_j1), "cores");
+  report.figure("cores_busy_j2", median(busy_j2), "cores");
+  report.figure("ratio_bound_2_over_busy_j1", 2.0 / median(busy_j1), "x");
+  report.figure("run_" + tag + "_j1_one_core_wall", median(wall_one), "s");
+  report.figure("throughput_j2_over_j1_one_core", median(ratio_one), "x");
+  report.figure("task_seconds_sum_j1", median(sum_j1), "s");
+  report.figure("task_seconds_sum_j1_one_core", median(sum_one), "s");
+  report.figure("task_seconds_sum_j2", median(sum_j2), "s");
+  // Even with nothing but the tasks, -j 2 can do at most twice the work the sequential run does
+  // in the same time: 2 · Σ(task, -j 1) / Σ(task, -j 2) bounds the ratio.
+  std::vector<double> bound_from_tasks;
+  for (std::size_t r = 0; r < sum_j1.size(); ++r) bound_from_tasks.push_back(2.0 * sum_j1[r] / sum_j2[r]);
+  report.figure("ratio_bound_2_sum_j1_over_sum_j2", median(bound_from_tasks), "x");
+  report.figure("task_median_j1", median(tasks_j1), "s");
+  report.figure("task_median_j2", median(tasks_j2), "s");
+  report.figure("task_peak_rss_median", median(peaks), "MiB");
+  report.figure("task_peak_rss_max", *std::max_element(peaks.begin(), peaks.end()), "MiB");
   report.figure("hardware_threads", std::thread::hardware_concurrency(), "");
   report.figure("load_average_before", load_before, "");
   report.figure("load_average_after", load_after, "");
