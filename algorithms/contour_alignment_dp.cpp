@@ -400,10 +400,10 @@ ContourDpResult solve_contour_dp_from(const ContourDpProblem& p, std::size_t sta
   // layer[j][c · count(j − 1) + b]: the best cost of points 0 … j with f_{j−1} = b, f_j = c
   // (candidate indices local to their point), in rows of one c: the next step reads the
   // predecessors F(a, b) of its b as one contiguous row. A step computes rows of one b and
-  // transposes them into its layer, four by four. All layers are kept: walking back recomputes each step's best predecessor instead of storing
-  // it, which keeps the forward loop tight. One flat buffer per thread, reused across calls: a
-  // contour's layers are megabytes, and fresh pages for every contour would cost more than the
-  // DP itself.
+  // transposes them into its layer, four by four. All layers are kept: walking back recomputes
+  // each step's best predecessor instead of storing it, which keeps the forward loop tight. One
+  // flat buffer per thread, reused across calls: a contour's layers are megabytes, and fresh
+  // pages for every contour would cost more than the DP itself.
   thread_local std::vector<float> storage;
   // The cheapest predecessor of every b of the coming step, and its value (see lower_least).
   std::vector<float> least, next_least;
@@ -426,11 +426,13 @@ ContourDpResult solve_contour_dp_from(const ContourDpProblem& p, std::size_t sta
     least.assign((std::size_t{n1} + 3) & ~std::size_t{3}, kInf);
     least_at.assign(least.size(), 0);
     for (std::uint32_t b = 0; b < n1; ++b)
-      for (std::uint32_t a = 0; a < n0; ++a)
-        if (first_pair[std::size_t{b} * n0 + a] < least[b]) least[b] = first_pair[std::size_t{b} * n0 + a], least_at[b] = static_cast<std::int32_t>(a);
+      for (std::uint32_t a = 0; a < n0; ++a) {
+        const float v = first_pair[std::size_t{b} * n0 + a];
+        if (v < least[b]) least[b] = v, least_at[b] = static_cast<std::int32_t>(a);
+      }
   }
-  // Directions between candidates, once per step j, as the step and the walk back's step_cost
-  // compute them: the way on, way[b · stride + c] = κ₂ · unit(f_j = c − f_{j−1} = b), and its
+  // Directions between candidates, once per step j, computed as unit() and the walk back compute
+  // them: the way on, way[b · stride + c] = κ₂ · unit(f_j = c − f_{j−1} = b), and its
   // length; the way back, back[b · stride + a] = unit(f_{j−2} = a − b). Rows of one b, padded to
   // a multiple of sixteen lanes; what the padding lanes hold is computed with and ignored.
   struct Directions {
