@@ -288,45 +288,49 @@ ContourAlignmentResult align_contours(int width, int height, std::span<const std
   });
   std::vector<std::uint32_t> rank(objects.size());
   for (std::uint32_t r = 0; r < order.size(); ++r) rank[order[r]] = r;
-  std::vector<std::int32_t> owner(npix, -1);  // object index
-  for (std::size_t oi = 0; oi < objects.size(); ++oi) {
-    const Claim& c = claims[oi];
+  for (const Claim& c : claims) {
     result.contours += c.contours;
     result.gated += c.gated ? 1 : 0;
     result.contour_points += c.points;
-    for (int y = 0; y < c.h; ++y)
-      for (int x = 0; x < c.w; ++x) {
-        if (!c.in[static_cast<std::size_t>(y) * static_cast<std::size_t>(c.w) + static_cast<std::size_t>(x)]) continue;
-        const std::size_t p = at(x + c.x0, y + c.y0);
-        std::int32_t& cur = owner[p];
-        if (cur < 0) {
-          cur = static_cast<std::int32_t>(oi);
-          continue;
-        }
-        if (rank[oi] < rank[static_cast<std::size_t>(cur)]) cur = static_cast<std::int32_t>(oi);
-      }
   }
   std::map<std::int32_t, std::size_t> object_of_label;
   for (std::size_t oi = 0; oi < objects.size(); ++oi) object_of_label[objects[oi].label] = oi;
-  const auto box_index = [&](const Claim& c, std::size_t p) -> std::ptrdiff_t {
-    const int x = static_cast<int>(p % static_cast<std::size_t>(width)) - c.x0, y = static_cast<int>(p / static_cast<std::size_t>(width)) - c.y0;
-    if (x < 0 || y < 0 || x >= c.w || y >= c.h) return -1;
-    return static_cast<std::ptrdiff_t>(y) * c.w + x;
+  const auto claimed = [&](const Claim& c, int x, int y) {
+    x -= c.x0, y -= c.y0;
+    return x >= 0 && y >= 0 && x < c.w && y < c.h;
   };
-  for (std::size_t p = 0; p < npix; ++p) {
-    if (owner[p] < 0) continue;
-    std::size_t winner = static_cast<std::size_t>(owner[p]);
-    const Claim& c = claims[winner];
-    if (labels[p] >= 0 && labels[p] != objects[winner].label) {
-      const std::ptrdiff_t i = box_index(c, p);
-      if (i >= 0 && c.hole[static_cast<std::size_t>(i)]) {
-        const std::size_t projected = object_of_label.at(labels[p]);
-        const std::ptrdiff_t j = box_index(claims[projected], p);
-        if (j >= 0 && claims[projected].in[static_cast<std::size_t>(j)]) winner = projected;
+  const auto box_at = [](const Claim& c, int x, int y) {
+    return static_cast<std::size_t>(y - c.y0) * static_cast<std::size_t>(c.w) + static_cast<std::size_t>(x - c.x0);
+  };
+  // Row by row in parallel: a pixel's owner depends on the claims on that pixel alone.
+  tbb::parallel_for(tbb::blocked_range<int>(0, height, 16), [&](const tbb::blocked_range<int>& rows) {
+    std::vector<std::int32_t> owner(static_cast<std::size_t>(width));  // object index, −1 unclaimed
+    for (int y = rows.begin(); y != rows.end(); ++y) {
+      std::fill(owner.begin(), owner.end(), -1);
+      for (std::size_t oi = 0; oi < objects.size(); ++oi) {
+        const Claim& c = claims[oi];
+        if (y < c.y0 || y >= c.y0 + c.h) continue;
+        const std::uint8_t* in = c.in.data() + static_cast<std::size_t>(y - c.y0) * static_cast<std::size_t>(c.w);
+        for (int x = 0; x < c.w; ++x) {
+          if (!in[x]) continue;
+          std::int32_t& cur = owner[static_cast<std::size_t>(x + c.x0)];
+          if (cur < 0 || rank[oi] < rank[static_cast<std::size_t>(cur)]) cur = static_cast<std::int32_t>(oi);
+        }
+      }
+      for (int x = 0; x < width; ++x) {
+        if (owner[static_cast<std::size_t>(x)] < 0) continue;
+        const std::size_t p = at(x, y);
+        std::size_t winner = static_cast<std::size_t>(owner[static_cast<std::size_t>(x)]);
+        const Claim& c = claims[winner];
+        if (labels[p] >= 0 && labels[p] != objects[winner].label && claimed(c, x, y) && c.hole[box_at(c, x, y)]) {
+          const std::size_t projected = object_of_label.at(labels[p]);
+          const Claim& other = claims[projected];
+          if (claimed(other, x, y) && other.in[box_at(other, x, y)]) winner = projected;
+        }
+        result.labels[p] = objects[winner].label;
       }
     }
-    result.labels[p] = objects[winner].label;
-  }
+  });
   return result;
 }
 
