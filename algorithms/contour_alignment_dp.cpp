@@ -221,6 +221,28 @@ __attribute__((target("avx512f"))) std::uint32_t undominated_avx512(const float*
 
 #endif
 
+// best_predecessors with sixteen lanes of c (AVX-512): one sweep over the kept predecessors
+// covers thirty-two c in two registers, so a row of k = 30 is one sweep of half the
+// instructions of the eight-lane one. The same operations in the same order.
+__attribute__((target("avx512f"))) void best_predecessors_avx512(const float* f, const float* tx, const float* ty,
+                                                               std::uint32_t na, const float* ukx, const float* uky,
+                                                               std::uint32_t nc, float* best) {
+  for (std::uint32_t c = 0; c < nc; c += 32) {
+    const __mmask16 low = nc - c >= 16 ? __mmask16(0xffff) : static_cast<__mmask16>((1u << (nc - c)) - 1);
+    const __mmask16 high = nc - c >= 32 ? __mmask16(0xffff) : nc - c <= 16 ? __mmask16(0) : static_cast<__mmask16>((1u << (nc - c - 16)) - 1);
+    const __m512 x0 = _mm512_maskz_loadu_ps(low, ukx + c), y0 = _mm512_maskz_loadu_ps(low, uky + c);
+    const __m512 x1 = _mm512_maskz_loadu_ps(high, ukx + c + 16), y1 = _mm512_maskz_loadu_ps(high, uky + c + 16);
+    __m512 b0 = _mm512_set1_ps(kInf), b1 = b0;
+    for (std::uint32_t a = 0; a < na; ++a) {
+      const __m512 fa = _mm512_set1_ps(f[a]), ta = _mm512_set1_ps(tx[a]), sa = _mm512_set1_ps(ty[a]);
+      b0 = _mm512_maskz_min_ps(0xffff, b0, _mm512_add_ps(fa, _mm512_add_ps(_mm512_mul_ps(x0, ta), _mm512_mul_ps(y0, sa))));
+      b1 = _mm512_maskz_min_ps(0xffff, b1, _mm512_add_ps(fa, _mm512_add_ps(_mm512_mul_ps(x1, ta), _mm512_mul_ps(y1, sa))));
+    }
+    _mm512_mask_storeu_ps(best + c, low, b0);
+    _mm512_mask_storeu_ps(best + c + 16, high, b1);
+  }
+}
+
 // The cheapest predecessor of each c of the next step, kept while a step writes its rows: for
 // row b, least[c] = min(least[c], row[c]) and at[c] = b where the row is strictly lower (so the
 // first b on ties, as a scan in order would find). Four lanes at a time; n a multiple of four.
@@ -369,6 +391,7 @@ inline void best_predecessors_sse(const float* f, const float* tx, const float* 
 inline void best_predecessors(const float* f, const float* tx, const float* ty, std::uint32_t na, const float* ukx,
                               const float* uky, std::uint32_t nc, float* best) {
 #if defined(SM_DP_AVX2)
+  if (has_avx512()) return best_predecessors_avx512(f, tx, ty, na, ukx, uky, nc, best);
   if (has_avx2()) return best_predecessors_avx2(f, tx, ty, na, ukx, uky, nc, best);
 #endif
   best_predecessors_sse(f, tx, ty, na, ukx, uky, nc, best);
