@@ -3,8 +3,10 @@
 #include <opencv2/imgproc.hpp>
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_invoke.h>
+#include <tbb/task_arena.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <map>
 
@@ -161,7 +163,7 @@ ContourAlignmentResult align_contours(int width, int height, std::span<const std
   for (auto& [l, ob] : by_label) objects.push_back(ob);
   result.objects = objects.size();
   std::vector<Claim> claims(objects.size());
-  tbb::parallel_for(std::size_t{0}, objects.size(), [&](std::size_t oi) {
+  const auto align_object = [&](std::size_t oi) {
     const Object& ob = objects[oi];
     // The object's own pixels in its box, padded by one so tracing sees the outside.
     const int bw = ob.x1 - ob.x0 + 1, bh = ob.y1 - ob.y0 + 1;
@@ -273,6 +275,17 @@ ContourAlignmentResult align_contours(int width, int height, std::span<const std
       claim.gated = true;
     }
     for (const auto v : claim.in) claim.area += v;
+  };
+  // Largest objects first, each taken by the next free thread: one object's contours are solved
+  // one after another, so a large object started last would leave the other threads idle at
+  // the end of the frame (the room's shell holds a fifth of a frame's contour points).
+  std::vector<std::size_t> by_size(objects.size());
+  for (std::size_t i = 0; i < by_size.size(); ++i) by_size[i] = i;
+  std::stable_sort(by_size.begin(), by_size.end(),
+                   [&](std::size_t a, std::size_t b) { return objects[a].pixels > objects[b].pixels; });
+  std::atomic<std::size_t> next_object{0};
+  tbb::parallel_for(0, std::max(1, tbb::this_task_arena::max_concurrency()), [&](int) {
+    for (std::size_t i; (i = next_object.fetch_add(1)) < by_size.size();) align_object(by_size[i]);
   });
 
   // Disjoint neighbours: where claims overlap, the smaller claim wins — an object inside
