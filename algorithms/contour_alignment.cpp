@@ -123,21 +123,27 @@ ContourAlignmentResult align_contours(int width, int height, std::span<const std
         for (std::size_t p = 0; p < npix; ++p) not_edge.data[p] = edges[p] ? 0 : 255;
         cv::distanceTransform(not_edge, edge_distance, cv::DIST_L2, 3);
       });
-  // Mean distance to the edges of the outline of `inside` (a box of the frame at x0, y0).
+  // Mean distance to the edges of the outline of `inside` (a box of the frame at x0, y0): its
+  // pixels with a 4-neighbour outside it, the frame's border left out (it is no boundary). Row
+  // by row; the boxes are the objects' grown by δ, so the whole frame for the room's shell.
   const auto outline_distance = [&](const std::vector<std::uint8_t>& inside, int x0, int y0, int w, int h) {
     double sum = 0;
     std::size_t n = 0;
-    for (int y = 0; y < h; ++y)
+    for (int y = 0; y < h; ++y) {
+      const int fy = y + y0;
+      if (fy == 0 || fy == height - 1) continue;
+      const std::uint8_t* row = inside.data() + static_cast<std::size_t>(y) * static_cast<std::size_t>(w);
+      const std::uint8_t* up = y > 0 ? row - w : nullptr;
+      const std::uint8_t* down = y + 1 < h ? row + w : nullptr;
+      const float* distance = edge_distance.ptr<float>(fy) + x0;
       for (int x = 0; x < w; ++x) {
-        const auto in = [&](int qx, int qy) {
-          return qx >= 0 && qy >= 0 && qx < w && qy < h && inside[static_cast<std::size_t>(qy) * static_cast<std::size_t>(w) + static_cast<std::size_t>(qx)];
-        };
-        if (!in(x, y) || (in(x - 1, y) && in(x + 1, y) && in(x, y - 1) && in(x, y + 1))) continue;
-        const int fx = x + x0, fy = y + y0;
-        if (fx == 0 || fy == 0 || fx == width - 1 || fy == height - 1) continue;  // the frame's border is no boundary
-        sum += edge_distance.at<float>(fy, fx);
+        if (!row[x]) continue;
+        if (x > 0 && row[x - 1] && x + 1 < w && row[x + 1] && up && up[x] && down && down[x]) continue;
+        if (x + x0 == 0 || x + x0 == width - 1) continue;
+        sum += distance[x];
         ++n;
       }
+    }
     return n ? sum / static_cast<double>(n) : 0.0;
   };
 
