@@ -12,14 +12,20 @@ using namespace sm;
 
 namespace {
 
-algo::ContourDpProblem random_problem(std::mt19937& rng, std::size_t n, float k1, float k2, bool closed) {
-  std::uniform_int_distribution<int> count(1, 3);
-  std::uniform_real_distribution<float> coord(0.0f, 20.0f), unary(0.0f, 1.0f);
+// A problem with its terms' weights and no points yet.
+algo::ContourDpProblem no_points(float k1, float k2, bool closed) {
   algo::ContourDpProblem p;
   p.continuity = k1;
   p.smoothness = k2;
   p.closed = closed;
   p.first.push_back(0);
+  return p;
+}
+
+algo::ContourDpProblem random_problem(std::mt19937& rng, std::size_t n, float k1, float k2, bool closed) {
+  std::uniform_int_distribution<int> count(1, 3);
+  std::uniform_real_distribution<float> coord(0.0f, 20.0f), unary(0.0f, 1.0f);
+  algo::ContourDpProblem p = no_points(k1, k2, closed);
   for (std::size_t i = 0; i < n; ++i) {
     const int c = count(rng);
     for (int j = 0; j < c; ++j) {
@@ -109,11 +115,7 @@ double reference_dp(const algo::ContourDpProblem& p, std::size_t start, bool clo
 // of a noisy circle, with χ²-like unary costs.
 algo::ContourDpProblem alignment_like_problem(std::mt19937& rng, std::size_t n, std::size_t k, float k1, float k2, bool closed) {
   std::uniform_real_distribution<float> jitter(-6.0f, 6.0f), unary(0.0f, 1.0f);
-  algo::ContourDpProblem p;
-  p.continuity = k1;
-  p.smoothness = k2;
-  p.closed = closed;
-  p.first.push_back(0);
+  algo::ContourDpProblem p = no_points(k1, k2, closed);
   for (std::size_t i = 0; i < n; ++i) {
     const double angle = 2 * 3.14159265358979 * static_cast<double>(i) / static_cast<double>(n);
     const float cx = 40 + 30 * static_cast<float>(std::cos(angle)), cy = 40 + 30 * static_cast<float>(std::sin(angle));
@@ -203,9 +205,7 @@ TEST_CASE("FR2D-12: two consecutive points of one candidate force the pair there
     auto p = random_problem(rng, n, 0.1f, 3.0f, true);
     // Points i and i + 1 (cyclically) keep only their first candidate, as on the frame's border.
     const std::size_t i = static_cast<std::size_t>(trial) % n, next = (i + 1) % n;
-    algo::ContourDpProblem forced = p;
-    forced.first = {0};
-    forced.x.clear(), forced.y.clear(), forced.cost.clear();
+    algo::ContourDpProblem forced = no_points(p.continuity, p.smoothness, true);
     for (std::size_t q = 0; q < n; ++q) {
       const std::uint32_t end = q == i || q == next ? p.first[q] + 1 : p.first[q + 1];
       for (std::uint32_t c = p.first[q]; c < end; ++c) {
