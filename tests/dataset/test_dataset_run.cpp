@@ -3,6 +3,7 @@
 #include <doctest/doctest.h>
 
 #include <signal.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -258,6 +259,16 @@ TEST_CASE("DS-16 DS-17 a task process that dies gets a failed result from the ru
   CHECK(testing::result_of(data.work, "scene_00").error.find("out of memory") != std::string::npos);
 
   // DS-16: a task process killed by a signal writes nothing; the runner writes its failure.
+  // The first scene's document is replaced by a FIFO nobody writes to (the inputs' fingerprint
+  // lists regular files only), so its task blocks opening it until the kill: the kill lands
+  // while the task runs however fast tasks are and however loaded the machine (a long-lived
+  // worker once finished both tasks before a test slowed by a parallel one could find it).
+  const fs::path document = data.dir / GeneratedDataset::scene_name(0) / "scene.smk";
+  const fs::path aside = data.temp.path() / "scene_00.smk";
+  fs::rename(document, aside);
+  REQUIRE(::mkfifo(document.c_str(), 0644) == 0);
+  const fs::path log = data.work / "logs" / "scene_00.log";
+  fs::remove(log);  // the starved run's
   const std::string work = data.work.string();
   const pid_t runner = ::fork();
   REQUIRE(runner >= 0);
@@ -273,6 +284,10 @@ TEST_CASE("DS-16 DS-17 a task process that dies gets a failed result from the ru
     if (task == 0) ::usleep(100);
   }
   REQUIRE_MESSAGE(task > 0, "no task process appeared");
+  // Killed only once it holds the task (its log open): a worker killed before the runner handed
+  // it the task is replaced, and its successor would take the task and block on the FIFO.
+  for (int tries = 0; tries < 20000 && !fs::exists(log); ++tries) ::usleep(100);
+  REQUIRE_MESSAGE(fs::exists(log), "the task never started");
   ::kill(task, SIGKILL);
   int status = 0;
   ::waitpid(runner, &status, 0);
@@ -283,6 +298,8 @@ TEST_CASE("DS-16 DS-17 a task process that dies gets a failed result from the ru
   CHECK(dead.error.find("logs/scene_00.log") != std::string::npos);
   CHECK(dead.key.empty());  // never current: the next run retries it
 
+  fs::remove(document);
+  fs::rename(aside, document);
   auto repaired = data.run();
   REQUIRE_MESSAGE(repaired.exit_code == 0, (repaired.out + repaired.err));
   CHECK(repaired.out.find("2 ok, 0 failed") != std::string::npos);
