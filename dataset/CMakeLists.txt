@@ -12,6 +12,7 @@ add_library(sm_dataset STATIC
   stages.cpp
   task.cpp
   task_key.cpp
+  task_lock.cpp
 )
 target_link_libraries(sm_dataset PUBLIC sm_ops sm_format PRIVATE PkgConfig::XXHASH)
 target_compile_definitions(sm_dataset PRIVATE SM_TOOL_VERSION="scenemark ${PROJECT_VERSION}")

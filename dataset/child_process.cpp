@@ -135,6 +135,15 @@ std::optional<ChildExit> poll_child(pid_t pid) {
   return std::nullopt;
 }
 
+ChildExit wait_child(pid_t pid) {
+  int status = 0;
+  rusage usage{};
+  pid_t done;
+  do done = ::wait4(pid, &status, 0, &usage);
+  while (done < 0 && errno == EINTR);
+  return done == pid ? exit_of(status, usage) : ChildExit{-1, 0, 0};
+}
+
 Result<std::string> run_and_capture(const std::string& program, const std::vector<std::string>& args) {
   int out[2], err[2];
   if (::pipe2(out, O_CLOEXEC) != 0) return Error(ErrorCode::io, std::string("pipe: ") + std::strerror(errno), program);

@@ -59,6 +59,8 @@ struct ChildExit {
 
 // The child's exit if it has ended (reaps it), else nothing. Only `pid` is waited for.
 std::optional<ChildExit> poll_child(pid_t pid);
+// The child's exit, waiting for it to end.
+ChildExit wait_child(pid_t pid);
 
 // Runs `program` to its end; its stdout, or an error with its stderr and exit.
 Result<std::string> run_and_capture(const std::string& program, const std::vector<std::string>& args);

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <deque>
 #include <fstream>
+#include <memory>
 #include <optional>
 #include <thread>
 #include <vector>
@@ -29,6 +30,7 @@ struct Running {
   std::size_t task = 0;
   std::size_t slot = 0;
   Clock::time_point start;
+  bool computing = true;  // false: its worker commits it and has the slot's next task
 };
 
 // The CPUs of each of `jobs` slots: the allowed CPUs dealt out in turn, so that N tasks on N
@@ -103,16 +105,23 @@ Result<LocalRunReport> run_locally(const fs::path& work, const LocalRunOptions& 
   std::optional<TaskWorkers> workers;
   if (single_threaded())
     workers.emplace(
-        [&work, &plan, force = options.force](std::size_t task) {
+        [&work, &plan, force = options.force](std::size_t task) -> TaskCommit {
           TaskRunOptions o;
           o.force = force;
-          return run_task_reporting(work, *plan, task, o);
+          auto staged = std::make_shared<Result<StagedTask>>(stage_task(work, *plan, task, o));
+          return [staged](int log) {
+            return report_task(*staged ? (*staged)->commit() : Result<TaskOutcome>(staged->error()), log, log);
+          };
         },
         options.memory_limit_mb << 20, slots);
   std::vector<bool> slot_busy(options.jobs, false);
   auto stopping = [&] { return options.stop && options.stop->load(); };
+  // Tasks being computed: a worker's task that is only being committed holds no slot.
+  auto computing = [&] {
+    return static_cast<std::size_t>(std::count_if(running.begin(), running.end(), [](const Running& r) { return r.computing; }));
+  };
   while (!pending.empty() || !running.empty()) {
-    while (running.size() < options.jobs && !stopping()) {
+    while (std::find(slot_busy.begin(), slot_busy.end(), false) != slot_busy.end() && !stopping()) {
       // The first pending task whose inputs are done: a chunk of frames waits for its scene, a
       // finish for its chunks (DS-9). Whether they succeeded is the task's own check.
       const auto waiting = [&](std::size_t t) {
@@ -147,36 +156,52 @@ Result<LocalRunReport> run_locally(const fs::path& work, const LocalRunOptions& 
       e.kind = RunEvent::Kind::started;
       e.task = i;
       e.scene = task.name();
-      e.running = running.size();
+      e.running = computing();
       emit(e);
     }
     if (stopping() && !pending.empty()) {
       report.interrupted = true;
       pending.clear();
     }
-    bool reaped = false;
-    for (std::size_t r = 0; r < running.size();) {
-      auto exit = workers ? workers->poll(running[r].slot) : poll_child(running[r].pid);
-      if (!exit) {
-        ++r;
-        continue;
-      }
-      reaped = true;
-      const auto& task = plan->tasks[running[r].task];
+    // What the tasks did since the last look: a worker's task computed frees its slot; a
+    // finished task (or its process's end) is recorded.
+    std::vector<std::pair<std::size_t, ChildExit>> finished;  // (task, exit)
+    bool progressed = false;
+    if (workers) {
+      for (std::size_t slot = 0; slot < options.jobs; ++slot)
+        for (const auto& event : workers->poll(slot)) {
+          if (event.finished) {
+            finished.emplace_back(event.task, event.exit);
+            continue;
+          }
+          for (auto& r : running)
+            if (r.task == event.task) r.computing = false;
+          progressed = true;
+        }
+    } else {
+      for (const auto& r : running)
+        if (auto exit = poll_child(r.pid)) finished.emplace_back(r.task, *exit);
+    }
+    progressed = progressed || !finished.empty();
+    for (const auto& done : finished) {
+      const ChildExit& exit = done.second;
+      const auto r = std::find_if(running.begin(), running.end(), [&done](const Running& x) { return x.task == done.first; });
+      if (r == running.end()) continue;
+      const auto& task = plan->tasks[r->task];
       RunEvent e;
       e.kind = RunEvent::Kind::finished;
-      e.task = running[r].task;
+      e.task = r->task;
       e.scene = task.name();
-      e.seconds = std::chrono::duration<double>(Clock::now() - running[r].start).count();
+      e.seconds = std::chrono::duration<double>(Clock::now() - r->start).count();
       // Exit 0: ok; exit 4: the task failed and said why in its result. Anything else is a
       // process that died before it could: the runner writes the failure for it (DS-16).
       // Exit 5 is a task that another process holds (DS-12): its result is that process's to write.
-      if (exit->signal != 0 || (exit->exit_code != 0 && exit->exit_code != 4 && exit->exit_code != 5)) {
-        if (stopping() && exit->signal == SIGINT) report.interrupted = true;
+      if (exit.signal != 0 || (exit.exit_code != 0 && exit.exit_code != 4 && exit.exit_code != 5)) {
+        if (stopping() && exit.signal == SIGINT) report.interrupted = true;
         const std::string said = last_line(log_path(work, task));
-        (void)record_dead_task(work, *plan, running[r].task,
-                               "the task process ended abnormally: " + exit->describe() + (said.empty() ? "" : ": " + said),
-                               exit->peak_rss_kib);
+        (void)record_dead_task(work, *plan, r->task,
+                               "the task process ended abnormally: " + exit.describe() + (said.empty() ? "" : ": " + said),
+                               exit.peak_rss_kib);
       }
       auto result = format::read_task_result(result_path(work, task));
       if (result && result->status == "ok") {
@@ -185,14 +210,16 @@ Result<LocalRunReport> run_locally(const fs::path& work, const LocalRunOptions& 
       } else {
         ++report.failed;
         e.status = "failed";
-        e.error = result ? result->error : "no result: " + exit->describe();
+        e.error = result ? result->error : "no result: " + exit.describe();
       }
-      slot_busy[running[r].slot] = false;
-      running.erase(running.begin() + static_cast<std::ptrdiff_t>(r));
-      e.running = running.size();
+      running.erase(r);
+      e.running = computing();
       emit(e);
     }
-    if (!reaped && !running.empty()) {
+    std::fill(slot_busy.begin(), slot_busy.end(), false);
+    for (const auto& r : running)
+      if (r.computing) slot_busy[r.slot] = true;
+    if (!progressed && !running.empty()) {
       if (workers)
         workers->wait(10);
       else

@@ -1,7 +1,6 @@
 #include "dataset/task.hpp"
 
 #include <fcntl.h>
-#include <sys/file.h>
 #include <sys/resource.h>
 #include <unistd.h>
 
@@ -17,6 +16,7 @@
 #include "dataset/plan.hpp"
 #include "dataset/stages.hpp"
 #include "dataset/task_key.hpp"
+#include "dataset/task_lock.hpp"
 #include "format/atomic_file.hpp"
 #include "format/document_store.hpp"
 #include "format/journal.hpp"
@@ -53,30 +53,6 @@ std::map<std::string, std::string> run_context() {
     if (const char* value = std::getenv(name)) context[name] = value;
   return context;
 }
-
-// An exclusive lock on the task for the life of the object: two attempts at one task (a
-// requeued Slurm job beside a local run) must not write its folder at once.
-class TaskLock {
- public:
-  static Result<TaskLock> take(const fs::path& file, const std::string& what) {
-    const int fd = ::open(file.c_str(), O_CREAT | O_RDWR | O_CLOEXEC, 0644);
-    if (fd < 0) return Error(ErrorCode::io, std::string("cannot open the lock: ") + std::strerror(errno), file.string());
-    if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
-      ::close(fd);
-      return Error(ErrorCode::conflict, what + " is running in another process", file.string());
-    }
-    return TaskLock(fd);
-  }
-  TaskLock(TaskLock&& other) noexcept : fd_(std::exchange(other.fd_, -1)) {}
-  TaskLock& operator=(TaskLock&&) = delete;
-  ~TaskLock() {
-    if (fd_ >= 0) ::close(fd_);
-  }
-
- private:
-  explicit TaskLock(int fd) : fd_(fd) {}
-  int fd_;
-};
 
 // The folders a task writes into; the first attempt (or a runner recording a dead one) makes them.
 Status make_work_folders(const fs::path& work) {
@@ -239,8 +215,8 @@ bool task_is_current(const fs::path& work, const format::DatasetPlan& plan, std:
   return result && result->status == "ok" && result->key == key;
 }
 
-Result<TaskOutcome> run_task(const fs::path& work, const format::DatasetPlan& plan, std::size_t index,
-                             const TaskRunOptions& options) {
+Result<StagedTask> stage_task(const fs::path& work, const format::DatasetPlan& plan, std::size_t index,
+                              const TaskRunOptions& options) {
   if (index >= plan.tasks.size())
     return Error(ErrorCode::out_of_range, "task " + std::to_string(index) + " is not in the plan (it has " +
                                               std::to_string(plan.tasks.size()) + ")", plan_path(work).string());
@@ -259,11 +235,15 @@ Result<TaskOutcome> run_task(const fs::path& work, const format::DatasetPlan& pl
     result.key = *key;
     if (!options.force && task_is_current(work, plan, index, *key)) {
       auto earlier = format::read_task_result(result_path(work, task));
-      if (earlier) return TaskOutcome{std::move(*earlier), true};
+      if (earlier) return StagedTask(std::move(*lock), std::nullopt, TaskOutcome{std::move(*earlier), true});
     }
   }
   remove_leftovers(work / "scenes", task.name());
-  Status written = format::write_folder_atomically(scene_output(work, task), true, [&](const fs::path& staging) -> Status {
+  auto folder = format::StagedFolder::begin(scene_output(work, task), true);
+  if (!folder) return folder.error();
+  {
+    format::DeferredFlush deferred;  // the commit flushes every file of the folder at once
+    const fs::path& staging = folder->staging();
     if (!key) {  // the inputs cannot be listed: the task fails, the others go on
       result.status = "failed";
       result.failed_stage = "inputs";
@@ -276,31 +256,48 @@ Result<TaskOutcome> run_task(const fs::path& work, const format::DatasetPlan& pl
     result.seconds = seconds_since(start);
     result.peak_rss_kib = peak_rss_kib();
     result.finished_utc = utc_now();
-    return format::write_task_result(staging / "result.json", result);
-  });
-  if (!written) return written.error();
-  return TaskOutcome{std::move(result), false};
+    SM_TRY(format::write_task_result(staging / "result.json", result));
+  }
+  return StagedTask(std::move(*lock), std::move(*folder), TaskOutcome{std::move(result), false});
+}
+
+Result<TaskOutcome> StagedTask::commit() {
+  if (folder_) SM_TRY(folder_->commit());
+  folder_.reset();
+  return std::move(outcome_);
+}
+
+Result<TaskOutcome> run_task(const fs::path& work, const format::DatasetPlan& plan, std::size_t index,
+                             const TaskRunOptions& options) {
+  auto staged = stage_task(work, plan, index, options);
+  if (!staged) return staged.error();
+  return staged->commit();
+}
+
+int report_task(const Result<TaskOutcome>& outcome, int out_fd, int err_fd) {
+  if (!outcome) {
+    ::dprintf(err_fd, "scenemark: error: %s\n", outcome.error().what().c_str());
+    return outcome.error().code == ErrorCode::conflict ? 5 : outcome.error().code == ErrorCode::io ? 3 : 4;
+  }
+  const auto& r = outcome->result;
+  if (outcome->skipped) {
+    ::dprintf(out_fd, "task %zu (%s): skipped, its result is current\n", r.task, r.scene.c_str());
+    return 0;
+  }
+  if (r.status != "ok") {
+    ::dprintf(err_fd, "scenemark: error: task %zu (%s): %s\n", r.task, r.scene.c_str(), r.error.c_str());
+    return 4;
+  }
+  for (const auto& w : r.warnings) ::dprintf(err_fd, "scenemark: warning: %s\n", w.c_str());
+  ::dprintf(out_fd, "task %zu (%s): ok in %.2f s\n", r.task, r.scene.c_str(), r.seconds);
+  return 0;
 }
 
 int run_task_reporting(const fs::path& work, const format::DatasetPlan& plan, std::size_t index,
                        const TaskRunOptions& options) {
   auto outcome = run_task(work, plan, index, options);
-  if (!outcome) {
-    std::fprintf(stderr, "scenemark: error: %s\n", outcome.error().what().c_str());
-    return outcome.error().code == ErrorCode::conflict ? 5 : outcome.error().code == ErrorCode::io ? 3 : 4;
-  }
-  const auto& r = outcome->result;
-  if (outcome->skipped) {
-    std::printf("task %zu (%s): skipped, its result is current\n", r.task, r.scene.c_str());
-    return 0;
-  }
-  if (r.status != "ok") {
-    std::fprintf(stderr, "scenemark: error: task %zu (%s): %s\n", r.task, r.scene.c_str(), r.error.c_str());
-    return 4;
-  }
-  for (const auto& w : r.warnings) std::fprintf(stderr, "scenemark: warning: %s\n", w.c_str());
-  std::printf("task %zu (%s): ok in %.2f s\n", r.task, r.scene.c_str(), r.seconds);
-  return 0;
+  std::fflush(nullptr);  // what the stages printed comes before the verdict
+  return report_task(outcome, STDOUT_FILENO, STDERR_FILENO);
 }
 
 Status record_dead_task(const fs::path& work, const format::DatasetPlan& plan, std::size_t index, const std::string& why,

@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <poll.h>
+#include <pthread.h>
 #include <malloc.h>
 #include <sys/mman.h>
 #include <sys/wait.h>
@@ -14,6 +15,9 @@
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
+#include <condition_variable>
+#include <mutex>
+#include <optional>
 #include <vector>
 
 namespace sm::dataset {
@@ -27,8 +31,11 @@ struct Request {
   std::uint64_t task = 0;
   char log[4000] = {};
 };
+// Two replies a task: "computed" when the worker can take its next task, "finished" once the
+// task's outputs are in place (or it failed), with run-task's exit code.
 struct Reply {
   std::uint64_t task = 0;
+  std::uint64_t finished = 0;
   std::int64_t exit_code = 0;
   std::uint64_t peak_rss_kib = 0;
 };
@@ -67,34 +74,117 @@ void prepare_heap() {
   std::free(block);
 }
 
-[[noreturn]] void worker_main(int in, int out, const std::function<int(std::size_t)>& run) {
-  prepare_heap();
-  Request request;
-  while (read_whole(in, &request, sizeof request)) {
-    request.log[sizeof request.log - 1] = 0;
-    const int log = ::open(request.log, O_CREAT | O_WRONLY | O_TRUNC | O_CLOEXEC, 0644);
-    if (log >= 0) {
-      ::dup2(log, STDOUT_FILENO);
-      ::dup2(log, STDERR_FILENO);
-      ::close(log);
-    }
-    reset_peak_rss();
-    Reply reply;
-    reply.task = request.task;
-    reply.exit_code = run(static_cast<std::size_t>(request.task));
-    std::fflush(nullptr);
-    reply.peak_rss_kib = peak_rss_kib();
-    if (::write(out, &reply, sizeof reply) != static_cast<ssize_t>(sizeof reply)) break;
+// The worker's second thread: it commits one computed task at a time (flush, rename: mostly
+// waiting on the disk) while the worker's main thread computes the next. Its stack is small, as
+// a commit needs little and the task's memory limit (DS-17) counts the stack's address space.
+// Where no thread can be made, the commits run on the main thread.
+class Committer {
+ public:
+  explicit Committer(int out) : out_(out) {
+    pthread_attr_t attr;
+    if (::pthread_attr_init(&attr) != 0) return;
+    ::pthread_attr_setstacksize(&attr, std::size_t{256} << 10);
+    running_ = ::pthread_create(&thread_, &attr, [](void* self) -> void* {
+      static_cast<Committer*>(self)->loop();
+      return nullptr;
+    }, this) == 0;
+    ::pthread_attr_destroy(&attr);
   }
+  ~Committer() {
+    if (!running_) return;
+    {
+      std::unique_lock lock(mutex_);
+      idle_.wait(lock, [this] { return !job_; });
+      stop_ = true;
+    }
+    wake_.notify_one();
+    ::pthread_join(thread_, nullptr);
+  }
+  Committer(const Committer&) = delete;
+  Committer& operator=(const Committer&) = delete;
+
+  // Hands over the commit of `task`; `log` is the task's log, which the commit reports into and
+  // closes. Call wait_idle() first: one commit at a time.
+  void commit(std::uint64_t task, TaskCommit finish, int log, std::uint64_t peak_rss_kib) {
+    Job job{task, std::move(finish), log, peak_rss_kib};
+    if (!running_) return run(job);
+    std::unique_lock lock(mutex_);
+    job_ = std::move(job);
+    wake_.notify_one();
+  }
+  void wait_idle() {
+    std::unique_lock lock(mutex_);
+    idle_.wait(lock, [this] { return !job_; });
+  }
+
+ private:
+  struct Job {
+    std::uint64_t task;
+    TaskCommit finish;
+    int log;
+    std::uint64_t peak_rss_kib;
+  };
+  void run(Job& job) const {
+    Reply reply;
+    reply.task = job.task;
+    reply.finished = 1;
+    reply.exit_code = job.finish(job.log >= 0 ? job.log : STDERR_FILENO);
+    reply.peak_rss_kib = job.peak_rss_kib;
+    if (job.log >= 0) ::close(job.log);
+    (void)!::write(out_, &reply, sizeof reply);  // a runner that is gone cannot be told
+  }
+  void loop() {
+    std::unique_lock lock(mutex_);
+    while (true) {
+      wake_.wait(lock, [this] { return job_ || stop_; });
+      if (!job_) return;
+      lock.unlock();
+      run(*job_);
+      lock.lock();
+      job_.reset();
+      idle_.notify_all();
+    }
+  }
+  int out_;
+  pthread_t thread_{};
+  bool running_ = false;
+  std::mutex mutex_;
+  std::condition_variable wake_, idle_;
+  std::optional<Job> job_;
+  bool stop_ = false;
+};
+
+[[noreturn]] void worker_main(int in, int out, const TaskCompute& compute) {
+  prepare_heap();
+  {
+    Committer committer(out);
+    Request request;
+    while (read_whole(in, &request, sizeof request)) {
+      request.log[sizeof request.log - 1] = 0;
+      const int log = ::open(request.log, O_CREAT | O_WRONLY | O_TRUNC | O_CLOEXEC, 0644);
+      if (log >= 0) {
+        ::dup2(log, STDOUT_FILENO);
+        ::dup2(log, STDERR_FILENO);
+      }
+      reset_peak_rss();
+      TaskCommit finish = compute(static_cast<std::size_t>(request.task));
+      std::fflush(nullptr);
+      Reply computed;
+      computed.task = request.task;
+      computed.peak_rss_kib = peak_rss_kib();
+      committer.wait_idle();  // one commit behind at most: a task computed waits for the last to land
+      if (::write(out, &computed, sizeof computed) != static_cast<ssize_t>(sizeof computed)) break;
+      committer.commit(request.task, std::move(finish), log, computed.peak_rss_kib);
+    }
+  }  // the last commit lands before the worker ends
   std::fflush(nullptr);
   ::_exit(0);  // not exit(): the runner's static objects and atexit handlers are not the worker's
 }
 
 }  // namespace
 
-TaskWorkers::TaskWorkers(std::function<int(std::size_t)> run, std::uint64_t memory_limit_bytes,
-                         std::vector<std::vector<int>> cpus_of_slot)
-    : run_(std::move(run)), memory_limit_(memory_limit_bytes), cpus_(std::move(cpus_of_slot)), workers_(cpus_.size()) {
+TaskWorkers::TaskWorkers(TaskCompute compute, std::uint64_t memory_limit_bytes, std::vector<std::vector<int>> cpus_of_slot)
+    : compute_(std::move(compute)), memory_limit_(memory_limit_bytes), cpus_(std::move(cpus_of_slot)), workers_(cpus_.size()), events_(cpus_.size()) {
   // A request written to a worker that has just died must fail with EPIPE, not end the runner.
   previous_sigpipe_ = ::signal(SIGPIPE, SIG_IGN);
 }
@@ -120,6 +210,7 @@ Status TaskWorkers::launch(std::size_t slot) {
     return Error(ErrorCode::io, std::string("pipe: ") + std::strerror(errno));
   }
   const ChildLimits limits(memory_limit_, cpus_[slot]);
+  std::fflush(nullptr);  // or the worker would write what this process had buffered into its first task's log
   const pid_t pid = ::fork();
   if (pid < 0) {
     const int error = errno;
@@ -139,12 +230,12 @@ Status TaskWorkers::launch(std::size_t slot) {
     ::signal(SIGTERM, SIG_DFL);
     ::signal(SIGPIPE, SIG_DFL);
     limits.apply();
-    worker_main(request[0], reply[1], run_);
+    worker_main(request[0], reply[1], compute_);
   }
   ::close(request[0]);
   ::close(reply[1]);
   ::fcntl(reply[0], F_SETFL, ::fcntl(reply[0], F_GETFL) | O_NONBLOCK);
-  workers_[slot] = Worker{pid, request[1], reply[0]};
+  workers_[slot] = Worker{pid, request[1], reply[0], {}};
   return {};
 }
 
@@ -156,29 +247,39 @@ Result<pid_t> TaskWorkers::start(std::size_t slot, std::size_t task, const fs::p
   std::memcpy(request.log, path.c_str(), path.size() + 1);
   for (int attempt = 0; attempt < 2; ++attempt) {
     if (workers_[slot].pid == 0) SM_TRY(launch(slot));
-    if (::write(workers_[slot].to, &request, sizeof request) == static_cast<ssize_t>(sizeof request))
+    if (::write(workers_[slot].to, &request, sizeof request) == static_cast<ssize_t>(sizeof request)) {
+      workers_[slot].held.push_back(task);
       return workers_[slot].pid;
-    retire(workers_[slot]);  // it had died since its last task: a new one takes this task
+    }
+    // It had died since its last task (or while committing it): a new one takes this task.
+    bury(slot, wait_child(workers_[slot].pid));
   }
   return Error(ErrorCode::io, std::string("cannot hand the task to a task process: ") + std::strerror(errno));
 }
 
-std::optional<ChildExit> TaskWorkers::poll(std::size_t slot) {
+void TaskWorkers::read_replies(std::size_t slot) {
   Worker& w = workers_[slot];
-  if (w.pid == 0) return ChildExit{-1, 0, 0};
-  const auto reply = [&]() -> std::optional<ChildExit> {
-    Reply r;
-    const ssize_t n = ::read(w.from, &r, sizeof r);
-    if (n != static_cast<ssize_t>(sizeof r)) return std::nullopt;
-    return ChildExit{static_cast<int>(r.exit_code), 0, r.peak_rss_kib};
-  };
-  if (auto done = reply()) return done;
-  auto exit = poll_child(w.pid);
-  if (!exit) return std::nullopt;
+  Reply r;
+  while (w.from >= 0 && ::read(w.from, &r, sizeof r) == static_cast<ssize_t>(sizeof r)) {
+    const auto task = static_cast<std::size_t>(r.task);
+    events_[slot].push_back({task, r.finished != 0, ChildExit{static_cast<int>(r.exit_code), 0, r.peak_rss_kib}});
+    if (r.finished) std::erase(w.held, task);
+  }
+}
+
+void TaskWorkers::bury(std::size_t slot, const ChildExit& exit) {
+  Worker& w = workers_[slot];
   w.pid = 0;  // reaped
-  auto last = reply();  // it may have answered just before it ended
+  read_replies(slot);  // it may have answered just before it ended
+  for (const std::size_t task : w.held) events_[slot].push_back({task, true, exit});
   retire(w);
-  return last ? last : exit;
+}
+
+std::vector<WorkerEvent> TaskWorkers::poll(std::size_t slot) {
+  read_replies(slot);
+  if (workers_[slot].pid > 0 && !workers_[slot].held.empty())
+    if (auto exit = poll_child(workers_[slot].pid)) bury(slot, *exit);
+  return std::exchange(events_[slot], {});
 }
 
 void TaskWorkers::wait(int timeout_ms) const {

@@ -11,6 +11,29 @@
 
 namespace sm::format {
 
+// The staging folder of one such write, open between its files and its commit. The two halves
+// can run on different threads: a dataset worker computes its next task while the last one's
+// files reach the disk (spec/dataset.md DS-16).
+class StagedFolder {
+ public:
+  // Checks that `dir` may be (re)placed and makes its staging folder.
+  static Result<StagedFolder> begin(const std::filesystem::path& dir, bool overwrite);
+  StagedFolder(StagedFolder&& other) noexcept;
+  StagedFolder& operator=(StagedFolder&&) = delete;
+  ~StagedFolder();  // a staging folder never committed is removed
+
+  // Where the files go. Files written here inside a DeferredFlush leave their flushing to commit().
+  const std::filesystem::path& staging() const { return staging_; }
+  // Makes every file durable (one syncfs, unless an enclosing DeferredFlush will), then moves
+  // the folder into place, the old one aside first and removed after.
+  Status commit();
+
+ private:
+  StagedFolder(std::filesystem::path dir, std::filesystem::path staging) : dir_(std::move(dir)), staging_(std::move(staging)) {}
+  std::filesystem::path dir_, staging_;
+  bool open_ = true;
+};
+
 Status write_folder_atomically(const std::filesystem::path& dir, bool overwrite,
                                const std::function<Status(const std::filesystem::path& staging)>& write);
 

@@ -131,7 +131,7 @@ endif()
 
 # Whole datasets (spec/dataset.md): plans, the local runner, Slurm (a single-node cluster the
 # test starts itself when it runs as root with munge and slurm-wlm installed).
-sm_test_suite(sm_dataset_tests dataset/test_dataset_run.cpp dataset/test_dataset_project.cpp dataset/test_dataset_reconstruct.cpp dataset/test_dataset_slurm.cpp)
+sm_test_suite(sm_dataset_tests dataset/test_dataset_run.cpp dataset/test_task_workers.cpp dataset/test_dataset_project.cpp dataset/test_dataset_reconstruct.cpp dataset/test_dataset_slurm.cpp)
 target_link_libraries(sm_dataset_tests PRIVATE sm_dataset sm_format)
 target_compile_definitions(sm_dataset_tests PRIVATE SM_CLI_PATH="$<TARGET_FILE:scenemark>"
                            SM_SOURCE_DIR_PATH="${PROJECT_SOURCE_DIR}")

@@ -1,7 +1,8 @@
 // The local dataset runner (spec/dataset.md): 20 generated 100k-vertex scenes through import,
 // segment, export and render, sequentially (-j 1, the baseline) and with -j 2; the throughput
-// ratio against the target of 1.8 on a 2-core machine, and the peak resident set per task.
-// Three rounds side by side, medians reported. --quick: 4 scenes of 20k vertices, one round.
+// ratio against the target of 1.8 on a 2-core machine, and the peak resident set per task. Beside
+// them the sequential run pinned to each CPU in turn, which bounds what -j 2 can reach. Three
+// rounds side by side, medians reported. --quick: 4 scenes of 20k vertices, one round.
 #include <sched.h>
 #include <sys/resource.h>
 
@@ -37,17 +38,13 @@ double children_cpu_seconds() {
   return seconds(usage.ru_utime) + seconds(usage.ru_stime);
 }
 
-// Runs `body` with this process (and so the task processes it starts) on one CPU.
+// Runs `body` with this process (and so the task processes it starts) on the CPU `cpu`.
 template <typename F>
-auto on_one_cpu(F&& body) {
+auto on_cpu(int cpu, F&& body) {
   cpu_set_t all, one;
   sched_getaffinity(0, sizeof all, &all);
   CPU_ZERO(&one);
-  for (int c = 0; c < CPU_SETSIZE; ++c)
-    if (CPU_ISSET(c, &all)) {
-      CPU_SET(c, &one);
-      break;
-    }
+  CPU_SET(cpu, &one);
   sched_setaffinity(0, sizeof one, &one);
   auto result = body();
   sched_setaffinity(0, sizeof all, &all);
@@ -125,11 +122,14 @@ int main(int argc, char** argv) {
   if (!dataset::single_threaded()) std::printf("note: this process has threads, so the runner execs its tasks\n");
 
   const double load_before = load_average();
-  // Rounds of the three runs side by side (this VM's speed drifts by 10–30 % from minute to
-  // minute): each ratio is taken within a round, and the figures are medians over the rounds.
+  const auto cpus = dataset::allowed_cpus();
+  if (cpus.size() < 2) return std::fprintf(stderr, "needs two CPUs, has %zu\n", cpus.size()), 1;
+  // Rounds of the runs side by side (this VM's speed drifts by 10–30 % from minute to minute,
+  // and its two vCPUs often run at different speeds): each ratio is taken within a round, and
+  // the figures are medians over the rounds.
   const int rounds = quick ? 1 : 3;
-  std::vector<double> wall_j1, wall_j2, wall_one, ratio, ratio_one, busy_j1, busy_j2, sum_j1, sum_j2, sum_one;
-  std::vector<double> tasks_j1, tasks_j2, peaks;
+  std::vector<double> wall_j1, wall_j2, wall_c0, wall_c1, ratio, ratio_fast, bound, efficiency, busy_j1, busy_j2;
+  std::vector<double> sum_j1, sum_j2, sum_c0, sum_c1, tasks_j1, tasks_j2, peaks;
   const auto sum = [](const std::vector<double>& v) {
     double t = 0;
     for (const double x : v) t += x;
@@ -139,17 +139,20 @@ int main(int argc, char** argv) {
     const std::string round = std::to_string(r);
     const Run sequential = run(dataset_dir, root / ("work_j1_" + round), 1);
     const Run parallel = run(dataset_dir, root / ("work_j2_" + round), 2);
-    // The same sequential run with every task on one core: what -j 2 gains over tasks that do
-    // not parallelise inside (a task's segmentation and rendering use both cores otherwise).
-    const Run one_core = on_one_cpu([&] { return run(dataset_dir, root / ("work_j1_one_core_" + round), 1); });
-    wall_j1.push_back(sequential.wall), wall_j2.push_back(parallel.wall), wall_one.push_back(one_core.wall);
-    ratio.push_back(sequential.wall / parallel.wall), ratio_one.push_back(one_core.wall / parallel.wall);
-    // The sequential run already keeps `cpu / wall` cores busy; -j 2 can at most keep both busy
-    // with the same work, so its ratio is bounded by 2 / (cpu / wall) of the sequential run.
+    // The sequential run again with every task on one CPU, once on each: what each core alone
+    // does with tasks that do not parallelise inside (they use both cores under -j 1). -j 2
+    // can at most do what the two do together: 1 / wall(cpu 0) + 1 / wall(cpu 1) runs a second.
+    const Run c0 = on_cpu(cpus[0], [&] { return run(dataset_dir, root / ("work_cpu0_" + round), 1); });
+    const Run c1 = on_cpu(cpus[1], [&] { return run(dataset_dir, root / ("work_cpu1_" + round), 1); });
+    const double both = 1.0 / c0.wall + 1.0 / c1.wall;
+    wall_j1.push_back(sequential.wall), wall_j2.push_back(parallel.wall), wall_c0.push_back(c0.wall), wall_c1.push_back(c1.wall);
+    ratio.push_back(sequential.wall / parallel.wall);
+    ratio_fast.push_back(std::min(c0.wall, c1.wall) / parallel.wall);
+    bound.push_back(sequential.wall * both);  // the ratio -j 2 would reach doing all the cores can
+    efficiency.push_back(1.0 / parallel.wall / both);
     busy_j1.push_back(sequential.cpu / sequential.wall), busy_j2.push_back(parallel.cpu / parallel.wall);
-    // The tasks' own time, summed: how much slower a task runs beside another (-j 2) than alone.
     sum_j1.push_back(sum(sequential.task_seconds)), sum_j2.push_back(sum(parallel.task_seconds));
-    sum_one.push_back(sum(one_core.task_seconds));
+    sum_c0.push_back(sum(c0.task_seconds)), sum_c1.push_back(sum(c1.task_seconds));
     tasks_j1.insert(tasks_j1.end(), sequential.task_seconds.begin(), sequential.task_seconds.end());
     tasks_j2.insert(tasks_j2.end(), parallel.task_seconds.begin(), parallel.task_seconds.end());
     peaks.insert(peaks.end(), parallel.peak_mib.begin(), parallel.peak_mib.end());
@@ -164,19 +167,18 @@ int main(int argc, char** argv) {
   report.figure("throughput_j1", static_cast<double>(scenes) / median(wall_j1), "scn/s");
   report.figure("throughput_j2", static_cast<double>(scenes) / median(wall_j2), "scn/s");
   report.figure("throughput_j2_over_j1", median(ratio), "x", 1.8, "higher");
+  report.figure("run_" + tag + "_j1_on_cpu0_wall", median(wall_c0), "s");
+  report.figure("run_" + tag + "_j1_on_cpu1_wall", median(wall_c1), "s");
+  report.figure("throughput_j2_over_j1_on_faster_cpu", median(ratio_fast), "x");
+  // What limits the ratio: -j 2 cannot do more than both cores each running tasks alone.
+  report.figure("ratio_bound_from_cores_alone", median(bound), "x");
+  report.figure("j2_share_of_cores_alone", median(efficiency), "x");
   report.figure("cores_busy_j1", median(busy_j1), "cores");
   report.figure("cores_busy_j2", median(busy_j2), "cores");
-  report.figure("ratio_bound_2_over_busy_j1", 2.0 / median(busy_j1), "x");
-  report.figure("run_" + tag + "_j1_one_core_wall", median(wall_one), "s");
-  report.figure("throughput_j2_over_j1_one_core", median(ratio_one), "x");
   report.figure("task_seconds_sum_j1", median(sum_j1), "s");
-  report.figure("task_seconds_sum_j1_one_core", median(sum_one), "s");
   report.figure("task_seconds_sum_j2", median(sum_j2), "s");
-  // Even with nothing but the tasks, -j 2 can do at most twice the work the sequential run does
-  // in the same time: 2 · Σ(task, -j 1) / Σ(task, -j 2) bounds the ratio.
-  std::vector<double> bound_from_tasks;
-  for (std::size_t r = 0; r < sum_j1.size(); ++r) bound_from_tasks.push_back(2.0 * sum_j1[r] / sum_j2[r]);
-  report.figure("ratio_bound_2_sum_j1_over_sum_j2", median(bound_from_tasks), "x");
+  report.figure("task_seconds_sum_on_cpu0", median(sum_c0), "s");
+  report.figure("task_seconds_sum_on_cpu1", median(sum_c1), "s");
   report.figure("task_median_j1", median(tasks_j1), "s");
   report.figure("task_median_j2", median(tasks_j2), "s");
   report.figure("task_peak_rss_median", median(peaks), "MiB");
