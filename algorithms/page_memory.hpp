@@ -19,6 +19,13 @@ namespace sm::algo {
 void* page_allocate(std::size_t bytes);
 void page_deallocate(void* p, std::size_t bytes) noexcept;
 
+// From now on, keep up to `budget_bytes` of freed blocks mapped (the oldest unmapped beyond it)
+// and hand them out again, smallest fit first: for a process that runs the same work over and
+// over (a dataset worker, spec/dataset.md DS-16), where every fresh block costs its pages'
+// faults and zeroing again (a tenth of a 100k-vertex task's CPU time). 0, the default: none.
+// A block handed out again holds what it held: a PageVector is uninitialised anyway.
+void keep_freed_pages(std::size_t budget_bytes);
+
 // Elements are default-initialised: a vector of n trivial elements is not zeroed.
 template <typename T>
 struct PageAllocator {

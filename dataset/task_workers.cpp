@@ -20,6 +20,8 @@
 #include <optional>
 #include <vector>
 
+#include "algorithms/page_memory.hpp"
+
 namespace sm::dataset {
 
 namespace fs = std::filesystem;
@@ -72,6 +74,8 @@ void prepare_heap() {
   const auto end = reinterpret_cast<std::uintptr_t>(::sbrk(0)) & ~(kHuge - 1);
   if (end > begin) ::madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
   std::free(block);
+  // The algorithms' bulk blocks (mapped apart from the heap) are kept for the next task too.
+  algo::keep_freed_pages(std::size_t{256} << 20);
 }
 
 // The worker's second thread: it commits one computed task at a time (flush, rename: mostly

@@ -74,6 +74,7 @@ add_dependencies(sm_cli_tests scenemark)
 
 sm_test_suite(sm_algorithms_tests
   algorithms/test_rasterize.cpp
+  algorithms/test_page_memory.cpp
   algorithms/test_marching_cubes.cpp
   algorithms/test_scene_generator.cpp
   # -- automatic 3D segmentation and OCE --
