@@ -6,6 +6,7 @@
 #include <csetjmp>
 #include <cstdio>
 #include <cstring>
+#include <memory>
 #include <limits>
 
 // jpeglib.h needs FILE and size_t declared first.
@@ -56,12 +57,14 @@ Result<DecodedImage> decode_png(std::span<const std::uint8_t> file, const std::s
 // Encoded once, into a buffer of libpng's upper bound for the image (asking for the size first
 // would compress the image twice; deflate is most of a PNG write's time).
 Result<std::vector<std::uint8_t>> write_png(png_image& image, const void* pixels, const char* what) {
-  std::vector<std::uint8_t> bytes(PNG_IMAGE_PNG_SIZE_MAX(image));
-  png_alloc_size_t size = bytes.size();
-  if (!png_image_write_to_memory(&image, bytes.data(), &size, 0, pixels, 0, nullptr))
+  // Into libpng's upper bound, left uninitialised: zeroing it cost more than the fast encoding of
+  // a flat-coloured picture (the bound is the raw image's size and more; libpng touches only the
+  // pages it writes).
+  png_alloc_size_t size = PNG_IMAGE_PNG_SIZE_MAX(image);
+  const std::unique_ptr<std::uint8_t[]> buffer(new std::uint8_t[size]);
+  if (!png_image_write_to_memory(&image, buffer.get(), &size, 0, pixels, 0, nullptr))
     return Error(ErrorCode::io, std::string("cannot encode the ") + what + " PNG: " + image.message);
-  bytes.resize(size);
-  return bytes;
+  return std::vector<std::uint8_t>(buffer.get(), buffer.get() + size);
 }
 
 png_image png_header(int width, int height, png_uint_32 format) {
