@@ -58,6 +58,35 @@ std::string last_line(const fs::path& log) {
   return start == std::string::npos ? tail : tail.substr(start + 1);
 }
 
+// What became of a task whose process reported it finished (or died holding it), counted into
+// `report`. Exit 0: ok; exit 4: the task failed and said why in its result. Anything else is a
+// process that died before it could: the runner writes the failure for it (DS-16). Exit 5 is a
+// task that another process holds (DS-12): its result is that process's to write.
+RunEvent record_finished(const fs::path& work, const format::DatasetPlan& plan, std::size_t index, const ChildExit& exit,
+                         LocalRunReport& report) {
+  const auto& task = plan.tasks[index];
+  RunEvent e;
+  e.kind = RunEvent::Kind::finished;
+  e.task = index;
+  e.scene = task.name();
+  if (exit.signal != 0 || (exit.exit_code != 0 && exit.exit_code != 4 && exit.exit_code != 5)) {
+    const std::string said = last_line(log_path(work, task));
+    (void)record_dead_task(work, plan, index,
+                           "the task process ended abnormally: " + exit.describe() + (said.empty() ? "" : ": " + said),
+                           exit.peak_rss_kib);
+  }
+  auto result = format::read_task_result(result_path(work, task));
+  if (result && result->status == "ok") {
+    ++report.ok;
+    e.status = "ok";
+  } else {
+    ++report.failed;
+    e.status = "failed";
+    e.error = result ? result->error : "no result: " + exit.describe();
+  }
+  return e;
+}
+
 }  // namespace
 
 Result<LocalRunReport> run_locally(const fs::path& work, const LocalRunOptions& options) {
@@ -187,31 +216,9 @@ Result<LocalRunReport> run_locally(const fs::path& work, const LocalRunOptions& 
       const ChildExit& exit = done.second;
       const auto r = std::find_if(running.begin(), running.end(), [&done](const Running& x) { return x.task == done.first; });
       if (r == running.end()) continue;
-      const auto& task = plan->tasks[r->task];
-      RunEvent e;
-      e.kind = RunEvent::Kind::finished;
-      e.task = r->task;
-      e.scene = task.name();
+      RunEvent e = record_finished(work, *plan, r->task, exit, report);
       e.seconds = std::chrono::duration<double>(Clock::now() - r->start).count();
-      // Exit 0: ok; exit 4: the task failed and said why in its result. Anything else is a
-      // process that died before it could: the runner writes the failure for it (DS-16).
-      // Exit 5 is a task that another process holds (DS-12): its result is that process's to write.
-      if (exit.signal != 0 || (exit.exit_code != 0 && exit.exit_code != 4 && exit.exit_code != 5)) {
-        if (stopping() && exit.signal == SIGINT) report.interrupted = true;
-        const std::string said = last_line(log_path(work, task));
-        (void)record_dead_task(work, *plan, r->task,
-                               "the task process ended abnormally: " + exit.describe() + (said.empty() ? "" : ": " + said),
-                               exit.peak_rss_kib);
-      }
-      auto result = format::read_task_result(result_path(work, task));
-      if (result && result->status == "ok") {
-        ++report.ok;
-        e.status = "ok";
-      } else {
-        ++report.failed;
-        e.status = "failed";
-        e.error = result ? result->error : "no result: " + exit.describe();
-      }
+      if (stopping() && exit.signal == SIGINT) report.interrupted = true;
       running.erase(r);
       e.running = computing();
       emit(e);
