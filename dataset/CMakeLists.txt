@@ -5,6 +5,7 @@ add_library(sm_dataset STATIC
   child_process.cpp
   task_workers.cpp
   collect.cpp
+  frame_links.cpp
   layouts.cpp
   local_runner.cpp
   plan.cpp

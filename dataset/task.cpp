@@ -13,6 +13,7 @@
 #include <ctime>
 
 #include "dataset/child_process.hpp"
+#include "dataset/frame_links.hpp"
 #include "dataset/plan.hpp"
 #include "dataset/stages.hpp"
 #include "dataset/task_key.hpp"
@@ -81,7 +82,7 @@ Status digest_outputs(const fs::path& folder, format::TaskResult& result) {
   std::error_code ec;
   for (fs::recursive_directory_iterator it(folder, ec), end; it != end; it.increment(ec)) {
     if (ec) return Error(ErrorCode::io, "cannot list: " + ec.message(), folder.string());
-    if (!it->is_regular_file(ec)) continue;
+    if (it->is_symlink(ec) || !it->is_regular_file(ec)) continue;  // the frames' images, linked in
     const std::string relative = it->path().lexically_relative(folder).generic_string();
     if (relative.rfind("scene.smk", 0) == 0 || relative == kChunkMasksFile) continue;
     auto digest = file_digest(it->path());
@@ -199,8 +200,10 @@ Status run_stages(const fs::path& work, const format::DatasetPlan& plan, const f
     // A chunk of frames leaves its masks (kChunkMasksFile), not a document.
     if (task.phase != format::TaskPhase::frames) {
       const auto start = Clock::now();
+      Status linked = link_frame_images(context.document->current(), task.source, staging);
       auto store = format::DocumentStore::create(staging / "scene.smk", std::move(*context.document));
       if (!store) fail("save", Error(ErrorCode::io, "saving the document: " + store.error().what()));
+      else if (!linked) fail("save", linked.error());
       result.stages.push_back({"save", seconds_since(start)});
     }
   }

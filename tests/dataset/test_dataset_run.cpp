@@ -9,6 +9,7 @@
 
 #include <fstream>
 
+#include "format/document_store.hpp"
 #include "format/image_io.hpp"
 #include "tests/dataset/dataset_fixture.hpp"
 
@@ -303,4 +304,38 @@ TEST_CASE("DS-16 DS-17 a task process that dies gets a failed result from the ru
   auto repaired = data.run();
   REQUIRE_MESSAGE(repaired.exit_code == 0, (repaired.out + repaired.err));
   CHECK(repaired.out.find("2 ok, 0 failed") != std::string::npos);
+}
+
+TEST_CASE("DS-23 a task's document finds its frames' images through links to the input, and a forced run leaves the images") {
+  GeneratedDataset data(1, 10'000, 3);
+  REQUIRE(data.plan().exit_code == 0);
+  auto ran = data.run();
+  REQUIRE_MESSAGE(ran.exit_code == 0, (ran.out + ran.err));
+  const fs::path folder = data.work / "scenes" / GeneratedDataset::scene_name(0);
+  const fs::path input = data.dir / GeneratedDataset::scene_name(0);
+  for (const char* head : {"color", "depth"}) {
+    CHECK(fs::is_symlink(folder / head));
+    CHECK(fs::equivalent(folder / head, input / head));
+  }
+  auto store = format::DocumentStore::open(folder / "scene.smk", format::OpenMode::read);
+  REQUIRE_MESSAGE(store, store.error().what());
+  const auto& frames = store->history().current().frames();
+  REQUIRE(frames.size() == 3);
+  for (const auto& frame : frames) {
+    CHECK(fs::is_regular_file(folder / frame.color_image));
+    CHECK(fs::is_regular_file(folder / frame.depth_image));
+  }
+  // The links are not outputs: the result lists what the task wrote, not the input's images.
+  for (const auto& output : testing::result_of(data.work, GeneratedDataset::scene_name(0)).outputs)
+    CHECK_MESSAGE(output.first.rfind("color", 0) != 0, output.first);
+
+  // What the app and `project --align` do with the document: read its frames' colour images.
+  auto aligned = testing::scenemark({"--quiet", "project", (folder / "scene.smk").string(), "--align"});
+  CHECK_MESSAGE(aligned.exit_code == 0, (aligned.out + aligned.err));
+
+  // A forced run replaces the task's folder, links and all, and the images stay where they are.
+  auto forced = testing::scenemark({"--quiet", "dataset", "run", data.work.string(), "--force"});
+  REQUIRE_MESSAGE(forced.exit_code == 0, (forced.out + forced.err));
+  for (const auto& frame : frames) CHECK(fs::is_regular_file(input / frame.color_image));
+  CHECK(fs::is_symlink(folder / "color"));
 }
