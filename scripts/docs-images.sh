@@ -28,6 +28,13 @@ $sm -q project "$work/room/ground_truth.smk" --depth-test
 $sm -q mask overlay "$work/room/ground_truth.smk" --frame 4 --color-by label -o docs/images/frame4_masks.png
 $sm -q project "$work/room/ground_truth.smk" --align --depth-test --frames 4
 $sm -q mask overlay "$work/room/ground_truth.smk" --frame 4 --color-by label -o docs/images/frame4_masks_aligned.png
+# A whole dataset (spec/dataset.md): six generated rooms planned, run two at a time, collected.
+for i in 1 2 3 4 5 6; do
+  $sm -q generate --seed $((40 + i)) --vertices 40000 --frames 2 --width 160 --height 120 -o "$work/dataset/room_$i"
+done
+$sm -q dataset plan "$work/dataset" --layout generated -o "$work/dataset_work" >/dev/null
+$sm -q dataset run "$work/dataset_work" -j 2 >/dev/null
+cp "$work/dataset_work/contact_sheet.png" docs/images/dataset_contact_sheet.png  # docs/walkthrough.md §12
 
 # The desktop app (docs/walkthrough.md §9, README) on the refined scene, under its own Xvfb, driven by
 # a --self-test script of real input events (app/self_test.hpp); `import` (ImageMagick) grabs
