@@ -79,6 +79,8 @@ void keep_freed_pages(std::size_t budget_bytes) {
   f.trim();
 }
 
+bool release_freed_pages() { return freed().release(); }
+
 void* page_allocate(std::size_t bytes) {
   if (bytes < kHuge) {
     void* p = std::malloc(bytes == 0 ? 1 : bytes);
@@ -88,7 +90,7 @@ void* page_allocate(std::size_t bytes) {
   const std::size_t len = mapped_length(bytes);
   if (void* kept = freed().take(len)) return kept;
   void* raw = mmap(nullptr, len + kHuge, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
-  if (raw == MAP_FAILED && freed().release()) {  // an address-space limit: the kept blocks go first
+  if (raw == MAP_FAILED && release_freed_pages()) {  // an address-space limit: the kept blocks go first
     raw = mmap(nullptr, len + kHuge, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
   }
   if (raw == MAP_FAILED) throw std::bad_alloc();

@@ -25,6 +25,8 @@ void page_deallocate(void* p, std::size_t bytes) noexcept;
 // faults and zeroing again (a tenth of a 100k-vertex task's CPU time). 0, the default: none.
 // A block handed out again holds what it held: a PageVector is uninitialised anyway.
 void keep_freed_pages(std::size_t budget_bytes);
+// Unmaps every kept block now (an allocation elsewhere has failed); whether there were any.
+bool release_freed_pages();
 
 // Elements are default-initialised: a vector of n trivial elements is not zeroed.
 template <typename T>

@@ -8,6 +8,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <climits>
 #include <csignal>
@@ -17,6 +18,7 @@
 #include <cstring>
 #include <condition_variable>
 #include <mutex>
+#include <new>
 #include <optional>
 #include <vector>
 
@@ -61,7 +63,7 @@ bool read_whole(int fd, void* data, std::size_t size) {
 // of its working set once: on the test VM a fresh 4 KiB page costs about 16 µs, and a
 // 100k-vertex task touches 11,000 of them (0.18 s, twice a later task's time); a 2 MiB page
 // takes 512 of them in one fault.
-void prepare_heap() {
+void prepare_heap(std::uint64_t memory_limit_bytes) {
   constexpr std::size_t kHuge = std::size_t{2} << 20, kGrowth = std::size_t{64} << 20;
   mallopt(M_MMAP_THRESHOLD, 32 << 20);
   mallopt(M_TRIM_THRESHOLD, 1 << 30);
@@ -74,8 +76,14 @@ void prepare_heap() {
   const auto end = reinterpret_cast<std::uintptr_t>(::sbrk(0)) & ~(kHuge - 1);
   if (end > begin) ::madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
   std::free(block);
-  // The algorithms' bulk blocks (mapped apart from the heap) are kept for the next task too.
-  algo::keep_freed_pages(std::size_t{256} << 20);
+  // The algorithms' bulk blocks (mapped apart from the heap) are kept for the next task too;
+  // under a memory limit a sixteenth of it at most, and given back when an allocation fails.
+  std::uint64_t kept = std::uint64_t{256} << 20;
+  if (memory_limit_bytes > 0) kept = std::min(kept, memory_limit_bytes / 16);
+  algo::keep_freed_pages(static_cast<std::size_t>(kept));
+  std::set_new_handler([] {
+    if (!algo::release_freed_pages()) throw std::bad_alloc();
+  });
 }
 
 // The worker's second thread: it commits one computed task at a time (flush, rename: mostly
@@ -158,8 +166,8 @@ class Committer {
   bool stop_ = false;
 };
 
-[[noreturn]] void worker_main(int in, int out, const TaskCompute& compute) {
-  prepare_heap();
+[[noreturn]] void worker_main(int in, int out, const TaskCompute& compute, std::uint64_t memory_limit_bytes) {
+  prepare_heap(memory_limit_bytes);
   {
     Committer committer(out);
     Request request;
@@ -234,7 +242,7 @@ Status TaskWorkers::launch(std::size_t slot) {
     ::signal(SIGTERM, SIG_DFL);
     ::signal(SIGPIPE, SIG_DFL);
     limits.apply();
-    worker_main(request[0], reply[1], compute_);
+    worker_main(request[0], reply[1], compute_, memory_limit_);
   }
   ::close(request[0]);
   ::close(reply[1]);

@@ -59,7 +59,14 @@ TEST_CASE("DS-16 freed page blocks are unmapped, or kept within a budget and han
   char* d = static_cast<char*>(algo::page_allocate(20 * kMiB));
   algo::page_deallocate(d, 20 * kMiB);
   CHECK_FALSE(mapped(d));
-  algo::keep_freed_pages(0);  // and none kept once the budget is gone
+  // An allocation that failed elsewhere (the worker's new_handler) gives every kept block back.
+  CHECK(algo::release_freed_pages());
   CHECK_FALSE(mapped(c));
   CHECK_FALSE(mapped(small));
+  CHECK_FALSE(algo::release_freed_pages());  // nothing left to give
+  char* e = static_cast<char*>(algo::page_allocate(3 * kMiB));
+  algo::page_deallocate(e, 3 * kMiB);
+  CHECK(mapped(e));  // the budget still holds
+  algo::keep_freed_pages(0);  // and none is kept once the budget is gone
+  CHECK_FALSE(mapped(e));
 }
