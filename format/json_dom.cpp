@@ -11,9 +11,8 @@ using nlohmann::json;
 
 class CapturingDomBuilder {
  public:
-  static constexpr std::size_t kMaxDepth = 64;
-
-  CapturingDomBuilder(JsonDocument& out, std::string_view capture_key) : out_(out), capture_key_(capture_key) {}
+  CapturingDomBuilder(JsonDocument& out, std::string_view capture_key, const JsonLimits& limits)
+      : out_(out), capture_key_(capture_key), limits_(limits) {}
 
   std::string error;  // set when the builder, not the lexer, stopped the parse
 
@@ -70,7 +69,13 @@ class CapturingDomBuilder {
     return close();
   }
   bool key(json::string_t& k) {
-    if (stack_.back()->contains(k)) out_.duplicate_keys.push_back(path(k));
+    if (stack_.back()->contains(k)) {
+      if (limits_.reject_duplicate_keys) {
+        error = where() + "duplicate field \"" + k + "\"";
+        return false;
+      }
+      out_.duplicate_keys.push_back(path(k));
+    }
     key_ = std::move(k);
     return true;
   }
@@ -91,11 +96,21 @@ class CapturingDomBuilder {
     error = std::string(capture_key_) + "[" + std::to_string(out_.captured.size()) + "] is " + what + ", not an integer";
     return false;
   }
-  std::string path(const std::string& leaf) const {
+  // "a.b[3]": how the open container is reached from the root.
+  std::string path() const {
     std::string p;
     for (const auto& s : path_)
       if (!s.empty()) p += (p.empty() || s.front() == '[' ? "" : ".") + s;
+    return p;
+  }
+  std::string path(const std::string& leaf) const {
+    const std::string p = path();
     return p + (p.empty() || leaf.front() == '[' ? "" : ".") + leaf;
+  }
+  // "a.b[3]: " for a message about the open container, nothing at the root.
+  std::string where() const {
+    const std::string p = path();
+    return p.empty() ? p : p + ": ";
   }
   json* insert(json v) {
     if (stack_.empty()) {
@@ -118,8 +133,8 @@ class CapturingDomBuilder {
     return true;
   }
   bool open(json::value_t type) {
-    if (stack_.size() >= kMaxDepth) {
-      error = "nesting deeper than " + std::to_string(kMaxDepth) + " levels";
+    if (stack_.size() >= limits_.max_depth) {
+      error = where() + "nesting deeper than " + std::to_string(limits_.max_depth) + " levels";
       return false;
     }
     std::string segment;
@@ -137,6 +152,7 @@ class CapturingDomBuilder {
 
   JsonDocument& out_;
   std::string_view capture_key_;
+  JsonLimits limits_;
   bool capturing_ = false;
   std::vector<json*> stack_;
   std::vector<std::string> path_;
@@ -147,11 +163,12 @@ class CapturingDomBuilder {
 
 std::string json_where(const std::string& source, const std::string& path) { return source + ": " + path; }
 
-Result<JsonDocument> parse_json(std::string_view text, const std::string& source, std::string_view capture_key) {
+Result<JsonDocument> parse_json(std::string_view text, const std::string& source, std::string_view capture_key,
+                                const JsonLimits& limits) {
   JsonDocument out;
   // At least two characters an entry ("5,"): reserving a third of the text avoids regrowth.
   if (!capture_key.empty()) out.captured.reserve(text.size() / 3);
-  CapturingDomBuilder builder(out, capture_key);
+  CapturingDomBuilder builder(out, capture_key, limits);
   bool parsed = false;
   try {
     parsed = json::sax_parse(text.begin(), text.end(), &builder, json::input_format_t::json, true, false);
@@ -159,7 +176,8 @@ Result<JsonDocument> parse_json(std::string_view text, const std::string& source
     return Error(ErrorCode::corrupt_data, std::string("invalid JSON: ") + e.what(), source);
   }
   if (!parsed) {
-    const std::string where = builder.error_byte ? source + ": byte " + std::to_string(*builder.error_byte) : source;
+    const std::string byte = builder.error_byte ? "byte " + std::to_string(*builder.error_byte) : "";
+    const std::string where = byte.empty() || source.empty() ? source + byte : source + ": " + byte;
     return Error(ErrorCode::corrupt_data, builder.error.empty() ? "invalid JSON" : builder.error, where);
   }
   return out;

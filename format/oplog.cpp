@@ -4,6 +4,8 @@
 // type before it touches a value and keeps the field path, so an error can say where it is.
 #include "format/oplog.hpp"
 
+#include "format/json_dom.hpp"
+
 #include <nlohmann/json.hpp>
 
 #include <array>
@@ -218,100 +220,6 @@ struct OpWriter {
     o["before"] = nullable(op.before);
     o["after"] = nullable(op.after);
   }
-};
-
-// ------------------------------------------------------------------------------------------
-// Parsing, stage 1: text → DOM, bounded.
-
-// Builds a DOM like nlohmann's own parser, but stops at a duplicate key and at nesting deeper
-// than any record needs (a record nests 6 levels; hostile input can nest millions).
-class DomBuilder {
- public:
-  static constexpr std::size_t kMaxDepth = 16;
-
-  json root;
-  std::string error;  // set when the builder, not the lexer, stopped the parse
-
-  bool null() { return put(json(nullptr)); }
-  bool boolean(bool v) { return put(json(v)); }
-  bool number_integer(json::number_integer_t v) { return put(json(v)); }
-  bool number_unsigned(json::number_unsigned_t v) { return put(json(v)); }
-  bool number_float(json::number_float_t v, const json::string_t&) { return put(json(v)); }
-  bool string(json::string_t& v) { return put(json(std::move(v))); }
-  bool binary(json::binary_t&) {
-    error = "binary values are not JSON";
-    return false;
-  }
-  bool start_object(std::size_t) { return open(json::value_t::object); }
-  bool start_array(std::size_t) { return open(json::value_t::array); }
-  bool end_object() { return close(); }
-  bool end_array() { return close(); }
-  bool key(json::string_t& k) {
-    if (stack_.back()->get_ref<const json::object_t&>().count(k) != 0) {
-      error = where() + "duplicate field \"" + k + "\"";
-      return false;
-    }
-    key_ = std::move(k);
-    return true;
-  }
-  bool parse_error(std::size_t, const std::string&, const nlohmann::detail::exception& e) {
-    std::string what = e.what();
-    // "[json.exception.parse_error.101] parse error at line 1, column 5: …" → "parse error at …"
-    if (const auto cut = what.find("] "); what.starts_with("[json.exception") && cut != std::string::npos)
-      what.erase(0, cut + 2);
-    error = "invalid JSON: " + what;
-    return false;
-  }
-
- private:
-  json* insert(json v) {
-    if (stack_.empty()) {
-      root = std::move(v);
-      return &root;
-    }
-    json& top = *stack_.back();
-    if (top.is_array()) {
-      auto& a = top.get_ref<json::array_t&>();
-      a.push_back(std::move(v));
-      return &a.back();
-    }
-    return &top.get_ref<json::object_t&>().emplace(key_, std::move(v)).first->second;
-  }
-  bool put(json v) {
-    insert(std::move(v));
-    return true;
-  }
-  bool open(json::value_t type) {
-    if (stack_.size() >= kMaxDepth) {
-      error = where() + "nesting deeper than " + std::to_string(kMaxDepth) + " levels";
-      return false;
-    }
-    std::string segment;
-    if (!stack_.empty())
-      segment = stack_.back()->is_array() ? "[" + std::to_string(stack_.back()->size()) + "]" : key_;
-    // The parent does not grow while this child is open, so the pointer stays valid.
-    stack_.push_back(insert(json(type)));
-    path_.push_back(std::move(segment));
-    return true;
-  }
-  bool close() {
-    stack_.pop_back();
-    path_.pop_back();
-    return true;
-  }
-  std::string where() const {
-    std::string out;
-    for (const auto& s : path_) {
-      if (s.empty()) continue;
-      if (!out.empty() && s[0] != '[') out += '.';
-      out += s;
-    }
-    return out.empty() ? out : out + ": ";
-  }
-
-  std::vector<json*> stack_;
-  std::vector<std::string> path_;  // how each open container is reached from its parent
-  std::string key_;
 };
 
 // ------------------------------------------------------------------------------------------
@@ -836,10 +744,11 @@ ordered_json change_object(const ops::Change& c) {
 
 Result<ops::Change> change_from_json(std::string_view line) {
   try {
-    DomBuilder dom;
-    if (!json::sax_parse(line.begin(), line.end(), &dom))
-      return Error(ErrorCode::corrupt_data, dom.error.empty() ? "invalid JSON" : dom.error);
-    return Reader().change(dom.root);
+    // Parsing, stage 1: text → DOM, bounded: a record nests 6 levels, hostile input millions;
+    // a duplicate field is an error, as every field has one meaning.
+    auto dom = parse_json(line, "", {}, JsonLimits{16, true});
+    if (!dom) return dom.error();
+    return Reader().change(dom->root);
   } catch (const ParseFailure& f) {
     return Error(ErrorCode::corrupt_data, f.message);
   } catch (const std::exception& e) {
