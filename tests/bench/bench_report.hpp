@@ -5,10 +5,20 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <optional>
 #include <string>
 #include <vector>
+
+// A bench's own check of a result it cannot go on without: says which failed, and stops.
+#define SM_ASSERT_BENCH(cond)                                                                  \
+  do {                                                                                         \
+    if (!(cond)) {                                                                             \
+      std::fprintf(stderr, "%s:%d: the bench cannot go on: %s is false\n", __FILE__, __LINE__, #cond); \
+      std::abort();                                                                            \
+    }                                                                                          \
+  } while (false)
 
 namespace sm::bench {
 

@@ -32,11 +32,6 @@
 #include "ops/project_masks.hpp"
 #include "tests/bench/bench_report.hpp"
 
-#define SM_ASSERT_BENCH(cond) \
-  do {                        \
-    if (!(cond)) std::abort(); \
-  } while (false)
-
 using namespace sm;
 
 int main(int argc, char** argv) {

@@ -8,11 +8,6 @@
 #include "algorithms/shade.hpp"
 #include "tests/bench/bench_report.hpp"
 
-#define SM_ASSERT_BENCH(cond) \
-  do {                        \
-    if (!(cond)) std::abort(); \
-  } while (false)
-
 using namespace sm;
 
 int main(int argc, char** argv) {
