@@ -9,6 +9,8 @@
 
 #include <fstream>
 
+#include "dataset/child_process.hpp"
+#include "dataset/local_runner.hpp"
 #include "format/document_store.hpp"
 #include "format/image_io.hpp"
 #include "tests/dataset/dataset_fixture.hpp"
@@ -338,4 +340,28 @@ TEST_CASE("DS-23 a task's document finds its frames' images through links to the
   REQUIRE_MESSAGE(forced.exit_code == 0, (forced.out + forced.err));
   for (const auto& frame : frames) CHECK(fs::is_regular_file(input / frame.color_image));
   CHECK(fs::is_symlink(folder / "color"));
+}
+
+TEST_CASE("DS-16 a runner with threads execs run-task for each task, and completes the plan as the workers do") {
+  GeneratedDataset data(3);  // generated in this process: its thread pool has run, so forks are unsafe
+  REQUIRE_FALSE(dataset::single_threaded());
+  REQUIRE(data.plan().exit_code == 0);
+  dataset::LocalRunOptions options;
+  options.jobs = 2;
+  options.executable = SM_CLI_PATH;
+  std::size_t finished = 0;
+  options.on_event = [&](const dataset::RunEvent& e) {
+    if (e.kind == dataset::RunEvent::Kind::finished) ++finished;
+    CHECK(e.running <= 2);
+  };
+  auto report = dataset::run_locally(data.work, options);
+  REQUIRE_MESSAGE(report, report.error().what());
+  CHECK(report->ok == 3);
+  CHECK(report->failed == 0);
+  CHECK(finished == 3);
+  for (std::size_t i = 0; i < 3; ++i) {
+    const auto result = testing::result_of(data.work, GeneratedDataset::scene_name(i));
+    CHECK(result.status == "ok");
+    CHECK(result.context.at("pid") != std::to_string(::getpid()));  // each in a process of its own
+  }
 }
