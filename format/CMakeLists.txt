@@ -7,6 +7,7 @@ capnp_generate_cpp(SM_CAPNP_SOURCES SM_CAPNP_HEADERS ${PROJECT_SOURCE_DIR}/spec/
 
 add_library(sm_format STATIC
   atomic_file.cpp
+  buffered_writer.cpp
   ${SM_CAPNP_SOURCES}
   # -- native document file and journal --
   array_codec.cpp

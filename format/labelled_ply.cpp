@@ -7,6 +7,7 @@
 #include <string>
 
 #include "format/atomic_file.hpp"
+#include "format/buffered_writer.hpp"
 #include "format/ply_binary.hpp"
 
 namespace sm::format {
@@ -195,28 +196,25 @@ Status write_labelled_ply(const std::filesystem::path& path, const model::Mesh& 
   header += wide ? "property uint label\n" : "property ushort label\n";
   header += "element face " + std::to_string(mesh.face_count()) + "\nproperty list uchar int vertex_indices\nend_header\n";
   const std::size_t stride = 12 + 3 + (options.alpha ? 1 : 0) + (wide ? 4 : 2);
-  const std::size_t total = header.size() + nv * stride + mesh.face_count() * 13;
-  model::HugeVector<std::byte> bytes(total);
-  std::memcpy(bytes.data(), header.data(), header.size());
-  std::byte* out = bytes.data() + header.size();
   const auto positions = mesh.positions();
-  for (std::size_t v = 0; v < nv; ++v, out += stride) {
-    std::memcpy(out, positions[v].data(), 12);
-    std::memcpy(out + 12, colors[v].data(), 3);
-    std::byte* tail = out + 15;
-    if (options.alpha) *tail++ = std::byte{255};
-    if (wide) std::memcpy(tail, &labels[v], 4);
-    else {
-      const auto l = static_cast<std::uint16_t>(labels[v]);
-      std::memcpy(tail, &l, 2);
+  return write_atomically(path, [&](int fd) -> Status {
+    BufferedWriter out(fd, path.string());
+    out.append(std::as_bytes(std::span(header)));
+    for (std::size_t v = 0; v < nv; ++v) {
+      std::byte* row = out.next(stride);
+      std::memcpy(row, positions[v].data(), 12);
+      std::memcpy(row + 12, colors[v].data(), 3);
+      std::byte* tail = row + 15;
+      if (options.alpha) *tail++ = std::byte{255};
+      if (wide) std::memcpy(tail, &labels[v], 4);
+      else {
+        const auto l = static_cast<std::uint16_t>(labels[v]);
+        std::memcpy(tail, &l, 2);
+      }
     }
-  }
-  for (const model::Face& f : mesh.faces()) {
-    *out = std::byte{3};
-    std::memcpy(out + 1, f.data(), 12);
-    out += 13;
-  }
-  return write_atomically(path, [&](int fd) { return write_all(fd, std::span(bytes.data(), bytes.size()), path.string()); });
+    write_ply_faces(out, mesh);
+    return out.finish();
+  });
 }
 
 }  // namespace sm::format

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "format/atomic_file.hpp"
+#include "format/buffered_writer.hpp"
 #include "format/ply_binary.hpp"
 
 namespace sm::format {
@@ -412,10 +413,6 @@ Result<std::uint64_t> check_obj(std::span<const std::byte> file, const std::file
   return vertices;
 }
 
-// ---- writing ----
-
-constexpr std::size_t kWriteChunk = std::size_t{4} << 20;
-
 }  // namespace
 
 Result<model::MeshData> read_ply(const std::filesystem::path& path) {
@@ -480,34 +477,20 @@ Status write_ply(const std::filesystem::path& path, const model::Mesh& mesh, std
   if (with_colors) header += "property uchar red\nproperty uchar green\nproperty uchar blue\n";
   header += "element face " + std::to_string(mesh.face_count()) + "\nproperty list uchar int vertex_indices\nend_header\n";
 
-  const std::string what = path.string();
   return write_atomically(path, [&](int fd) -> Status {
-    SM_TRY(write_all(fd, std::as_bytes(std::span(header)), what));
-    std::vector<std::byte> chunk(kWriteChunk);
-    std::size_t used = 0;
-    const auto flush = [&]() -> Status {
-      Status s = write_all(fd, std::span(chunk.data(), used), what);
-      used = 0;
-      return s;
-    };
+    BufferedWriter out(fd, path.string());
+    out.append(std::as_bytes(std::span(header)));
     const std::size_t stride = 12 + (with_normals ? 12 : 0) + (with_colors ? 3 : 0);
     const auto positions = mesh.positions();
     const auto normals = mesh.normals();
     for (std::size_t i = 0; i < nv; ++i) {
-      if (kWriteChunk - used < stride) SM_TRY(flush());
-      std::byte* row = chunk.data() + used;
+      std::byte* row = out.next(stride);
       std::memcpy(row, positions[i].data(), 12);
       if (with_normals) std::memcpy(row + 12, normals[i].data(), 12);
       if (with_colors) std::memcpy(row + (with_normals ? 24 : 12), rgb[i].data(), 3);
-      used += stride;
     }
-    for (const model::Face& f : mesh.faces()) {
-      if (kWriteChunk - used < 13) SM_TRY(flush());
-      chunk[used] = std::byte{3};
-      std::memcpy(chunk.data() + used + 1, f.data(), 12);
-      used += 13;
-    }
-    return flush();
+    write_ply_faces(out, mesh);
+    return out.finish();
   });
 }
 

@@ -14,6 +14,8 @@
 #include <cstring>
 #include <limits>
 
+#include "format/buffered_writer.hpp"
+
 namespace sm::format {
 
 static_assert(std::endian::native == std::endian::little, "the binary PLY decoder assumes a little-endian host");
@@ -652,6 +654,14 @@ Status check_binary_ply_extent(const PlyHeader& header, std::span<const std::byt
     SM_TRY(big ? skip_element<true>(e, file, pos, path) : skip_element<false>(e, file, pos, path));
   }
   return {};
+}
+
+void write_ply_faces(BufferedWriter& out, const model::Mesh& mesh) {
+  for (const model::Face& f : mesh.faces()) {
+    std::byte* row = out.next(13);
+    row[0] = std::byte{3};
+    std::memcpy(row + 1, f.data(), 12);
+  }
 }
 
 }  // namespace sm::format

@@ -23,6 +23,8 @@
 
 namespace sm::format {
 
+class BufferedWriter;
+
 enum class PlyType : std::uint8_t { int8, uint8, int16, uint16, int32, uint32, float32, float64 };
 
 std::size_t ply_type_size(PlyType type);
@@ -104,5 +106,9 @@ Result<model::MeshData> decode_binary_ply(const PlyHeader& header, std::span<con
 // header declares, without decoding values (the guard in front of OpenMesh's big-endian reader).
 Status check_binary_ply_extent(const PlyHeader& header, std::span<const std::byte> file,
                                const std::filesystem::path& path);
+
+// Writing: the faces of a binary little-endian body, each `list uchar int vertex_indices` of 3
+// (the face element of every PLY this project writes).
+void write_ply_faces(BufferedWriter& out, const model::Mesh& mesh);
 
 }  // namespace sm::format

@@ -1,9 +1,13 @@
 #include <doctest/doctest.h>
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <filesystem>
 #include <fstream>
 
 #include "format/atomic_file.hpp"
+#include "format/buffered_writer.hpp"
 #include "format/staged_folder.hpp"
 #include "tests/support/temp_dir.hpp"
 
@@ -74,4 +78,38 @@ TEST_CASE("FMT-20: a staged folder appears only at its commit, replaces the old 
   auto refused = format::StagedFolder::begin(target, false);
   REQUIRE_FALSE(refused);
   CHECK(refused.error().what().find("not empty") != std::string::npos);
+}
+
+TEST_CASE("FMT-20: a buffered writer writes its rows in order across buffer flushes, and its first failed write is the error") {
+  testing::TempDir dir;
+  const auto path = dir.path() / "rows.bin";
+  std::string expected;
+  {
+    const int fd = ::open(path.c_str(), O_CREAT | O_WRONLY | O_TRUNC, 0644);
+    REQUIRE(fd >= 0);
+    format::BufferedWriter out(fd, path.string());
+    out.append(std::as_bytes(std::span("head", 4)));
+    expected = "head";
+    // 13-byte rows: the buffer fills mid-row many times over (3 × its size in all).
+    for (std::size_t i = 0; i < 3 * format::BufferedWriter::kCapacity / 13; ++i) {
+      std::byte* row = out.next(13);
+      for (int k = 0; k < 13; ++k) row[k] = static_cast<std::byte>('a' + (i + static_cast<std::size_t>(k)) % 26);
+      for (int k = 0; k < 13; ++k) expected += static_cast<char>('a' + (i + static_cast<std::size_t>(k)) % 26);
+    }
+    const std::string big(2 * format::BufferedWriter::kCapacity + 7, 'z');  // longer than the buffer
+    out.append(std::as_bytes(std::span(big)));
+    expected += big;
+    CHECK(out.finish().ok());
+    ::close(fd);
+  }
+  CHECK(*format::read_file(path) == expected);
+
+  const int full = ::open("/dev/full", O_WRONLY);
+  if (full < 0) return;  // no /dev/full here
+  format::BufferedWriter out(full, "the test's file");
+  for (int i = 0; i < 100'000; ++i) out.next(16);  // rows after the failure go nowhere, harmlessly
+  const Status failed = out.finish();
+  REQUIRE_FALSE(failed.ok());
+  CHECK(failed.error().what().find("the test's file") != std::string::npos);
+  ::close(full);
 }
