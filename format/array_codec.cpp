@@ -1,6 +1,7 @@
 #include "format/array_codec.hpp"
 
 #include <cstring>
+#include <memory>
 
 namespace sm::format {
 
@@ -35,10 +36,9 @@ std::int32_t unzigzag(std::uint32_t v) { return static_cast<std::int32_t>((v >> 
 
 }  // namespace
 
-model::HugeVector<std::byte> encode_array(const void* data, std::size_t count, std::size_t element_size,
-                                          ArrayCodec codec) {
+void encode_array(const void* data, std::size_t count, std::size_t element_size, ArrayCodec codec, std::span<std::byte> out) {
   const std::size_t bytes = count * element_size;
-  model::HugeVector<std::byte> out(bytes);
+  SM_ASSERT(out.size() == bytes, "the encoded array's room must fit its elements");
   const auto* in = static_cast<const std::byte*>(data);
   switch (codec) {
     case ArrayCodec::raw:
@@ -49,7 +49,7 @@ model::HugeVector<std::byte> encode_array(const void* data, std::size_t count, s
       break;
     case ArrayCodec::delta_shuffled: {
       SM_ASSERT(element_size == 4, "delta coding is for 32-bit values");
-      model::HugeVector<std::uint32_t> deltas(count);
+      const auto deltas = std::make_unique_for_overwrite<std::uint32_t[]>(count);
       std::uint32_t previous = 0;
       for (std::size_t i = 0; i < count; ++i) {
         std::uint32_t v;
@@ -57,11 +57,10 @@ model::HugeVector<std::byte> encode_array(const void* data, std::size_t count, s
         deltas[i] = zigzag(static_cast<std::int32_t>(v - previous));
         previous = v;
       }
-      shuffle(reinterpret_cast<const std::byte*>(deltas.data()), count, 4, out.data());
+      shuffle(reinterpret_cast<const std::byte*>(deltas.get()), count, 4, out.data());
       break;
     }
   }
-  return out;
 }
 
 Status decode_array(std::span<const std::byte> bytes, std::uint8_t codec, std::size_t count, std::size_t element_size,

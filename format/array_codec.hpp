@@ -15,9 +15,10 @@ namespace sm::format {
 
 enum class ArrayCodec : std::uint8_t { raw = 0, shuffled = 1, delta_shuffled = 2 };
 
-// Encodes `count` elements of `element_size` bytes each. delta_shuffled needs element_size 4.
-model::HugeVector<std::byte> encode_array(const void* data, std::size_t count, std::size_t element_size,
-                                          ArrayCodec codec);
+// Encodes `count` elements of `element_size` bytes each into `out`, which holds count ×
+// element_size bytes (the Cap'n Proto blob itself: no buffer in between). delta_shuffled needs
+// element_size 4.
+void encode_array(const void* data, std::size_t count, std::size_t element_size, ArrayCodec codec, std::span<std::byte> out);
 
 // Decodes into `out` (count × element_size bytes); the error names `what` when the sizes
 // disagree or the codec is unknown.

@@ -376,8 +376,8 @@ void encode_array_field(schema::Array::Builder out, const void* data, std::size_
                         ArrayCodec codec) {
   out.setCount(count);
   out.setCodec(static_cast<schema::Codec>(codec));
-  auto bytes = encode_array(data, count, element_size, codec);
-  out.setBytes(capnp::Data::Reader(reinterpret_cast<const kj::byte*>(bytes.data()), bytes.size()));
+  auto bytes = out.initBytes(static_cast<unsigned>(count * element_size));
+  encode_array(data, count, element_size, codec, std::as_writable_bytes(std::span(bytes.begin(), bytes.size())));
 }
 
 void encode_mesh(schema::Mesh::Builder out, const model::Mesh& mesh) {
