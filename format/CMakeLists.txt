@@ -46,6 +46,7 @@ add_library(sm_format STATIC
   scene_import.cpp
   scenenn_interop.cpp
   staged_folder.cpp
+  stored_mesh.cpp
   # -- 2D masks of the frames (spec/frames2d.md) --
   frame_images.cpp
   mask_export.cpp

@@ -48,23 +48,36 @@ Result<std::vector<std::byte>> write_container(std::span<const SectionInput> sec
   ZSTD_CCtx_setParameter(cctx, ZSTD_c_checksumFlag, 0);  // our xxHash guards the stored bytes
   for (std::size_t i = 0; i < sections.size(); ++i) {
     const auto& s = sections[i];
-    // Worker threads pay off only on large inputs; small sections compress inline.
-    ZSTD_CCtx_setParameter(cctx, ZSTD_c_nbWorkers, s.bytes.size() > (std::size_t{4} << 20) ? options.threads : 0);
     const std::size_t offset = out.size();
-    out.resize(offset + ZSTD_compressBound(s.bytes.size()));
-    const std::size_t stored = ZSTD_compress2(cctx, out.data() + offset, out.size() - offset, s.bytes.data(), s.bytes.size());
-    if (ZSTD_isError(stored)) {
-      ZSTD_freeCCtx(cctx);
-      return Error(ErrorCode::io, std::string("zstd failed on section ") + section_name(std::uint32_t(s.kind)) + ": " +
-                                      ZSTD_getErrorName(stored));
+    std::size_t stored = 0, raw_size = s.bytes.size();
+    if (!s.stored.empty()) {  // already a frame: its content size is in its header (FMT-3)
+      const unsigned long long framed = ZSTD_getFrameContentSize(s.stored.data(), s.stored.size());
+      if (framed == ZSTD_CONTENTSIZE_UNKNOWN || framed == ZSTD_CONTENTSIZE_ERROR) {
+        ZSTD_freeCCtx(cctx);
+        return Error(ErrorCode::invalid_argument, std::string("the stored section ") + section_name(std::uint32_t(s.kind)) +
+                                                      " is not a zstd frame with its size");
+      }
+      out.insert(out.end(), s.stored.begin(), s.stored.end());
+      stored = s.stored.size();
+      raw_size = static_cast<std::size_t>(framed);
+    } else {
+      // Worker threads pay off only on large inputs; small sections compress inline.
+      ZSTD_CCtx_setParameter(cctx, ZSTD_c_nbWorkers, s.bytes.size() > (std::size_t{4} << 20) ? options.threads : 0);
+      out.resize(offset + ZSTD_compressBound(s.bytes.size()));
+      stored = ZSTD_compress2(cctx, out.data() + offset, out.size() - offset, s.bytes.data(), s.bytes.size());
+      if (ZSTD_isError(stored)) {
+        ZSTD_freeCCtx(cctx);
+        return Error(ErrorCode::io, std::string("zstd failed on section ") + section_name(std::uint32_t(s.kind)) + ": " +
+                                        ZSTD_getErrorName(stored));
+      }
+      out.resize(offset + stored);
     }
-    out.resize(offset + stored);
     const std::size_t e = kHeaderSize + i * kEntrySize;
     put_field<std::uint32_t>(out, e, static_cast<std::uint32_t>(s.kind));
     put_field<std::uint32_t>(out, e + 4, kCompressionZstd);
     put_field<std::uint64_t>(out, e + 8, offset);
     put_field<std::uint64_t>(out, e + 16, stored);
-    put_field<std::uint64_t>(out, e + 24, s.bytes.size());
+    put_field<std::uint64_t>(out, e + 24, raw_size);
     put_field<std::uint64_t>(out, e + 32, XXH3_64bits(out.data() + offset, stored));
     put_field<std::uint64_t>(out, e + 40, 0);
   }
@@ -119,6 +132,7 @@ Result<std::vector<Section>> read_container(std::span<const std::byte> file) {
     Section s;
     s.kind = entry.kind;
     s.file_offset = entry.offset;
+    s.stored_size = entry.stored_size;
     s.size = entry.raw_size;
     s.words.resize((entry.raw_size + 7) / 8);
     const std::size_t got = ZSTD_decompressDCtx(dctx, s.words.data(), s.words.size() * 8, stored.data(), stored.size());
@@ -127,6 +141,10 @@ Result<std::vector<Section>> read_container(std::span<const std::byte> file) {
   }
   ZSTD_freeDCtx(dctx);
   return sections;
+}
+
+std::uint32_t container_version(std::span<const std::byte> file) {
+  return file.size() >= kHeaderSize ? get_field<std::uint32_t>(file, 8) : 0;
 }
 
 }  // namespace sm::format

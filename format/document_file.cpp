@@ -8,6 +8,7 @@
 
 #include "format/atomic_file.hpp"
 #include "format/capnp_codec.hpp"
+#include "format/stored_mesh.hpp"
 
 namespace sm::format {
 
@@ -65,12 +66,14 @@ Result<std::vector<std::byte>> encode_document(const ops::History& history, cons
     for (std::size_t i = 0; i < history.changes().size(); ++i)
       encode_change(changes[static_cast<unsigned>(i)], history.changes()[i], table);
   }
-  encode_mesh(mesh_msg.initRoot<schema::Mesh>(), history.current().mesh());
+  // A mesh read from a file is written back as the file stored it (FMT-22).
+  const auto stored_mesh = stored_mesh_section(history.current().mesh());
+  if (!stored_mesh) encode_mesh(mesh_msg.initRoot<schema::Mesh>(), history.current().mesh());
   encode_segmentations(segmentations_msg.initRoot<schema::Segmentations>(), table.items());
 
-  const auto mesh = to_bytes(mesh_msg), segmentations = to_bytes(segmentations_msg), current = to_bytes(current_msg),
-             changes = to_bytes(history_msg);
-  const SectionInput sections[] = {{SectionKind::mesh, mesh},
+  const auto mesh = stored_mesh ? std::vector<std::byte>{} : to_bytes(mesh_msg), segmentations = to_bytes(segmentations_msg),
+             current = to_bytes(current_msg), changes = to_bytes(history_msg);
+  const SectionInput sections[] = {{SectionKind::mesh, mesh, stored_mesh ? std::span<const std::byte>(*stored_mesh) : std::span<const std::byte>{}},
                                    {SectionKind::segmentations, segmentations},
                                    {SectionKind::current, current},
                                    {SectionKind::history, changes}};
@@ -89,6 +92,8 @@ Result<ops::History> decode_document(std::span<const std::byte> file) {
 
   auto mesh = decode_section<schema::Mesh>(*mesh_s, [](schema::Mesh::Reader r) { return decode_mesh(r); });
   if (!mesh) return mesh.error();
+  if (container_version(file) == kFormatVersion)
+    remember_stored_mesh(*mesh, file.subspan(mesh_s->file_offset, mesh_s->stored_size));
   auto segmentations = decode_section<schema::Segmentations>(
       *seg_s, [](schema::Segmentations::Reader r) { return decode_segmentations(r); });
   if (!segmentations) return segmentations.error();

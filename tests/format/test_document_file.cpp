@@ -6,7 +6,9 @@
 #include <random>
 
 #include "format/atomic_file.hpp"
+#include "format/container.hpp"
 #include "format/document_file.hpp"
+#include "format/stored_mesh.hpp"
 #include "tests/support/random_edits.hpp"
 #include "tests/support/result_text.hpp"
 #include "tests/support/scenes.hpp"
@@ -148,4 +150,53 @@ TEST_CASE("FMT-4: a header claiming a huge section is rejected without allocatin
   std::memcpy(hostile.data() + 40 + 24, &huge, 8);
   auto r = format::decode_document(hostile);
   REQUIRE_FALSE(r);
+}
+
+namespace {
+
+// The stored bytes of the mesh section of a file image.
+std::vector<std::byte> stored_mesh_bytes(std::span<const std::byte> image) {
+  auto sections = format::read_container(image);
+  REQUIRE_MESSAGE(sections, sections.error().what());
+  for (const auto& s : *sections)
+    if (s.kind == static_cast<std::uint32_t>(format::SectionKind::mesh)) {
+      const auto stored = image.subspan(s.file_offset, s.stored_size);
+      return {stored.begin(), stored.end()};
+    }
+  FAIL("no mesh section");
+  return {};
+}
+
+}  // namespace
+
+TEST_CASE("FMT-22: a mesh read from a file is saved again with the bytes its section was stored in") {
+  auto original = random_history(5, 6);
+  CHECK_FALSE(format::stored_mesh_section(original.current().mesh()));  // made here: nothing stored
+  auto first = format::encode_document(original);
+  REQUIRE(first);
+  const model::Mesh* address = nullptr;
+  {
+    auto loaded = format::decode_document(*first);
+    REQUIRE_MESSAGE(loaded, loaded.error().what());
+    address = &loaded->current().mesh();
+    const auto stored = format::stored_mesh_section(*address);
+    REQUIRE(stored);
+    CHECK(*stored == stored_mesh_bytes(*first));
+
+    // After an edit the mesh is the same object, and its section is written as it was read, at
+    // whatever level is asked for: the file still reads back whole, to the same content.
+    REQUIRE(loaded->edit(testing::meta("edit"), [&](ops::ChangeBuilder& b) -> Status {
+      testing::RandomEditor(9, 16, 16).edit(b);
+      return Status{};
+    }));
+    auto second = format::encode_document(*loaded, {.compression_level = 19, .threads = 0});
+    REQUIRE(second);
+    CHECK(stored_mesh_bytes(*second) == *stored);
+    auto again = format::decode_document(*second);
+    REQUIRE_MESSAGE(again, again.error().what());
+    check_same(*loaded, *again);
+  }
+  // Once the documents holding the mesh are gone, its stored bytes are too: a new mesh at the
+  // same address would be encoded afresh.
+  CHECK_FALSE(format::stored_mesh_section(*address));
 }
