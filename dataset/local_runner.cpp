@@ -143,14 +143,21 @@ Result<LocalRunReport> run_locally(const fs::path& work, const LocalRunOptions& 
           };
         },
         options.memory_limit_mb << 20, slots);
-  std::vector<bool> slot_busy(options.jobs, false);
   auto stopping = [&] { return options.stop && options.stop->load(); };
   // Tasks being computed: a worker's task that is only being committed holds no slot.
   auto computing = [&] {
     return static_cast<std::size_t>(std::count_if(running.begin(), running.end(), [](const Running& r) { return r.computing; }));
   };
+  // The first slot computing nothing (its worker may still be committing a task), or jobs.
+  auto free_slot = [&] {
+    std::size_t slot = 0;
+    while (slot < options.jobs &&
+           std::any_of(running.begin(), running.end(), [slot](const Running& r) { return r.computing && r.slot == slot; }))
+      ++slot;
+    return slot;
+  };
   while (!pending.empty() || !running.empty()) {
-    while (std::find(slot_busy.begin(), slot_busy.end(), false) != slot_busy.end() && !stopping()) {
+    while (free_slot() < options.jobs && !stopping()) {
       // The first pending task whose inputs are done: a chunk of frames waits for its scene, a
       // finish for its chunks (DS-9). Whether they succeeded is the task's own check.
       const auto waiting = [&](std::size_t t) {
@@ -170,7 +177,7 @@ Result<LocalRunReport> run_locally(const fs::path& work, const LocalRunOptions& 
       if (options.force) spec.args.push_back("--force");
       spec.log = log_path(work, task);
       spec.memory_limit_bytes = options.memory_limit_mb << 20;
-      const auto slot = static_cast<std::size_t>(std::find(slot_busy.begin(), slot_busy.end(), false) - slot_busy.begin());
+      const std::size_t slot = free_slot();
       spec.cpus = slots[slot];
       auto pid = workers ? workers->start(slot, i, spec.log) : spawn_child(spec);
       if (!pid) {  // the machine refuses processes: stop starting, let the running ones end
@@ -178,7 +185,6 @@ Result<LocalRunReport> run_locally(const fs::path& work, const LocalRunOptions& 
         for (const auto& r : running) ::kill(r.pid, SIGTERM);
         return pid.error();
       }
-      slot_busy[slot] = true;
       running.push_back({*pid, i, slot, Clock::now()});
       ++report.ran;
       RunEvent e;
@@ -223,9 +229,6 @@ Result<LocalRunReport> run_locally(const fs::path& work, const LocalRunOptions& 
       e.running = computing();
       emit(e);
     }
-    std::fill(slot_busy.begin(), slot_busy.end(), false);
-    for (const auto& r : running)
-      if (r.computing) slot_busy[r.slot] = true;
     if (!progressed && !running.empty()) {
       if (workers)
         workers->wait(10);
