@@ -1,6 +1,6 @@
 #pragma once
 // Who makes a change in the app and when: the same author rule as the CLI
-// (SCENEMARK_AUTHOR, else USER), so a document's history reads the same from both.
+// (ops::default_author), so a document's history reads the same from both.
 
 #include <string>
 

@@ -1,9 +1,9 @@
 #include "cli/cli_support.hpp"
 
 #include <cstdio>
-#include <cstdlib>
 
 #include "format/document_store.hpp"
+#include "ops/author.hpp"
 #include "format/scene_import.hpp"
 
 namespace sm::cli {
@@ -30,12 +30,7 @@ int report(const Error& error) {
 }
 
 ops::ChangeMeta change_meta(const GlobalOptions& options, std::string title, std::string gesture) {
-  std::string author = options.author;
-  if (author.empty())
-    if (const char* a = std::getenv("SCENEMARK_AUTHOR")) author = a;
-  if (author.empty())
-    if (const char* u = std::getenv("USER")) author = u;
-  if (author.empty()) author = "unknown";
+  const std::string author = options.author.empty() ? ops::default_author() : options.author;
   const auto now = std::chrono::system_clock::now().time_since_epoch();
   return {author, std::chrono::duration_cast<std::chrono::milliseconds>(now).count(), std::move(title),
           std::move(gesture)};

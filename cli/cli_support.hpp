@@ -31,7 +31,7 @@ int report(const Error& error);
 using VerbResult = int;
 
 struct GlobalOptions {
-  std::string author;  // --author, else $SCENEMARK_AUTHOR, else $USER
+  std::string author;  // --author, else ops::default_author() (CLI-80)
   bool quiet = false;  // --quiet: no progress on stderr
 };
 
