@@ -1,5 +1,7 @@
 #include "cli/stroke_options.hpp"
 
+#include "ops/region_table.hpp"
+
 #include <charconv>
 #include <cmath>
 
@@ -11,6 +13,8 @@ void StrokeOptions::add_to(CLI::App& cmd) {
   auto* screen = cmd.add_option("--screen", screen_, "Stroke as pixels of a view: \"x,y;x,y\"");
   vertices->excludes(points)->excludes(screen);
   points->excludes(screen);
+  cmd.add_option("--tolerance", tolerance_, "How far a --points point may lie from the mesh, metres (default 0.1)")
+      ->check(CLI::PositiveNumber);
   cmd.add_option("--view", view_, "View of --screen: top, iso or frame:N (default iso)");
   cmd.add_option("--size", size_, "Image size of --screen's view, WxH (default 1280x960)");
 }
@@ -53,6 +57,7 @@ Result<ops::Stroke> StrokeOptions::stroke() const {
     auto tuples = parse_tuples(points_, 3, "--points");
     if (!tuples) return tuples.error();
     ops::PointStroke s;
+    s.tolerance = static_cast<float>(tolerance_);
     for (const auto& t : *tuples) s.points.emplace_back(float(t[0]), float(t[1]), float(t[2]));
     return ops::Stroke{s};
   }
@@ -74,15 +79,14 @@ Result<ops::Stroke> StrokeOptions::stroke() const {
   return Error(ErrorCode::invalid_argument, "no stroke: give --vertices, --points or --screen");
 }
 
-Result<ops::RegionId> parse_region_id(const std::string& text) {
-  if (const auto id = model::id_from_hex(text)) return ops::RegionId{*id};
-  return Error(ErrorCode::invalid_argument, "\"" + text + "\" is not a region id (16 hex digits, as `regions` lists them)");
+Result<ops::RegionId> find_region(const model::Document& doc, const std::string& text) {
+  return ops::find_region_id(doc.region_ids_sorted(), text);
 }
 
-Result<std::vector<ops::RegionId>> parse_region_ids(const std::vector<std::string>& texts) {
+Result<std::vector<ops::RegionId>> find_regions(const model::Document& doc, const std::vector<std::string>& texts) {
   std::vector<ops::RegionId> out;
   for (const auto& text : texts) {
-    auto id = parse_region_id(text);
+    auto id = find_region(doc, text);
     if (!id) return id.error();
     out.push_back(*id);
   }

@@ -175,11 +175,6 @@ Verb add_mask(CLI::App& app, const GlobalOptions& options) {
               edit.frame = args->frame;
               if (args->object.empty() == !args->erase)
                 return report(Error(ErrorCode::invalid_argument, "give --object R or --erase"));
-              if (!args->erase) {
-                auto id = parse_region_id(args->object);
-                if (!id) return report(id.error());
-                edit.region = *id;
-              }
               if (args->polygon.empty() == args->brush.empty())
                 return report(Error(ErrorCode::invalid_argument, "give --polygon or --brush"));
               edit.shape = args->polygon.empty() ? ops::MaskEdit::Shape::brush : ops::MaskEdit::Shape::polygon;
@@ -190,6 +185,11 @@ Verb add_mask(CLI::App& app, const GlobalOptions& options) {
               edit.radius = args->radius;
               const std::string title = std::string(args->erase ? "Erase" : "Paint") + " mask of frame " + std::to_string(args->frame);
               return record_change(args->document, options, title, [&](ops::ChangeBuilder& b) -> Result<std::string> {
+                if (!args->erase) {
+                  auto id = find_region(b.document(), args->object);
+                  if (!id) return id.error().within("--object");
+                  edit.region = *id;
+                }
                 auto n = ops::edit_mask(b, edit);
                 if (!n) return n.error();
                 return std::to_string(*n) + " pixels of frame " + std::to_string(args->frame) + (args->erase ? " erased" : " painted");

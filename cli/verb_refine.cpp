@@ -28,12 +28,12 @@ struct RefineArgs {
   double gamma = 0.05;
   std::string label, note, output, prefer;
   bool force = false;
-  bool has_note = false, clear = false, json = false, members = false;
+  bool has_note = false, clear = false, json = false, members = false, ids = false;
 };
 
 // The regions a command acts on: listed ids, else those under the stroke.
 Result<std::vector<ops::RegionId>> chosen_regions(const model::Document& doc, const RefineArgs& a) {
-  if (!a.regions.empty()) return parse_region_ids(a.regions);
+  if (!a.regions.empty()) return find_regions(doc, a.regions);
   auto stroke = a.stroke.stroke();
   if (!stroke) return stroke.error();
   return ops::stroke_regions(doc, *stroke);
@@ -47,10 +47,30 @@ Verb add_regions(CLI::App& app, const GlobalOptions&) {
   cmd->add_option("document", args->document, "Document (.smk)")->required();
   cmd->add_flag("--json", args->json, "Print a JSON array");
   cmd->add_flag("--members", args->members, "With --json: each region's supervertex indices");
+  cmd->add_flag("--ids", args->ids, "Only the ids, comma-separated on one line (for --template, --region, --object)");
+  args->stroke.add_to(*cmd);
   return {cmd, [args]() -> VerbResult {
             auto store = format::DocumentStore::open(args->document, format::OpenMode::read);
             if (!store) return report(store.error());
-            const auto rows = ops::region_rows(store->history().current(), args->members);
+            const auto& doc = store->history().current();
+            auto rows = ops::region_rows(doc, args->members);
+            if (args->stroke.given()) {  // CLI-45: only the regions under the stroke, in the stroke's order
+              auto stroke = args->stroke.stroke();
+              if (!stroke) return report(stroke.error());
+              auto under = ops::stroke_regions(doc, *stroke);
+              if (!under) return report(under.error());
+              std::vector<ops::RegionRow> chosen;
+              for (const auto id : *under)
+                for (const auto& r : rows)
+                  if (r.id == id) chosen.push_back(r);
+              rows = std::move(chosen);
+            }
+            if (args->ids) {
+              std::string line;
+              for (const auto& r : rows) line += (line.empty() ? "" : ",") + region_hex(r.id);
+              std::printf("%s\n", line.c_str());
+              return ok;
+            }
             if (args->json) {
               std::printf("%s\n", format::to_json(rows).c_str());
               return ok;

@@ -77,7 +77,7 @@ Status render_hits(const model::Document& doc, const std::vector<ops::RegionId>&
 Result<ops::SearchRequest> request_of(const model::Document& doc, const SearchArgs& a) {
   ops::SearchRequest request;
   if (!a.template_regions.empty() || !a.template_stroke.given()) {
-    auto regions = parse_region_ids(a.template_regions);
+    auto regions = find_regions(doc, a.template_regions);
     if (!regions) return regions.error().within("--template");
     request.template_regions = *regions;
   } else {
@@ -153,9 +153,9 @@ VerbResult run_search(const SearchArgs& a, const GlobalOptions& options) {
 }
 
 VerbResult run_guided(const SearchArgs& a, const GlobalOptions& options) {
-  auto seed = parse_region_id(a.seed);
-  if (!seed) return report(seed.error().within("--seed"));
   return record_change(a.document, options, "Guided merge", [&](ops::ChangeBuilder& b) -> Result<std::string> {
+    auto seed = find_region(b.document(), a.seed);
+    if (!seed) return seed.error().within("--seed");
     auto request = request_of(b.document(), a);
     if (!request) return request.error();
     Progress sampling(options, "sampling the surface");

@@ -1,6 +1,7 @@
 #include "ops/region_table.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <unordered_map>
 
 namespace sm::ops {
@@ -32,6 +33,32 @@ std::vector<RegionRow> region_rows(const model::Document& doc, bool with_members
   for (std::size_t s = 0; s < sv_bounds.size(); ++s)
     rows[row_of.at(doc.region_of(static_cast<model::SupervertexIndex>(s)))].bounds.extend(sv_bounds[s]);
   return rows;
+}
+
+Result<RegionId> find_region_id(std::span<const RegionId> sorted_ids, const std::string& text) {
+  const bool hex = !text.empty() && text.size() <= 16 && text.find_first_not_of("0123456789abcdefABCDEF") == std::string::npos;
+  if (!hex) return Error(ErrorCode::invalid_argument, "\"" + text + "\" is not a region id (hex digits, as `regions` lists them)");
+  if (text.size() == 16) return RegionId{*model::id_from_hex(text)};
+  if (text.size() < kMinimumIdPrefix)
+    return Error(ErrorCode::invalid_argument, "region id prefix \"" + text + "\" is too short (give at least " +
+                                                  std::to_string(kMinimumIdPrefix) + " hex digits)");
+  std::string prefix = text;
+  for (char& c : prefix) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  // Ids sort as numbers, and so as their fixed-width hex: the matches are one run.
+  const auto low = static_cast<std::uint64_t>(*model::id_from_hex(prefix)) << (4 * (16 - prefix.size()));
+  auto first = std::lower_bound(sorted_ids.begin(), sorted_ids.end(), RegionId{low});
+  std::vector<RegionId> matches;
+  for (auto it = first; it != sorted_ids.end() && model::id_to_hex(model::raw(*it)).starts_with(prefix); ++it)
+    matches.push_back(*it);
+  if (matches.empty()) return Error(ErrorCode::not_found, "no region id starts with \"" + text + "\"");
+  if (matches.size() > 1) {
+    std::string listed;
+    for (std::size_t i = 0; i < matches.size() && i < 10; ++i) listed += (i ? ", " : "") + model::id_to_hex(model::raw(matches[i]));
+    if (matches.size() > 10) listed += ", …";
+    return Error(ErrorCode::invalid_argument, "region id prefix \"" + text + "\" is ambiguous: " + std::to_string(matches.size()) +
+                                                  " regions start with it (" + listed + ")");
+  }
+  return matches.front();
 }
 
 }  // namespace sm::ops
