@@ -17,6 +17,16 @@ std::string point_text(const Eigen::Vector2f& p) {
   return buf;
 }
 
+// "point 2 (1.2, 0.8, 0.4) is 0.38 m from the mesh (its nearest vertex); the tolerance is 0.05 m"
+std::string far_point_text(const PointStroke& s, std::size_t k, double distance) {
+  char buf[256];
+  const auto& p = s.points[k];
+  std::snprintf(buf, sizeof buf, "point %zu (%g, %g, %g) is %.3f m from the mesh (its nearest vertex); the tolerance is %g m",
+                k + 1, static_cast<double>(p.x()), static_cast<double>(p.y()), static_cast<double>(p.z()), distance,
+                static_cast<double>(s.tolerance));
+  return buf;
+}
+
 // REF-2: only the pixels the stroke covers are rasterized — the view's camera cropped to the
 // stroke's bounding box (same projection, a smaller image), so a pick costs a pass over the
 // faces, not a full render.
@@ -76,6 +86,10 @@ Result<std::vector<model::VertexIndex>> stroke_vertices(const model::Document& d
           for (const auto& p : s.points)
             if (!p.allFinite()) return Error(ErrorCode::invalid_argument, "a stroke point is not finite");
           const auto nearest = algo::nearest_vertices(doc.mesh().position_matrix(), s.points);
+          for (std::size_t k = 0; k < s.points.size(); ++k) {
+            const double distance = (doc.mesh().positions()[nearest[k]] - s.points[k]).norm();
+            if (distance > s.tolerance) return Error(ErrorCode::out_of_range, far_point_text(s, k, distance));
+          }
           return std::vector<model::VertexIndex>(nearest.begin(), nearest.end());
         } else {
           if (s.points.empty()) return Error(ErrorCode::invalid_argument, "the stroke is empty");

@@ -21,6 +21,10 @@ struct VertexStroke {
 };
 struct PointStroke {
   std::vector<Eigen::Vector3f> points;  // world coordinates, metres
+  // REF-5: a point farther than this from its nearest vertex is an error, not a pick of
+  // whatever lies nearest (a point in mid-air above the floor would pick the floor).
+  float tolerance = kPointTolerance;
+  static constexpr float kPointTolerance = 0.1f;  // metres; why this value: spec/refine.md REF-5
 };
 struct ScreenStroke {
   RenderView view;
@@ -30,7 +34,8 @@ struct ScreenStroke {
 using Stroke = std::variant<VertexStroke, PointStroke, ScreenStroke>;
 
 // The vertex under each stroke point, in stroke order (REF-1, REF-2). Errors: an empty stroke, a
-// vertex id out of range, a non-finite point, a screen point outside the image or on no surface.
+// vertex id out of range, a non-finite point or one farther than its tolerance from the mesh,
+// a screen point outside the image or on no surface.
 Result<std::vector<model::VertexIndex>> stroke_vertices(const model::Document& doc, const Stroke& stroke);
 
 // The distinct supervertices / regions under the stroke, in the order the stroke first reaches
