@@ -18,7 +18,7 @@ struct SegmentArgs {
   std::optional<double> k, smoothing;
   std::optional<std::uint32_t> min_size;
   double gamma = 0.5;
-  bool no_regions = false;
+  bool no_regions = false, discard_labels = false;
 };
 struct OceArgs {
   std::string document, truth, level = "region";
@@ -51,6 +51,19 @@ VerbResult run_effort(const OceArgs& args) {
   return ok;
 }
 
+// SEG-40: what became of the labels, never silently.
+void print_carried_labels(const ops::CarriedLabels& l, bool kept) {
+  if (l.labelled_before == 0) return;
+  if (!kept) {
+    std::printf("labels discarded: %zu labelled regions before, none now (--discard-labels)\n", l.labelled_before);
+    return;
+  }
+  std::printf("labels carried over by vertex majority: %zu labelled regions before, %zu now; %.1f %% of the labelled "
+              "vertices keep their label (--discard-labels drops them)\n",
+              l.labelled_before, l.labelled_after,
+              l.labelled_vertices ? 100.0 * double(l.kept_vertices) / double(l.labelled_vertices) : 100.0);
+}
+
 }  // namespace
 
 Verb add_segment(CLI::App& app, const GlobalOptions& options) {
@@ -64,6 +77,8 @@ Verb add_segment(CLI::App& app, const GlobalOptions& options) {
   cmd->add_option("--smoothing", args->smoothing, "Normal smoothing, paper mode (default 0.5)");
   cmd->add_option("--gamma", args->gamma, "Potts weight of the MRF grouping (default 0.5)");
   cmd->add_flag("--no-regions", args->no_regions, "Stop at supervertices: one region each");
+  cmd->add_flag("--discard-labels", args->discard_labels,
+                "Drop the regions' labels instead of carrying them onto the new regions by vertex majority");
   return {cmd, [args, &options]() -> VerbResult {
             ops::SegmentRequest request;
             request.graph = args->mode == "scannet" ? algo::GraphSegmentationOptions::scannet()
@@ -73,6 +88,7 @@ Verb add_segment(CLI::App& app, const GlobalOptions& options) {
             if (args->smoothing) request.graph.smoothing = *args->smoothing;
             request.mrf.gamma = args->gamma;
             request.group_regions = !args->no_regions;
+            request.keep_labels = !args->discard_labels;
             if (auto problem = request.validate(); !problem.empty())
               return report(Error(ErrorCode::invalid_argument, problem, "segment"));
             auto store = format::DocumentStore::open(args->document, format::OpenMode::write);
@@ -91,6 +107,7 @@ Verb add_segment(CLI::App& app, const GlobalOptions& options) {
                           result.graph_seconds, result.regions, result.mrf_seconds);
             segmenting.done(detail);
             std::printf("%zu supervertices, %zu regions\n", result.supervertices, result.regions);
+            print_carried_labels(result.labels, request.keep_labels);
             Status folded = store->save_if_journal_large();
             return folded ? ok : report(folded.error());
           }};

@@ -8,6 +8,7 @@
 #include "format/document_store.hpp"
 #include "format/frame_images.hpp"
 #include "format/journal.hpp"
+#include "format/label_table.hpp"
 #include "format/rgbd_frames.hpp"
 #include "format/camera_poses.hpp"
 #include "format/image_io.hpp"
@@ -73,6 +74,15 @@ void add_warnings(TaskContext& c, const std::vector<std::string>& warnings) {
 
 // -- import: the scene's document from the dataset's own files --
 
+// The import stage's `tsv`: a path relative to the dataset folder, or absolute; null when empty.
+Result<std::unique_ptr<format::LabelTable>> stage_label_table(const TaskContext& c, const StageParameters& p) {
+  const std::string& tsv = p.at("tsv");
+  if (tsv.empty()) return std::unique_ptr<format::LabelTable>();
+  auto table = format::read_label_table(fs::path(c.plan.source) / tsv);  // an absolute tsv replaces the folder
+  if (!table) return table.error().within("import: tsv=" + tsv);
+  return std::make_unique<format::LabelTable>(std::move(*table));
+}
+
 Status run_import(TaskContext& c, const StageParameters& p) {
   const fs::path source = c.task.source;
   if (c.plan.layout == "generated") {
@@ -84,7 +94,9 @@ Status run_import(TaskContext& c, const StageParameters& p) {
     if (!restored) return restored.error();
     c.document.emplace(std::move(*restored));
   } else if (c.plan.layout == "scannet") {
-    auto scene = format::read_scannet_scene(source, {nullptr, p.at("allow_unknown_labels") == "yes"});
+    auto table = stage_label_table(c, p);
+    if (!table) return table.error();
+    auto scene = format::read_scannet_scene(source, {table->get(), p.at("allow_unknown_labels") == "yes"});
     if (!scene) return scene.error();
     add_warnings(c, scene->warnings);
     c.document.emplace(model::Document(scene->mesh), c.ids());
@@ -93,7 +105,9 @@ Status run_import(TaskContext& c, const StageParameters& p) {
     });
     if (!recorded) return recorded.error();
   } else {
-    auto scene = format::read_scenenn_scene(source, nullptr);
+    auto table = stage_label_table(c, p);
+    if (!table) return table.error();
+    auto scene = format::read_scenenn_scene(source, table->get());
     if (!scene) return scene.error();
     add_warnings(c, scene->warnings);
     c.document.emplace(model::Document(scene->mesh), c.ids());
@@ -132,6 +146,7 @@ Result<ops::SegmentRequest> segment_request(const StageParameters& p) {
   if (!gamma) return gamma.error();
   r.mrf.gamma = *gamma;
   r.group_regions = p.at("regions") == "yes";
+  r.keep_labels = p.at("labels") == "keep";
   if (auto problem = r.validate(); !problem.empty()) return stage_error("segment", problem);
   return r;
 }
@@ -139,12 +154,21 @@ Result<ops::SegmentRequest> segment_request(const StageParameters& p) {
 Status run_segment(TaskContext& c, const StageParameters& p) {
   auto request = segment_request(p);
   if (!request) return request.error();
+  ops::CarriedLabels carried;
   auto done = c.document->edit(c.meta("Segment (" + p.at("mode") + ")"), [&](ops::ChangeBuilder& b) -> Status {
     auto r = ops::segment(b, *request);
     if (!r) return r.error();
+    carried = r->labels;
     return {};
   });
   if (!done) return done.error();
+  // SEG-40, DS-5: what became of the imported labels is in the result, never silent.
+  if (carried.labelled_before > 0) {
+    c.counts["labelled_regions_before_segment"] = carried.labelled_before;
+    if (!request->keep_labels)
+      c.warnings.push_back("segment: labels=discard dropped the labels of " + std::to_string(carried.labelled_before) +
+                           " regions");
+  }
   count_document(c);
   return {};
 }
@@ -292,7 +316,9 @@ std::vector<Stage> make_registry() {
   std::vector<Stage> stages;
   stages.push_back({"import",
                     "the scene's document from the dataset's files (ScanNet scan, SceneNN scene, generated scene.smk)",
-                    {{"allow_unknown_labels", "no", "ScanNet: labels missing from the label table are warnings", {"yes", "no"}}},
+                    {{"allow_unknown_labels", "no", "ScanNet: labels missing from the label table are warnings", {"yes", "no"}},
+                     {"tsv", "", "ScanNet, SceneNN: the label table (e.g. scannetv2-labels.combined.tsv), absolute or relative "
+                      "to the dataset folder; empty: the built-in table", {}}},
                     true,
                     {},
                     run_import});
@@ -322,7 +348,9 @@ std::vector<Stage> make_registry() {
                      {"min_size", "", "minimum supervertex size in vertices (default 20)", {}},
                      {"smoothing", "", "normal smoothing, paper mode (default 0.5)", {}},
                      {"gamma", "0.5", "Potts weight of the MRF grouping", {}},
-                     {"regions", "yes", "group supervertices into regions", {"yes", "no"}}},
+                     {"regions", "yes", "group supervertices into regions", {"yes", "no"}},
+                     {"labels", "keep", "the imported labels: carried onto the new regions by vertex majority, or dropped (SEG-40)",
+                      {"keep", "discard"}}},
                     false,
                     [](const StageParameters& p) -> Status {
                       auto r = segment_request(p);

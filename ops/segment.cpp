@@ -6,6 +6,12 @@
 namespace sm::ops {
 
 namespace {
+std::size_t count_labelled(const model::Document& doc) {
+  std::size_t n = 0;
+  for (const auto& [id, entry] : doc.regions()) n += entry.annotation.label != model::LabelId::none;
+  return n;
+}
+
 double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
@@ -64,6 +70,10 @@ Result<SegmentReport> segment(ChangeBuilder& b, const SegmentRequest& request) {
   auto segmentation = model::Segmentation::create(std::move(sv));
   if (!segmentation) return segmentation.error().within("graph segmentation");
   std::vector<model::RegionAnnotation> annotations(regions);
+  if (request.keep_labels)
+    report.labels = carry_labels(b.document(), (*segmentation)->supervertex_of_vertex(), region_of, annotations);
+  else
+    report.labels.labelled_before = count_labelled(b.document());
   SM_TRY(b.replace_segmentation(*segmentation, region_of, annotations));
   SM_TRY(b.set_metadata("segmentation", request.describe()));
   return report;

@@ -7,6 +7,7 @@
 
 #include "algorithms/graph_segmentation.hpp"
 #include "algorithms/mrf_grouping.hpp"
+#include "ops/carry_labels.hpp"
 #include "ops/change_builder.hpp"
 
 namespace sm::ops {
@@ -15,6 +16,9 @@ struct SegmentRequest {
   algo::GraphSegmentationOptions graph;
   algo::MrfGroupingOptions mrf;
   bool group_regions = true;  // false: one region per supervertex
+  // SEG-40: the old regions' labels are carried onto the new regions by vertex majority;
+  // false drops them (what `segment --discard-labels` asks for).
+  bool keep_labels = true;
 
   std::string validate() const;
   // "mode=paper k=500 min_size=20 smoothing=0.5 gamma=0.5": what the change records.
@@ -36,11 +40,13 @@ class MrfColors {
 
 struct SegmentReport {
   std::size_t supervertices = 0, regions = 0;
+  CarriedLabels labels;  // without keep_labels: only labelled_before, the labels dropped
   double graph_seconds = 0, mrf_seconds = 0;
 };
 
 // Computes the segmentation of `b`'s document and adds it to `b` (a ReplaceSegmentation and the
-// parameters as metadata "segmentation"). Region annotations of the old hierarchy are dropped.
+// parameters as metadata "segmentation"). The old hierarchy's labels are carried onto the new
+// regions (SEG-40) unless the request says to drop them.
 Result<SegmentReport> segment(ChangeBuilder& b, const SegmentRequest& request);
 
 }  // namespace sm::ops
