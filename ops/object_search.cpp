@@ -94,14 +94,23 @@ Result<SearchReport> search_objects(const model::Document& doc, const RegionSamp
                                     const SearchRequest& request, const algo::SearchControl& control) {
   auto parts = template_parts(doc, samples, request);
   if (!parts) return parts.error();
-  const algo::SearchOutcome outcome = algo::search_objects(samples.scene(), *parts, request.options, control);
+  // SRC-26: below the default τs the threshold filters what the default search finds, so a
+  // lower τs only ever removes proposals (the sequential search itself is not monotone in τs:
+  // a window's object found under one threshold takes regions out of later windows).
+  algo::ObjectSearchOptions search_options = request.options;
+  search_options.shape_threshold = std::max(request.options.shape_threshold, algo::ObjectSearchOptions{}.shape_threshold);
+  const algo::SearchOutcome outcome = algo::search_objects(samples.scene(), *parts, search_options, control);
   SearchReport report;
   for (const std::uint32_t part : *parts) report.template_points += samples.points_of_part[part];
   report.windows = outcome.windows;
   report.windows_examined = outcome.windows_examined;
   report.evaluations = outcome.evaluations;
   report.cancelled = outcome.cancelled;
-  for (const auto& object : outcome.objects) report.proposals.push_back(proposal_of(doc, samples, object));
+  for (const auto& object : outcome.objects)
+    if (object.cost < request.options.shape_threshold) report.proposals.push_back(proposal_of(doc, samples, object));
+  // SRC-27: best first — by C, ties in the order found.
+  std::stable_sort(report.proposals.begin(), report.proposals.end(),
+                   [](const Proposal& a, const Proposal& b) { return a.cost < b.cost; });
   return report;
 }
 

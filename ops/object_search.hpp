@@ -49,7 +49,7 @@ struct Proposal {
 };
 
 struct SearchReport {
-  std::vector<Proposal> proposals;  // in the order found
+  std::vector<Proposal> proposals;  // by C, lowest first (SRC-27)
   std::size_t template_points = 0, windows = 0, windows_examined = 0, evaluations = 0;
   bool cancelled = false;
 };
