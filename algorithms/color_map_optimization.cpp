@@ -144,7 +144,11 @@ struct Observations {
   std::uint32_t min_count = 2;                      // observations that constrain a pose: of vertices seen this often
 };
 
-// C(v): the mean of v's observations at this level under the current poses.
+void take_intensities(Observations& o, const PositionsView& positions, const std::vector<LevelImage>& level,
+                      const std::vector<Eigen::Matrix4d>& poses, const ColorMapOptions& options, std::span<const float> anchor);
+
+// The vertices each frame sees under the current poses, and C(v): the mean of v's observations
+// at this level.
 Observations observe(const PositionsView& positions, const FacesView& faces, const FaceChunks& chunks,
                      std::span<const Camera> full, const std::vector<LevelImage>& level,
                      const std::vector<Eigen::Matrix4d>& poses, const ColorMapOptions& options, tbb::task_arena& arena,
@@ -159,6 +163,15 @@ Observations observe(const PositionsView& positions, const FacesView& faces, con
       o.visible[i] = visible_vertices(positions, faces, chunks, c, options);
     });
   });
+  take_intensities(o, positions, level, poses, options, anchor);
+  return o;
+}
+
+// C(v) and the observation counts of `o`'s visible sets under `poses`: the objective's best C for
+// these poses (the mean of each vertex's observations), or the anchor.
+void take_intensities(Observations& o, const PositionsView& positions, const std::vector<LevelImage>& level,
+                      const std::vector<Eigen::Matrix4d>& poses, const ColorMapOptions& options, std::span<const float> anchor) {
+  const std::size_t n = o.visible.size();
   const auto nv = static_cast<std::size_t>(positions.rows());
   o.intensity.assign(nv, 0.0);
   o.count.assign(nv, 0);
@@ -176,7 +189,6 @@ Observations observe(const PositionsView& positions, const FacesView& faces, con
     for (std::size_t v = 0; v < nv; ++v) o.intensity[v] = anchor[v];
     o.min_count = 1;
   }
-  return o;
 }
 
 // Mean squared residual over the observations of vertices seen at least twice.
@@ -291,10 +303,11 @@ ColorMapResult optimize_color_map(const PositionsView& positions, const FacesVie
     for (auto& image : level) image.bind();
 
   auto& poses = result.world_to_camera;
-  {
-    const auto o = observe(positions, faces, chunks, cameras, pyramid[0], poses, options, arena, anchor);
-    result.initial_cost = cost(positions, o, pyramid[0], poses, options).first;
-  }
+  // REC-32: both costs are taken over the same observations — what each frame sees under the
+  // recorded poses — each with its poses' own best C(v), so they compare like with like.
+  Observations reference = observe(positions, faces, chunks, cameras, pyramid[0], poses, options, arena, anchor);
+  std::tie(result.initial_cost, result.observations) = cost(positions, reference, pyramid[0], poses, options);
+  const std::vector<Eigen::Matrix4d> recorded = poses;
   for (int l = options.pyramid_levels - 1; l >= 0; --l) {
     const auto& level = pyramid[static_cast<std::size_t>(l)];
     for (int it = 0; it < options.outer_iterations; ++it) {
@@ -319,8 +332,12 @@ ColorMapResult optimize_color_map(const PositionsView& positions, const FacesVie
       ++result.kept_frames;
     }
   }
-  const auto o = observe(positions, faces, chunks, cameras, pyramid[0], poses, options, arena, anchor);
-  std::tie(result.final_cost, result.observations) = cost(positions, o, pyramid[0], poses, options);
+  take_intensities(reference, positions, pyramid[0], poses, options, anchor);
+  result.final_cost = cost(positions, reference, pyramid[0], poses, options).first;
+  if (result.final_cost > result.initial_cost) {  // worse than the recorded poses: not kept
+    poses = recorded;
+    result.rejected = true;
+  }
   return result;
 }
 

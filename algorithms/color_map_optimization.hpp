@@ -54,9 +54,12 @@ struct ColorMapOptions {
 
 struct ColorMapResult {
   std::vector<Eigen::Matrix4d> world_to_camera;  // per frame, refined
-  double initial_cost = 0, final_cost = 0;       // mean squared intensity residual over observations (full resolution)
-  std::size_t observations = 0;                  // at full resolution, after refinement
+  // Mean squared intensity residual at full resolution under the recorded and the refined poses,
+  // both over the same observations: the vertices each frame sees under its recorded pose (REC-32).
+  double initial_cost = 0, final_cost = 0;
+  std::size_t observations = 0;                  // that the costs are taken over (under the recorded poses)
   std::size_t kept_frames = 0;                   // frames that ran out of the bound and kept their initial pose
+  bool rejected = false;                         // the refined poses cost more: every frame keeps its recorded pose
 };
 
 // cameras[i] (intrinsics and initial world_to_camera) sees images[i], of the camera's size.

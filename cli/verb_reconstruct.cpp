@@ -132,9 +132,19 @@ Verb add_reconstruct(CLI::App& app, const GlobalOptions& options) {
             char detail[200];
             std::snprintf(detail, sizeof detail, "%zu vertices, %zu faces, %zu blocks (fuse %.2f s, mesh %.2f s, colour %.2f s)",
                           s.vertices, s.faces, s.blocks, s.fuse_seconds, s.mesh_seconds, s.color_seconds);
-            if (args->options.refine_poses && !options.quiet)
-              std::fprintf(stderr, "  poses refined in %.2f s: photometric cost %.5f -> %.5f, %zu frame(s) kept as recorded\n",
-                           s.refine_seconds, s.refine_initial_cost, s.refine_final_cost, s.refine_kept_frames);
+            if (args->options.refine_poses && !options.quiet) {
+              if (s.refine_rejected)
+                std::fprintf(stderr,
+                             "  poses not refined (%.2f s): the refinement raised the photometric cost over the same %zu "
+                             "observations from %.5f to %.5f, so every frame keeps its recorded pose\n",
+                             s.refine_seconds, s.refine_observations, s.refine_initial_cost, s.refine_final_cost);
+              else
+                std::fprintf(stderr,
+                             "  poses refined in %.2f s: photometric cost over the same %zu observations %.5f -> %.5f, "
+                             "%zu frame(s) kept as recorded\n",
+                             s.refine_seconds, s.refine_observations, s.refine_initial_cost, s.refine_final_cost,
+                             s.refine_kept_frames);
+            }
             running.done(detail);
             auto store = format::DocumentStore::create(args->output, std::move(result->history), args->force);
             if (!store) return report(store.error());

@@ -114,7 +114,7 @@ Result<Reconstruction> colour_and_record(model::MeshData data, std::vector<Recon
     if (data.colors.size() == nv)
       for (const auto& c : data.colors) anchor.push_back(algo::grey_level(c.data()));
     const auto refined = algo::optimize_color_map(positions, faces, grey, cameras, options.refine, anchor);
-    for (std::size_t i = 0; i < frames.size(); ++i) {
+    for (std::size_t i = 0; i < frames.size() && !refined.rejected; ++i) {
       Eigen::Matrix4d pose = refined.world_to_camera[i].inverse();
       // Re-orthonormalise: the stored pose must stay a rigid transform to the last bit.
       const Eigen::JacobiSVD<Eigen::Matrix3d> svd(pose.topLeftCorner<3, 3>(), Eigen::ComputeFullU | Eigen::ComputeFullV);
@@ -125,6 +125,8 @@ Result<Reconstruction> colour_and_record(model::MeshData data, std::vector<Recon
     stats.refine_initial_cost = refined.initial_cost;
     stats.refine_final_cost = refined.final_cost;
     stats.refine_kept_frames = refined.kept_frames;
+    stats.refine_observations = refined.observations;
+    stats.refine_rejected = refined.rejected;
     stats.refine_seconds = seconds_since(refine_start);
   }
   std::vector<std::array<std::uint8_t, 3>> vertex_colors;

@@ -63,8 +63,12 @@ struct ReconstructOptions {
 struct ReconstructStats {
   std::size_t frames = 0, blocks = 0, vertices = 0, faces = 0, unseen_vertices = 0;
   double fuse_seconds = 0, mesh_seconds = 0, color_seconds = 0, refine_seconds = 0;
-  double refine_initial_cost = 0, refine_final_cost = 0;  // mean squared intensity residual (REC-30)
-  std::size_t refine_kept_frames = 0;                      // frames whose refinement left the bound
+  // Mean squared intensity residual under the recorded and the refined poses, over the same
+  // refine_observations (REC-32); refine_rejected: the refinement cost more and was not kept.
+  double refine_initial_cost = 0, refine_final_cost = 0;
+  std::size_t refine_kept_frames = 0;  // frames whose refinement left the bound
+  std::size_t refine_observations = 0;
+  bool refine_rejected = false;
 };
 
 struct Reconstruction {
