@@ -1,5 +1,6 @@
 // scenemark dataset plan|run|run-task|slurm|collect: whole datasets as batch work
 // (spec/dataset.md). The work is dataset/'s; this file parses and prints.
+#include <array>
 #include <csignal>
 #include <cstdio>
 
@@ -26,6 +27,7 @@ struct DatasetArgs {
   std::uint64_t memory_mb = 0;
   dataset::SlurmOptions slurm;
   std::vector<std::size_t> tasks;
+  std::array<CLI::Option*, 5> slurm_given{};  // --partition, --time, --mem, --cpus-per-task, --max-parallel
 };
 
 std::atomic<bool> g_stop{false};
@@ -130,6 +132,16 @@ VerbResult run_slurm(DatasetArgs a, const GlobalOptions& options) {
   auto plan = dataset::read_plan(a.work);
   if (!plan) return report(plan.error());
   a.slurm.executable = executable();
+  if (const auto written = dataset::written_slurm_options(a.work)) {  // DS-34
+    const auto keep = [&](std::size_t option, auto& value, const auto& previous) {
+      if (a.slurm_given[option]->count() == 0) value = previous;
+    };
+    keep(0, a.slurm.partition, written->partition);
+    keep(1, a.slurm.time_limit, written->time_limit);
+    keep(2, a.slurm.memory_mb, written->memory_mb);
+    keep(3, a.slurm.cpus_per_task, written->cpus_per_task);
+    keep(4, a.slurm.max_parallel, written->max_parallel);
+  }
   a.slurm.tasks = a.tasks;
   if (auto spec = dataset::array_spec(a.tasks, plan->tasks.size()); !spec) return report(spec.error());
   auto phases = dataset::write_slurm_scripts(a.work, *plan, a.slurm);
@@ -181,11 +193,13 @@ Verb add_dataset(CLI::App& app, const GlobalOptions& options) {
   CLI::App* slurm = cmd->add_subcommand("slurm", "Write an sbatch job-array script for the plan (and submit it)");
   slurm->add_option("work", a->work, "Work folder (on a filesystem the nodes share)")->required();
   slurm->add_flag("--submit", a->submit, "Submit it with sbatch");
-  slurm->add_option("--partition", a->slurm.partition, "Partition (default: the cluster's)");
-  slurm->add_option("--time", a->slurm.time_limit, "Time limit per task (sbatch --time)");
-  slurm->add_option("--mem", a->slurm.memory_mb, "Memory per task, MiB (sbatch --mem)");
-  slurm->add_option("--cpus-per-task", a->slurm.cpus_per_task, "CPUs per task (default 1)")->check(CLI::Range(1u, 1024u));
-  slurm->add_option("--max-parallel", a->slurm.max_parallel, "At most this many array tasks at once");
+  // DS-34: each of these, when not given, keeps what the script already in WORK/slurm says.
+  a->slurm_given = {slurm->add_option("--partition", a->slurm.partition, "Partition (default: the cluster's, or the script's)"),
+                    slurm->add_option("--time", a->slurm.time_limit, "Time limit per task (sbatch --time)"),
+                    slurm->add_option("--mem", a->slurm.memory_mb, "Memory per task, MiB (sbatch --mem)"),
+                    slurm->add_option("--cpus-per-task", a->slurm.cpus_per_task, "CPUs per task (default 1)")
+                        ->check(CLI::Range(1u, 1024u)),
+                    slurm->add_option("--max-parallel", a->slurm.max_parallel, "At most this many array tasks at once")};
   slurm->add_option("--tasks", a->tasks, "Only these tasks (a re-run of failed ones)")->delimiter(',');
 
   CLI::App* collect = cmd->add_subcommand("collect", "Gather the results into WORK/summary.json and WORK/contact_sheet.png");

@@ -30,6 +30,35 @@ Status check_word(const std::string& value, const char* option) {
 
 }  // namespace
 
+std::optional<SlurmOptions> written_slurm_options(const fs::path& work) {
+  std::ifstream in(work / "slurm" / "dataset.sbatch");
+  if (!in) return std::nullopt;
+  SlurmOptions o;
+  const auto value_of = [](const std::string& line, const std::string& option) -> std::optional<std::string> {
+    const std::string prefix = "#SBATCH " + option + "=";
+    if (!line.starts_with(prefix)) return std::nullopt;
+    return line.substr(prefix.size());
+  };
+  const auto whole = [](const std::string& text) -> std::uint64_t {
+    std::uint64_t n = 0;
+    for (const char c : text) {
+      if (c < '0' || c > '9') break;
+      n = n * 10 + static_cast<std::uint64_t>(c - '0');
+    }
+    return n;
+  };
+  for (std::string line; std::getline(in, line);) {
+    if (line.empty()) break;  // sbatch reads directives up to the first blank line, and so do we
+    if (auto v = value_of(line, "--partition")) o.partition = *v;
+    if (auto v = value_of(line, "--time")) o.time_limit = *v;
+    if (auto v = value_of(line, "--mem")) o.memory_mb = whole(*v);
+    if (auto v = value_of(line, "--cpus-per-task")) o.cpus_per_task = static_cast<unsigned>(std::max<std::uint64_t>(1, whole(*v)));
+    if (auto v = value_of(line, "--array"); v && v->find('%') != std::string::npos)
+      o.max_parallel = static_cast<unsigned>(whole(v->substr(v->find('%') + 1)));
+  }
+  return o;
+}
+
 Result<std::string> array_spec(const std::vector<std::size_t>& tasks, std::size_t plan_size) {
   if (plan_size == 0) return Error(ErrorCode::invalid_argument, "the plan has no tasks");
   if (tasks.empty()) return "0-" + std::to_string(plan_size - 1);

@@ -4,6 +4,7 @@
 // done here.
 
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -20,6 +21,11 @@ struct SlurmOptions {
   unsigned max_parallel = 0;       // array throttle %M; 0: none
   std::vector<std::size_t> tasks;  // a re-run of these only (sbatch --array=…); empty: all
 };
+
+// DS-34: the sbatch options (partition, time, mem, cpus-per-task, max-parallel) that the
+// WORK/slurm/dataset.sbatch already there was written with; nullopt when there is none. A later
+// `dataset slurm` (a re-run with --tasks) keeps each one its command line does not give.
+std::optional<SlurmOptions> written_slurm_options(const std::filesystem::path& work);
 
 // One job array: the tasks [first, first + count) of the plan, array task N running task
 // first + N. A plan without a `project` stage is one phase, dataset.sbatch; with it, the scene
