@@ -4,6 +4,7 @@
 #include "cli/interop_verbs.hpp"
 #include "format/document_store.hpp"
 #include "format/mesh_io.hpp"
+#include "format/parent_folders.hpp"
 #include "ops/vertex_colors.hpp"
 
 namespace sm::cli {
@@ -33,8 +34,11 @@ Verb add_export(CLI::App& app, const GlobalOptions& options) {
             const auto& doc = store->history().current();
             const auto colors = ops::vertex_colors(doc, *ops::parse_color_by(args->color_by));
             Progress writing(options, "writing " + args->output);
+            auto parents = format::MadeParents::make(args->output);  // CLI-14
+            if (!parents) return report(parents.error());
             Status written = format::write_ply(args->output, doc.mesh(), colors);
             if (!written) return report(written.error());
+            parents->keep();
             writing.done();
             return ok;
           }};

@@ -45,6 +45,7 @@ add_library(sm_format STATIC
   scannet_import.cpp
   scene_import.cpp
   scenenn_interop.cpp
+  parent_folders.cpp
   staged_folder.cpp
   stored_mesh.cpp
   # -- 2D masks of the frames (spec/frames2d.md) --

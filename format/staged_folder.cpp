@@ -29,16 +29,18 @@ Result<StagedFolder> StagedFolder::begin(const fs::path& dir, bool overwrite) {
     return Error(ErrorCode::already_exists, dir.string() + " exists and is not a folder");
   if (fs::exists(dir, ec) && !overwrite && !fs::is_empty(dir, ec))
     return Error(ErrorCode::already_exists, dir.string() + " exists and is not empty (pass --force to replace it)");
-  const auto parent = parent_of(dir);
-  if (!fs::is_directory(parent, ec))
-    return Error(ErrorCode::io, "cannot create " + dir.string() + ": the folder " + parent.string() + " does not exist");
+  auto parents = MadeParents::make(dir);  // CLI-14: out/ of -o out/scene is made, and unmade on failure
+  if (!parents) return parents.error();
   auto staging = sibling(dir, ".partial");
   if (!fs::create_directory(staging, ec)) return Error(ErrorCode::io, "cannot create " + staging.string() + ": " + ec.message());
-  return StagedFolder(dir, std::move(staging));
+  return StagedFolder(dir, std::move(staging), std::move(*parents));
 }
 
 StagedFolder::StagedFolder(StagedFolder&& other) noexcept
-    : dir_(std::move(other.dir_)), staging_(std::move(other.staging_)), open_(std::exchange(other.open_, false)) {}
+    : dir_(std::move(other.dir_)),
+      staging_(std::move(other.staging_)),
+      parents_(std::move(other.parents_)),
+      open_(std::exchange(other.open_, false)) {}
 
 StagedFolder::~StagedFolder() {
   std::error_code ec;
@@ -61,6 +63,7 @@ Status StagedFolder::commit() {
     return Error(ErrorCode::io, "cannot create " + dir_.string() + ": " + problem);
   }
   open_ = false;
+  parents_.keep();
   if (had_old) fs::remove_all(old, ec);
   if (flush)
     if (const int dfd = ::open(parent_of(dir_).c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC); dfd >= 0) {

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <functional>
 
+#include "format/parent_folders.hpp"
 #include "model/error.hpp"
 
 namespace sm::format {
@@ -16,7 +17,8 @@ namespace sm::format {
 // files reach the disk (spec/dataset.md DS-16).
 class StagedFolder {
  public:
-  // Checks that `dir` may be (re)placed and makes its staging folder.
+  // Checks that `dir` may be (re)placed and makes its staging folder, and the folders missing
+  // above it (removed again unless the commit succeeds).
   static Result<StagedFolder> begin(const std::filesystem::path& dir, bool overwrite);
   StagedFolder(StagedFolder&& other) noexcept;
   StagedFolder& operator=(StagedFolder&&) = delete;
@@ -29,8 +31,10 @@ class StagedFolder {
   Status commit();
 
  private:
-  StagedFolder(std::filesystem::path dir, std::filesystem::path staging) : dir_(std::move(dir)), staging_(std::move(staging)) {}
+  StagedFolder(std::filesystem::path dir, std::filesystem::path staging, MadeParents parents)
+      : dir_(std::move(dir)), staging_(std::move(staging)), parents_(std::move(parents)) {}
   std::filesystem::path dir_, staging_;
+  MadeParents parents_;  // unmade after the destructor's body has removed the staging folder
   bool open_ = true;
 };
 

@@ -2,8 +2,10 @@
 # algorithm's result into a change.
 add_library(sm_ops STATIC
   apply.cpp
+  author.cpp
   blame.cpp
   change.cpp
+  carry_labels.cpp
   change_builder.cpp
   generate.cpp
   diff.cpp
