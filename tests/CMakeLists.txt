@@ -33,6 +33,7 @@ sm_test_suite(sm_ops_tests
   ops/test_generate.cpp
   ops/test_refine.cpp
   ops/test_merge.cpp
+  ops/test_region_lookup.cpp
 )
 
 sm_test_suite(sm_format_tests
@@ -67,7 +68,8 @@ sm_test_suite(sm_search_tests
   ops/test_object_search.cpp
 )
 
-sm_test_suite(sm_cli_tests cli/test_cli.cpp cli/test_cli_interop.cpp cli/test_cli_reconstruct.cpp cli/test_cli_search.cpp)
+sm_test_suite(sm_cli_tests cli/test_cli.cpp cli/test_cli_interop.cpp cli/test_cli_reconstruct.cpp cli/test_cli_search.cpp
+  cli/test_cli_behaviour.cpp)
 target_link_libraries(sm_cli_tests PRIVATE sm_format nlohmann_json::nlohmann_json)
 target_compile_definitions(sm_cli_tests PRIVATE SM_CLI_PATH="$<TARGET_FILE:scenemark>")
 add_dependencies(sm_cli_tests scenemark)
@@ -148,3 +150,18 @@ sm_test_suite(sm_frames_cli_tests cli/test_cli_frames2d.cpp)
 target_link_libraries(sm_frames_cli_tests PRIVATE sm_format nlohmann_json::nlohmann_json)
 target_compile_definitions(sm_frames_cli_tests PRIVATE SM_CLI_PATH="$<TARGET_FILE:scenemark>")
 add_dependencies(sm_frames_cli_tests scenemark)
+
+# The documentation is a test (spec/docs.md): every shell block of the walk-through and the README
+# runs with the built binary, and the figures they quote are checked. After a change to an
+# algorithm's results: scripts/doc_test.py --update (DOC-3).
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  foreach(doc walkthrough:docs/walkthrough.md readme:README.md)
+    string(REPLACE ":" ";" doc "${doc}")
+    list(GET doc 0 name)
+    list(GET doc 1 file)
+    add_test(NAME docs.${name} COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/doc_test.py
+             --binary $<TARGET_FILE:scenemark> ${PROJECT_SOURCE_DIR}/${file})
+    set_tests_properties(docs.${name} PROPERTIES TIMEOUT 600)
+  endforeach()
+endif()

@@ -92,7 +92,8 @@ TEST_CASE("REC-22: reconstruct --mesh colours a given mesh from the frames, with
   auto r = scenemark({"reconstruct", g.scene.string(), "--trajectory", (g.scene / "trajectory.log").string(), "--mesh",
                       (g.scene / "scene.ply").string(), "--refine-poses", "-o", out.string()});
   REQUIRE_MESSAGE(r.exit_code == 0, r.err);
-  CHECK(r.err.find("poses refined") != std::string::npos);  // REC-30: the flag reaches the command
+  // REC-30: the flag reaches the command; REC-32: its two costs are over the same observations.
+  CHECK(r.err.find("photometric cost over the same") != std::string::npos);
   auto store = format::DocumentStore::open(out, format::OpenMode::read);
   REQUIRE(store.has_value());
   const auto& doc = store->history().current();
