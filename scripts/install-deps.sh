@@ -6,6 +6,8 @@ packages=(
   libeigen3-dev libopenmesh-dev libopencv-dev libceres-dev libtbb-dev libpng-dev libjpeg62-turbo-dev
   capnproto libcapnp-dev libzstd-dev libxxhash-dev
   nlohmann-json3-dev libpugixml-dev libcli11-dev doctest-dev
+  # the documentation tests (scripts/doc_test.py, spec/docs.md) and the default author (CLI-80)
+  python3 git
   # the desktop app (app/) and its tests under Xvfb with Mesa's software renderer
   libwxgtk3.2-dev libepoxy-dev xvfb xauth mesa-utils libgl1-mesa-dri imagemagick
   # the dataset tests start a single-node Slurm cluster (spec/dataset.md, DS-33)
