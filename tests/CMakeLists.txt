@@ -164,4 +164,8 @@ if(Python3_Interpreter_FOUND)
              --binary $<TARGET_FILE:scenemark> ${PROJECT_SOURCE_DIR}/${file})
     set_tests_properties(docs.${name} PROPERTIES TIMEOUT 600)
   endforeach()
+  # The runner itself: a wrong figure fails, --update fixes it, a misspelt flag in a not-run block fails.
+  add_test(NAME docs.runner_reports_and_updates_figures
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/docs/test_doc_runner.sh ${PROJECT_SOURCE_DIR}/scripts/doc_test.py
+                   $<TARGET_FILE:scenemark>)
 endif()
