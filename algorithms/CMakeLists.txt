@@ -26,6 +26,7 @@ add_library(sm_algorithms STATIC
   mrf_grouping.cpp
   nearest_vertex.cpp
   oce.cpp
+  segmentation_quality.cpp
   # -- object search --
   linear_assignment.cpp
   object_search.cpp

@@ -57,6 +57,24 @@ float paper_weight(const float* n, std::uint32_t a, std::uint32_t b) {
   return w > 0.0f ? w : 0.0f;  // unit normals: only rounding takes it below 0
 }
 
+// SEG-37: w² on a convex edge, where the normals diverge ((nₐ − n_b)·(pₐ − p_b) > 0); symmetric in
+// the ends, unlike the Segmentator's test on the second end only.
+float convex_squared(const PositionsView& p, const float* n, std::uint32_t a, std::uint32_t b, float w) {
+  const float* n1 = n + 3 * std::size_t{a};
+  const float* n2 = n + 3 * std::size_t{b};
+  const float s = (n1[0] - n2[0]) * (p(a, 0) - p(b, 0)) + (n1[1] - n2[1]) * (p(a, 1) - p(b, 1)) + (n1[2] - n2[2]) * (p(a, 2) - p(b, 2));
+  return s > 0.0f ? w * w : w;
+}
+
+// SEG-37: the RGB distance of the ends, in levels, times `scale` (colour weight / weight scale,
+// so that the sum stays in the unscaled weight's units).
+float color_term(const std::uint8_t* c, float scale, std::uint32_t a, std::uint32_t b) {
+  const std::uint8_t* c1 = c + 3 * std::size_t{a};
+  const std::uint8_t* c2 = c + 3 * std::size_t{b};
+  const float d0 = float(c1[0]) - float(c2[0]), d1 = float(c1[1]) - float(c2[1]), d2 = float(c1[2]) - float(c2[2]);
+  return scale * std::sqrt(d0 * d0 + d1 * d1 + d2 * d2);
+}
+
 // Union-find by size with path halving, 8 bytes a vertex so that the random accesses of the
 // edge loop stay in as few cache lines as possible: `link` is the parent, or −size for a root;
 // `aux` holds the root's threshold τ (float bits) during the passes and its label afterwards.
@@ -194,6 +212,9 @@ std::string GraphSegmentationOptions::validate() const {
   if (!(k >= 0.0) || !std::isfinite(k)) return "k must be finite and >= 0";
   if (min_size < 1) return "min_size must be at least 1 (1 = no minimum)";
   if (threads < 0) return "threads must be >= 0 (0 = all)";
+  if (!(color_weight >= 0.0) || !std::isfinite(color_weight)) return "color_weight must be finite and >= 0";
+  if (!(reference_edge_length >= 0.0) || !std::isfinite(reference_edge_length))
+    return "reference_edge_length must be finite and >= 0";
   if (mode == GraphSegmentationMode::paper) {
     if (!(weight_scale > 0.0) || !std::isfinite(weight_scale)) return "weight_scale must be finite and > 0";
     VertexNormalsOptions n;
@@ -206,6 +227,12 @@ std::string GraphSegmentationOptions::validate() const {
 
 GraphSegmentationResult graph_segmentation(const PositionsView& positions, const FacesView& faces,
                                            const GraphSegmentationOptions& options) {
+  const Eigen::Matrix<std::uint8_t, Eigen::Dynamic, 3, Eigen::RowMajor> none(0, 3);
+  return graph_segmentation(positions, faces, none, options);
+}
+
+GraphSegmentationResult graph_segmentation(const PositionsView& positions, const FacesView& faces,
+                                           const VertexColorsView& colors, const GraphSegmentationOptions& options) {
   if (auto e = options.validate(); !e.empty()) throw std::invalid_argument("graph_segmentation: " + e);
   GraphSegmentationResult out;
   const auto nv = static_cast<std::size_t>(positions.rows());
@@ -213,6 +240,8 @@ GraphSegmentationResult graph_segmentation(const PositionsView& positions, const
   if (nv >= (std::size_t{1} << 31) || 3 * nf >= (std::size_t{1} << 32))
     throw std::length_error("graph_segmentation: needs #V < 2^31 and 3·#F < 2^32");
   if (nv == 0) return out;
+  if (colors.rows() != 0 && static_cast<std::size_t>(colors.rows()) != nv)
+    throw std::invalid_argument("graph_segmentation: colours must be one row per vertex or none");
   const bool scannet = options.mode == GraphSegmentationMode::scannet;
   const int threads = options.threads > 0 ? options.threads : tbb::this_task_arena::max_concurrency();
   tbb::task_arena arena(threads);
@@ -231,6 +260,7 @@ GraphSegmentationResult graph_segmentation(const PositionsView& positions, const
     auto normals = vertex_normals(positions, faces, edges, nopt);
     out.normals = std::move(normals.normals);
     out.stats.degenerate_faces = normals.degenerate_faces;
+    out.stats.mean_edge_length = normals.mean_edge_length;
     out.stats.fallback_vertices = normals.fallback_vertices;
     out.stats.normals_s = seconds_since(t);
 
@@ -245,7 +275,19 @@ GraphSegmentationResult graph_segmentation(const PositionsView& positions, const
         const auto [a, b] = half_edge_ends(faces, e);
         return std::pair{e, scannet_weight(positions, n, a, b)};
       });
-    else
+    else if ((options.color_weight > 0 && colors.rows() != 0) || options.convex_squaring) {
+      const std::uint8_t* c = colors.rows() != 0 ? colors.data() : nullptr;
+      const auto scale = static_cast<float>(options.color_weight / options.weight_scale);
+      const bool convex = options.convex_squaring;
+      sort_edges(ne, items, [&](std::size_t k) {
+        const std::uint32_t e = edges[k];
+        const auto [a, b] = half_edge_ends(faces, e);
+        float w = paper_weight(n, a, b);
+        if (convex) w = convex_squared(positions, n, a, b, w);
+        if (c && scale > 0) w += color_term(c, scale, a, b);
+        return std::pair{e, w};
+      });
+    } else
       sort_edges(ne, items, [&](std::size_t k) {
         const std::uint32_t e = edges[k];
         const auto [a, b] = half_edge_ends(faces, e);
@@ -256,7 +298,11 @@ GraphSegmentationResult graph_segmentation(const PositionsView& positions, const
 
     // Felzenszwalb–Huttenlocher (SEG-7). Float arithmetic as in the Segmentator: τ = w + c/|C|.
     t = Clock::now();
-    const float c = static_cast<float>(scannet ? options.k : options.k / options.weight_scale);
+    double k = options.k;
+    if (!scannet && options.reference_edge_length > 0 && out.stats.mean_edge_length > options.reference_edge_length)
+      k *= std::pow(options.reference_edge_length / out.stats.mean_edge_length, 2.0);
+    out.stats.k_used = k;
+    const float c = static_cast<float>(scannet ? k : k / options.weight_scale);
     Forest forest(nv);
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nv, 1 << 16), [&](const auto& r) {
       for (std::size_t v = r.begin(); v < r.end(); ++v) forest.node[v] = {-1, std::bit_cast<std::uint32_t>(c)};

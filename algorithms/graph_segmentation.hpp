@@ -43,9 +43,26 @@ struct GraphSegmentationOptions {
   double smoothing = 0.5;     // bilateral spatial σ, in mean edge lengths (0 = no filter)
   double normal_sigma = 0.5;  // bilateral range σ on |nᵢ − nⱼ|
   double weight_scale = kPaperWeightScale;
+  // paper mode, with colours given: w' += color_weight · ‖cᵢ − cⱼ‖ (RGB levels 0–255), the image
+  // algorithm's own edge weight beside the normals' (SEG-37); 0 = normals alone.
+  double color_weight = 0.0;
+  // paper mode: a convex edge (the normals diverge: (nᵢ − nⱼ)·(pᵢ − pⱼ) > 0) weighs w², a concave
+  // one w (SEG-37) — objects meet their supports in concave creases, their own edges are convex.
+  bool convex_squaring = false;
+  // paper mode: k is the paper's for meshes at this mean edge length (metres) or finer; a coarser
+  // mesh, each of whose vertices stands for (ℓ/ℓ_ref)² vertices of such a mesh, uses
+  // k · (ℓ_ref/ℓ)² (SEG-37). 0 = k as given whatever the resolution (the paper's literal reading).
+  double reference_edge_length = 0.0;
   int threads = 0;  // 0: as many as the machine has; the result never depends on it
 
   static GraphSegmentationOptions paper() { return {}; }
+  // The graph of the `scan` segmentation (the segment command's default, SEG-37): the paper's,
+  // with k referred to a 1 cm mean edge (the full-resolution meshes of its Table 1).
+  static GraphSegmentationOptions scan() {
+    GraphSegmentationOptions o;
+    o.reference_edge_length = 0.01;
+    return o;
+  }
   static GraphSegmentationOptions scannet() {
     GraphSegmentationOptions o;
     o.mode = GraphSegmentationMode::scannet;
@@ -60,6 +77,8 @@ struct GraphSegmentationStats {
   std::size_t edges = 0;          // graph edges (directed with duplicates in scannet mode)
   std::size_t fh_components = 0;  // components after Felzenszwalb–Huttenlocher, before min_size
   std::size_t degenerate_faces = 0, fallback_vertices = 0;
+  double mean_edge_length = 0;  // paper mode: over the undirected edges (metres)
+  double k_used = 0;            // k after the resolution rule (SEG-37), in the mode's weight units
   // Wall seconds per phase.
   double edges_s = 0, normals_s = 0, sort_s = 0, union_find_s = 0, small_merge_s = 0, relabel_s = 0;
 };
@@ -76,5 +95,10 @@ struct GraphSegmentationResult {
 // (callers' bugs: the command validates first). An unreferenced vertex is a supervertex of its own.
 GraphSegmentationResult graph_segmentation(const PositionsView& positions, const FacesView& faces,
                                            const GraphSegmentationOptions& options);
+// The same with per-vertex colours (#V by 3 sRGB, or 0 rows: none), which paper mode weighs by
+// `color_weight` (SEG-37).
+using VertexColorsView = Eigen::Ref<const Eigen::Matrix<std::uint8_t, Eigen::Dynamic, 3, Eigen::RowMajor>>;
+GraphSegmentationResult graph_segmentation(const PositionsView& positions, const FacesView& faces,
+                                           const VertexColorsView& colors, const GraphSegmentationOptions& options);
 
 }  // namespace sm::algo

@@ -427,6 +427,7 @@ std::string MrfGroupingOptions::validate() const {
   if (!(color_sigma > 0.0) || !std::isfinite(color_sigma)) return "color_sigma must be finite and > 0";
   if (!(normal_sigma > 0.0) || !std::isfinite(normal_sigma)) return "normal_sigma must be finite and > 0";
   if (!(prior_strength > 0.0) || !std::isfinite(prior_strength)) return "prior_strength must be finite and > 0";
+  if (!(contrast_sigma >= 0.0) || !std::isfinite(contrast_sigma)) return "contrast_sigma must be finite and >= 0";
   if (max_rounds < 1) return "max_rounds must be at least 1";
   if (icm_sweeps < 0) return "icm_sweeps must be >= 0";
   if (must_separate && max_classes == 1) return "max_classes must be 0 or at least 2 when two supervertices must separate";
@@ -611,7 +612,10 @@ MrfGroupingResult mrf_grouping(const SupervertexFeatures& features, const Superv
     for (std::uint32_t e = graph.offsets[s]; e < graph.offsets[s + 1]; ++e) {
       const std::uint32_t t = node_of[graph.neighbour[e]];
       if (t == kNone) continue;
-      const double w = options.boundary_weighted ? graph.boundary[e] / mean_boundary : 1.0;
+      double w = options.boundary_weighted ? graph.boundary[e] / mean_boundary : 1.0;
+      if (options.contrast_sigma > 0)
+        w *= std::exp(-(features.color.row(s) - features.color.row(graph.neighbour[e])).squaredNorm() /
+                      (2.0 * options.contrast_sigma * options.contrast_sigma));
       adj[k].push_back({t, w});
     }
   }

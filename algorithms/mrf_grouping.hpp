@@ -58,6 +58,9 @@ struct MrfGroupingOptions {
   // Defaults measured in spec/segmentation.md SEG-19: both weightings on.
   bool boundary_weighted = true;   // wᵢⱼ ∝ shared boundary (relative to the mean) instead of 1
   bool size_weighted = true;       // a node's unary weighs its vertex count relative to the mean
+  // Contrast-sensitive Potts (SEG-38): wᵢⱼ ×= exp(−‖c̄ᵢ − c̄ⱼ‖² / (2σ²)) with σ = contrast_sigma
+  // (RGB in [0, 1]); 0 = the paper's plain Potts.
+  double contrast_sigma = 0.0;
   int max_rounds = 4;              // greedy + ICM rounds
   int icm_sweeps = 5;              // per round, at most
   // Group only these supervertices (empty: all); edges leaving the subset are ignored.
@@ -69,6 +72,17 @@ struct MrfGroupingOptions {
   // when it raises E, until the limit is reached, and ICM opens no new class. The split sets 2:
   // the region divides in two along the cheapest cut between the stroke's ends.
   std::size_t max_classes = 0;
+
+  // The grouping of the `scan` segmentation (SEG-38, the default of the segment command):
+  // colour prior σc 0.1 (a real scan's colour spread within one supervertex), contrast-sensitive
+  // Potts σ 0.05, γ 1 — coplanar neighbours of another colour (curtain on wall) stay apart.
+  static MrfGroupingOptions scan() {
+    MrfGroupingOptions o;
+    o.color_sigma = 0.1;
+    o.contrast_sigma = 0.05;
+    o.gamma = 1.0;
+    return o;
+  }
 
   std::string validate() const;  // empty when valid
 };

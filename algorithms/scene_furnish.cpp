@@ -45,6 +45,7 @@ void Builder::table_group() {
         for (int i = 0; i < per_side; ++i) {
           const double x = -len + 0.1 + spacing * (i + 0.5);
           seat(x, side * (dep + rng.uniform(-0.02, 0.3)), side > 0 ? kPi : 0.0);
+          if (pushes && pushes->chance(0.6)) push_in(chair_poses.back(), tp, x, side, pushed_in_distance(table, chair));
         }
       if (rng.chance(0.5))
         for (const double side : {-1.0, 1.0}) seat(side * (len + rng.uniform(0.0, 0.3)), 0.0, side > 0 ? kPi / 2 : -kPi / 2);
@@ -65,6 +66,23 @@ void Builder::table_group() {
                  1 + rng.index(3));
     return;
   }
+}
+
+// How far from a rectangular table's long axis a chair facing it stands when pushed in until the
+// first of its parts at the height of the table's top (its back posts or shell, or the armrests
+// against an apron) presses 1 cm into the top's edge or the apron (GEO-3b).
+double Builder::pushed_in_distance(const Model& table, const Model& chair) {
+  constexpr double kPress = 0.01;
+  const double edge = table.bounds().max().y();
+  if (chair.name == "chair/arms-a" && table.name == "table/rect-a") return 0.402 + 0.205 - kPress;  // armrests on the apron
+  const double back_front = chair.name == "chair/armless-b" ? 0.213 : 0.162;  // the back's table-facing side, chair frame −y
+  return edge - back_front - kPress;
+}
+
+// The chair at table-local x on `side`, facing the table square (a push straightens it), at
+// `distance` from the table's long axis.
+void Builder::push_in(Eigen::Isometry3d& chair_pose, const Eigen::Isometry3d& table_pose, double x, double side, double distance) {
+  chair_pose = table_pose * pose_of((side > 0 ? kPi : 0.0) + pushes->uniform(-0.03, 0.03), Eigen::Vector3d(x, side * distance, 0));
 }
 
 void Builder::desk_group() {

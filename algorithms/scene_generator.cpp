@@ -240,7 +240,8 @@ SceneResult generate_scene(const SceneOptions& o) {
   if (const std::string e = o.validate(); !e.empty()) throw std::invalid_argument("generate_scene: " + e);
   const double target = static_cast<double>(o.target_vertices);
   const double mesh_target = target / (1.0 - o.hole_fraction);
-  Layout L = build_layout(o.seed, std::sqrt(kTypicalArea / target), o.ceiling, !o.missing_back_faces, o.broken_thin_parts);
+  Layout L = build_layout(o.seed, std::sqrt(kTypicalArea / target), o.ceiling, !o.missing_back_faces, o.broken_thin_parts,
+                          o.pushed_together);
 
   // Voxel size: V(h) ≈ C / h². A rough h from the layout's area, then estimates of the vertex
   // count from samples of narrow-band blocks (the last two pooled), then the mesh itself, which

@@ -29,6 +29,9 @@ struct SceneOptions {
   double hole_fraction = 0.0;       // fraction of the surface removed as scan holes (small patches); ≤ 0.5
   bool missing_back_faces = true;   // no surface outside the walls or under the floor, as scanned from inside
   double broken_thin_parts = 0.0;   // probability that a thin part (leg, pole, handle) is cut short or missing
+  // Furniture pushed together as people leave it (GEO-3b): chairs pushed in at a table until their
+  // back presses into its top's edge, so that the scan's surface joins them into one piece.
+  bool pushed_together = false;
 
   // Empty when usable, otherwise what is wrong.
   std::string validate() const;

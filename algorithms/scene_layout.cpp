@@ -155,11 +155,15 @@ void Builder::build_room(double t, bool ceiling, bool back_faces) {
 
 }  // namespace layout
 
-Layout build_layout(std::uint64_t seed, double h_hint, bool ceiling, bool back_faces, double broken_thin_parts) {
+Layout build_layout(std::uint64_t seed, double h_hint, bool ceiling, bool back_faces, double broken_thin_parts,
+                    bool pushed_together) {
   Rng rng(seed);
   Rng breaks = rng.fork(0xb0b);
   Layout layout;
   layout::Builder b(layout, rng, breaks, broken_thin_parts);
+  // Its own stream, made without drawing from `rng`: the default scene stays as it was.
+  Rng pushes(seed * 0x9e3779b97f4a7c15ull ^ 0x70c4ed);
+  if (pushed_together) b.pushes = &pushes;
   b.W = rng.uniform(4.0, 8.0);
   b.D = rng.uniform(3.0, 6.0);
   b.H = rng.uniform(2.5, 3.0);

@@ -54,6 +54,7 @@ class Builder {
   Rng& rng;
   Rng& breaks;
   double broken;
+  Rng* pushes = nullptr;  // set: furniture is pushed together (SceneOptions::pushed_together)
   double W = 0, D = 0, H = 0;
   std::vector<Opening> openings;
   std::vector<Footprint> occupied;
@@ -215,6 +216,8 @@ class Builder {
 
  private:
   void table_group();
+  double pushed_in_distance(const Model& table, const Model& chair);
+  void push_in(Eigen::Isometry3d& chair_pose, const Eigen::Isometry3d& table_pose, double x, double side, double distance);
   void desk_group();
   void sofa_group();
   void shelves();

@@ -140,6 +140,7 @@ struct Layout {
 
 // h_hint: a rough voxel size, so that walls are thick enough to mesh. back_faces: the walls' tops
 // are meshed (no ceiling) rather than cut off above the room height.
-Layout build_layout(std::uint64_t seed, double h_hint, bool ceiling, bool back_faces, double broken_thin_parts);
+Layout build_layout(std::uint64_t seed, double h_hint, bool ceiling, bool back_faces, double broken_thin_parts,
+                    bool pushed_together = false);
 
 }  // namespace sm::algo::scene

@@ -253,7 +253,7 @@ struct Oce2dArgs {
   std::string document, truth;
   ProjectionArgs projection;
   unsigned boundary_tolerance = 0;
-  bool json = false;
+  bool json = false, count_unlabelled = false;
 };
 }  // namespace
 
@@ -266,6 +266,8 @@ Verb add_eval_oce2d(CLI::App& eval, const GlobalOptions& options) {
   cmd->add_option("--boundary-tolerance", args->boundary_tolerance,
                   "Leave out truth pixels within R pixels of a truth boundary (default 0: Polak's OCE)")
       ->check(CLI::Range(0u, 64u));
+  cmd->add_flag("--count-unlabelled", args->count_unlabelled,
+                "Count instance pixels whose label/ class is 0 as objects (default: void, ignored)");
   cmd->add_flag("--json", args->json, "Print one JSON object");
   return {cmd, [args, &options]() -> VerbResult {
             auto request = projection_request(args->projection, false);
@@ -281,7 +283,8 @@ Verb add_eval_oce2d(CLI::App& eval, const GlobalOptions& options) {
             r.boundary_tolerance = args->boundary_tolerance;
             Progress evaluating(options, "evaluating 2D segmentation of " + args->document);
             auto rows = ops::evaluate_oce_2d(doc, r, format::frame_image_source(folder_of(args->document), doc),
-                                             format::truth_mask_source(args->truth), frame_progress(options));
+                                             format::truth_mask_source(args->truth, args->count_unlabelled ? ops::Unlabelled::object : ops::Unlabelled::void_),
+                                             frame_progress(options));
             if (!rows) return report(rows.error());
             evaluating.done();
             if (args->json) {

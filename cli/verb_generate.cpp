@@ -30,6 +30,8 @@ Verb add_generate(CLI::App& app, const GlobalOptions& options) {
   cmd->add_option("--position-noise", s.position_noise, "σ of vertex position noise, metres");
   cmd->add_option("--holes", s.hole_fraction, "Fraction of the surface removed as scan holes");
   cmd->add_option("--broken-parts", s.broken_thin_parts, "Probability that a thin part is cut short or missing");
+  cmd->add_flag("--pushed-together", s.pushed_together,
+                "Push chairs in at the table until they touch it, welded into one surface as in a real scan");
   cmd->add_flag("--keep-back-faces", args->keep_back_faces, "Keep the surface outside the walls and under the floor");
   cmd->add_option("--depth-noise", f.depth_noise, "Depth noise, × a Kinect-like σ(z)");
   cmd->add_option("--pose-drift", f.pose_drift, "Recorded poses drift by this many degrees a frame (random walk)");

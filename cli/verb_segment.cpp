@@ -1,5 +1,6 @@
 // scenemark segment DOC [--mode …] [--k …] [--min-size …] [--smoothing …] [--gamma …]
-// scenemark eval oce DOC --truth TRUTH [--level …] [--area] [--boundary-tolerance R] [--json]
+// scenemark eval oce DOC --truth TRUTH [--level …] [--area] [--boundary-tolerance R] [--count-unlabelled] [--json]
+// scenemark eval effort DOC --truth TRUTH [--count-unlabelled] [--json]
 #include <cstdio>
 
 #include "cli/cli_support.hpp"
@@ -14,39 +15,44 @@ namespace sm::cli {
 
 namespace {
 struct SegmentArgs {
-  std::string document, mode = "paper";
-  std::optional<double> k, smoothing;
+  std::string document, mode = "scan";
+  std::optional<double> k, smoothing, gamma;
   std::optional<std::uint32_t> min_size;
-  double gamma = 0.5;
   bool no_regions = false;
 };
 struct OceArgs {
   std::string document, truth, level = "region";
-  bool area = false, json = false;
+  bool area = false, json = false, count_unlabelled = false;
   unsigned boundary_tolerance = 0;
+  ops::Unlabelled unlabelled() const { return count_unlabelled ? ops::Unlabelled::object : ops::Unlabelled::void_; }
 };
+constexpr const char* kCountUnlabelledHelp =
+    "Count the truth's unlabelled regions as objects (default: they are void, their vertices ignored)";
 VerbResult run_effort(const OceArgs& args) {
   auto doc = format::DocumentStore::open(args.document, format::OpenMode::read);
   if (!doc) return report(doc.error());
   auto truth = format::DocumentStore::open(args.truth, format::OpenMode::read);
   if (!truth) return report(truth.error());
-  auto r = ops::simulate_annotation(doc->history().current(), truth->history().current());
+  auto r = ops::simulate_annotation(doc->history().current(), truth->history().current(), args.unlabelled());
   if (!r) return report(r.error());
   if (args.json) {
     std::printf(
         "{\"commands\": %zu, \"splits\": %zu, \"split_attempts\": %zu, \"extracts\": %zu, \"merges\": %zu, "
-        "\"label_creations\": %zu, \"labellings\": %zu, \"objects\": %zu, \"regions_before\": %zu, "
+        "\"label_creations\": %zu, \"labels_created\": %zu, \"labellings\": %zu, \"objects\": %zu, \"regions_before\": %zu, "
         "\"regions_after\": %zu, \"oce_before\": %.6f, \"oce_after\": %.6f, \"oce_reachable\": %.6f, "
-        "\"impure_vertex_fraction\": %.6f}\n",
-        r->commands(), r->splits, r->split_attempts, r->extracts, r->merges, r->label_creations, r->labellings, r->objects,
-        r->regions_before, r->regions_after, r->oce_before, r->oce_after, r->oce_reachable, r->impure_vertex_fraction);
+        "\"impure_vertex_fraction\": %.6f, \"commands_per_object\": %.6f, \"unlabelled\": \"%s\"}\n",
+        r->commands(), r->splits, r->split_attempts, r->extracts, r->merges, r->label_creations, r->labels_created, r->labellings, r->objects,
+        r->regions_before, r->regions_after, r->oce_before, r->oce_after, r->oce_reachable, r->impure_vertex_fraction,
+        r->commands_per_object(), args.count_unlabelled ? "object" : "void");
     return ok;
   }
-  std::printf("%zu commands: %zu splits (of %zu tried), %zu extracts, %zu merges, %zu labels created, %zu regions labelled\n",
-              r->commands(), r->splits, r->split_attempts, r->extracts, r->merges, r->label_creations, r->labellings);
-  std::printf("%zu regions → %zu (%zu objects); OCE %.4f → %.4f (best the supervertices allow: %.4f; %.2f %% of the "
-              "vertices lie outside their supervertex's object)\n",
-              r->regions_before, r->regions_after, r->objects, r->oce_before, r->oce_after, r->oce_reachable,
+  std::printf("%zu commands (%.2f per object): %zu splits (of %zu tried), %zu extracts, %zu merges, %zu label imports "
+              "(%zu labels), %zu regions labelled\n",
+              r->commands(), r->commands_per_object(), r->splits, r->split_attempts, r->extracts, r->merges, r->label_creations,
+              r->labels_created, r->labellings);
+  std::printf("%zu regions → %zu (%zu objects%s); OCE %.4f → %.4f (best the supervertices allow: %.4f; %.2f %% of the "
+              "counted vertices lie outside their supervertex's object)\n",
+              r->regions_before, r->regions_after, r->objects, args.count_unlabelled ? "" : ", unlabelled truth void", r->oce_before, r->oce_after, r->oce_reachable,
               100.0 * r->impure_vertex_fraction);
   return ok;
 }
@@ -57,21 +63,21 @@ Verb add_segment(CLI::App& app, const GlobalOptions& options) {
   auto args = std::make_shared<SegmentArgs>();
   CLI::App* cmd = app.add_subcommand("segment", "Segment the mesh: graph-based supervertices, then MRF regions (one change)");
   cmd->add_option("document", args->document, "Document (.smk)")->required();
-  cmd->add_option("--mode", args->mode, "paper (the paper's parameters) | scannet (ScanNet's Segmentator)")
-      ->check(CLI::IsMember({"paper", "scannet"}));
-  cmd->add_option("--k", args->k, "Contrast threshold k (paper 500, scannet 0.01)");
+  cmd->add_option("--mode", args->mode,
+                  "scan (default: the paper's segmentation with k referred to the mesh's resolution, colour-contrast "
+                  "regions) | paper (the paper's parameters as given) | scannet (ScanNet's Segmentator, the paper's MRF)")
+      ->check(CLI::IsMember({"scan", "paper", "scannet"}));
+  cmd->add_option("--k", args->k, "Contrast threshold k (scan and paper 500, scannet 0.01)");
   cmd->add_option("--min-size", args->min_size, "Minimum supervertex size in vertices (default 20)");
   cmd->add_option("--smoothing", args->smoothing, "Normal smoothing, paper mode (default 0.5)");
-  cmd->add_option("--gamma", args->gamma, "Potts weight of the MRF grouping (default 0.5)");
+  cmd->add_option("--gamma", args->gamma, "Potts weight of the MRF grouping (default: scan 1, paper and scannet 0.5)");
   cmd->add_flag("--no-regions", args->no_regions, "Stop at supervertices: one region each");
   return {cmd, [args, &options]() -> VerbResult {
-            ops::SegmentRequest request;
-            request.graph = args->mode == "scannet" ? algo::GraphSegmentationOptions::scannet()
-                                                    : algo::GraphSegmentationOptions::paper();
+            ops::SegmentRequest request = ops::SegmentRequest::of(*ops::segment_mode(args->mode));
             if (args->k) request.graph.k = *args->k;
             if (args->min_size) request.graph.min_size = *args->min_size;
             if (args->smoothing) request.graph.smoothing = *args->smoothing;
-            request.mrf.gamma = args->gamma;
+            if (args->gamma) request.mrf.gamma = *args->gamma;
             request.group_regions = !args->no_regions;
             if (auto problem = request.validate(); !problem.empty())
               return report(Error(ErrorCode::invalid_argument, problem, "segment"));
@@ -108,12 +114,14 @@ Verb add_eval(CLI::App& app, const GlobalOptions& options) {
   oce->add_option("--boundary-tolerance", args->boundary_tolerance,
                   "Leave out vertices within this many face rings of a ground-truth object boundary (default 0)")
       ->check(CLI::Range(0u, 100u));
+  oce->add_flag("--count-unlabelled", args->count_unlabelled, kCountUnlabelledHelp);
   oce->add_flag("--json", args->json, "Print one JSON object");
   auto effort_args = std::make_shared<OceArgs>();
   CLI::App* effort = cmd->add_subcommand(
       "effort", "Commands a simulated annotator needs to turn the segmentation into the ground truth");
   effort->add_option("document", effort_args->document, "Segmented document (.smk); not changed")->required();
   effort->add_option("--truth", effort_args->truth, "Ground-truth document over the same mesh")->required();
+  effort->add_flag("--count-unlabelled", effort_args->count_unlabelled, kCountUnlabelledHelp);
   effort->add_flag("--json", effort_args->json, "Print one JSON object");
   auto run_search = std::make_shared<std::function<VerbResult()>>();
   CLI::App* search = add_eval_search(*cmd, options, *run_search);
@@ -130,6 +138,7 @@ Verb add_eval(CLI::App& app, const GlobalOptions& options) {
             request.level = args->level == "supervertex" ? ops::Level::supervertex : ops::Level::region;
             request.area_weighted = args->area;
             request.boundary_tolerance = args->boundary_tolerance;
+            request.unlabelled = args->unlabelled();
             auto r = ops::evaluate_oce(doc->history().current(), truth->history().current(), request);
             if (!r) return report(r.error());
             if (args->json)

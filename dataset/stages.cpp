@@ -109,8 +109,9 @@ Status run_import(TaskContext& c, const StageParameters& p) {
 // -- segment: supervertices and MRF regions (spec/segmentation.md) --
 
 Result<ops::SegmentRequest> segment_request(const StageParameters& p) {
-  ops::SegmentRequest r;
-  r.graph = p.at("mode") == "scannet" ? algo::GraphSegmentationOptions::scannet() : algo::GraphSegmentationOptions::paper();
+  const auto mode = ops::segment_mode(p.at("mode"));
+  if (!mode) return stage_error("segment", "mode=" + p.at("mode") + " is not scan, paper or scannet");
+  ops::SegmentRequest r = ops::SegmentRequest::of(*mode);
   if (!p.at("k").empty()) {
     auto k = number(p, "segment", "k");
     if (!k) return k.error();
@@ -128,9 +129,11 @@ Result<ops::SegmentRequest> segment_request(const StageParameters& p) {
     if (!s) return s.error();
     r.graph.smoothing = *s;
   }
-  auto gamma = number(p, "segment", "gamma");
-  if (!gamma) return gamma.error();
-  r.mrf.gamma = *gamma;
+  if (!p.at("gamma").empty()) {
+    auto gamma = number(p, "segment", "gamma");
+    if (!gamma) return gamma.error();
+    r.mrf.gamma = *gamma;
+  }
   r.group_regions = p.at("regions") == "yes";
   if (auto problem = r.validate(); !problem.empty()) return stage_error("segment", problem);
   return r;
@@ -317,11 +320,11 @@ std::vector<Stage> make_registry() {
                     run_reconstruct});
   stages.push_back({"segment",
                     "supervertices, then MRF regions (spec/segmentation.md)",
-                    {{"mode", "paper", "the paper's parameters or ScanNet's Segmentator", {"paper", "scannet"}},
+                    {{"mode", "scan", "scan (k referred to the resolution, colour-contrast regions), the paper's parameters or ScanNet's Segmentator", {"scan", "paper", "scannet"}},
                      {"k", "", "contrast threshold (mode default when empty)", {}},
                      {"min_size", "", "minimum supervertex size in vertices (default 20)", {}},
                      {"smoothing", "", "normal smoothing, paper mode (default 0.5)", {}},
-                     {"gamma", "0.5", "Potts weight of the MRF grouping", {}},
+                     {"gamma", "", "Potts weight of the MRF grouping (empty: the mode's, scan 1, paper and scannet 0.5)", {}},
                      {"regions", "yes", "group supervertices into regions", {"yes", "no"}}},
                     false,
                     [](const StageParameters& p) -> Status {

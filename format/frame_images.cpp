@@ -25,8 +25,8 @@ ops::FrameImageSource frame_image_source(const std::filesystem::path& folder, co
   };
 }
 
-ops::TruthSource truth_mask_source(const std::filesystem::path& dir) {
-  return [dir](std::size_t position, int width, int height) -> Result<std::vector<std::int32_t>> {
+ops::TruthSource truth_mask_source(const std::filesystem::path& dir, ops::Unlabelled unlabelled) {
+  return [dir, unlabelled](std::size_t position, int width, int height) -> Result<std::vector<std::int32_t>> {
     const std::string padded = ops::frame_file_name(position), plain = std::to_string(position) + ".png";
     std::filesystem::path path;
     for (const auto& p : {dir / "instance" / padded, dir / "instance" / plain, dir / padded, dir / plain})
@@ -37,15 +37,30 @@ ops::TruthSource truth_mask_source(const std::filesystem::path& dir) {
     if (path.empty())
       return Error(ErrorCode::not_found, "no ground-truth mask for frame " + std::to_string(position) + " in " + dir.string() +
                                              " (looked for instance/" + padded + ", instance/" + plain + ", " + padded + ", " + plain + ")");
-    auto m = read_decoded(path);
+    auto read_single = [&](const std::filesystem::path& file, const char* what) -> Result<DecodedImage> {
+      auto m = read_decoded(file);
+      if (!m) return m.error();
+      if (m->channels != 1) return Error(ErrorCode::corrupt_data, file.string() + " is not a single-channel " + what + " image");
+      if (m->width != width || m->height != height)
+        return Error(ErrorCode::invalid_argument, file.string() + " is " + std::to_string(m->width) + "×" + std::to_string(m->height) +
+                                                      ", the frame's camera " + std::to_string(width) + "×" + std::to_string(height));
+      return m;
+    };
+    auto m = read_single(path, "instance");
     if (!m) return m.error();
-    if (m->channels != 1) return Error(ErrorCode::corrupt_data, path.string() + " is not a single-channel instance image");
-    if (m->width != width || m->height != height)
-      return Error(ErrorCode::invalid_argument, path.string() + " is " + std::to_string(m->width) + "×" + std::to_string(m->height) +
-                                                    ", the frame's camera " + std::to_string(width) + "×" + std::to_string(height));
     // Instance ids: 0 is void, id k is object k − 1; 8 or 16 bits.
+    auto value = [](const DecodedImage& image, std::size_t i) { return image.bits == 16 ? int{image.words[i]} : int{image.bytes[i]}; };
     std::vector<std::int32_t> out(static_cast<std::size_t>(width) * static_cast<std::size_t>(height));
-    for (std::size_t i = 0; i < out.size(); ++i) out[i] = (m->bits == 16 ? int{m->words[i]} : int{m->bytes[i]}) - 1;
+    for (std::size_t i = 0; i < out.size(); ++i) out[i] = value(*m, i) - 1;
+    // SEG-35 in 2D (FR2D-31): beside instance/, ScanNet's label/ image of the same name gives each
+    // pixel's class; an instance pixel of class 0 (unannotated) is void.
+    const auto label_path = path.parent_path().filename() == "instance" ? dir / "label" / path.filename() : std::filesystem::path{};
+    if (unlabelled == ops::Unlabelled::void_ && !label_path.empty() && std::filesystem::exists(label_path)) {
+      auto l = read_single(label_path, "label");
+      if (!l) return l.error();
+      for (std::size_t i = 0; i < out.size(); ++i)
+        if (value(*l, i) == 0) out[i] = -1;
+    }
     return out;
   };
 }

@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "model/document.hpp"
+#include "ops/evaluate.hpp"
 #include "ops/evaluate_2d.hpp"
 #include "ops/project_masks.hpp"
 
@@ -16,7 +17,9 @@ ops::FrameImageSource frame_image_source(const std::filesystem::path& folder, co
 
 // Ground-truth instance masks in `dir`, per frame position i, the first that exists of
 // instance/NNNNNN.png, instance/<i>.png, NNNNNN.png, <i>.png (scenemark generate's and
-// ScanNet's layouts); 8- or 16-bit, value 0 = void, k > 0 = object k.
-ops::TruthSource truth_mask_source(const std::filesystem::path& dir);
+// ScanNet's layouts); 8- or 16-bit, value 0 = void, k > 0 = object k. Under the void rule
+// (SEG-35), when the instance image is instance/X.png and label/X.png exists, a pixel of class 0
+// there (unannotated) is void too; Unlabelled::object ignores label/.
+ops::TruthSource truth_mask_source(const std::filesystem::path& dir, ops::Unlabelled unlabelled = ops::Unlabelled::void_);
 
 }  // namespace sm::format

@@ -14,37 +14,36 @@ namespace {
 
 constexpr std::uint32_t kNoObject = ~std::uint32_t{0};
 
-// Object (dense truth-region index) of each vertex, and each supervertex's majority object
-// (REF-41: most vertices, ties to the smaller object index).
+// Object of each vertex (ops::truth_objects: the dense truth-region index, −1 = void) and each
+// supervertex's majority object among its counted vertices (REF-41: most vertices, ties to the
+// smaller object index; kNoObject when every vertex is void).
 struct Target {
   std::vector<std::int32_t> object_of_vertex;
   std::vector<std::uint32_t> object_of_sv;
   std::vector<RegionId> truth_region;  // object → truth region id
-  std::size_t impure_vertices = 0;
+  std::size_t objects = 0;             // objects that count (labelled ones, under the void rule)
+  std::size_t counted_vertices = 0, impure_vertices = 0;
 };
 
-Target target_of(const model::Document& doc, const model::Document& truth) {
+Target target_of(const model::Document& doc, const model::Document& truth, Unlabelled unlabelled) {
   Target t;
-  std::unordered_map<RegionId, std::uint32_t> object;
-  for (const RegionId id : truth.region_ids_sorted()) {
-    object.emplace(id, static_cast<std::uint32_t>(t.truth_region.size()));
-    t.truth_region.push_back(id);
-  }
-  const std::size_t n = doc.mesh().vertex_count();
-  t.object_of_vertex.resize(n);
-  for (std::size_t v = 0; v < n; ++v)
-    t.object_of_vertex[v] = static_cast<std::int32_t>(object.at(truth.region_of_vertex(static_cast<model::VertexIndex>(v))));
+  t.truth_region = truth.region_ids_sorted();
+  t.object_of_vertex = truth_objects(truth, unlabelled);
+  for (const RegionId id : t.truth_region)
+    if (unlabelled == Unlabelled::object || truth.region(id)->annotation.label != model::LabelId::none) ++t.objects;
   const auto& seg = *doc.segmentation();
   t.object_of_sv.assign(doc.supervertex_count(), kNoObject);
   std::map<std::uint32_t, std::size_t> count;
   for (std::size_t s = 0; s < doc.supervertex_count(); ++s) {
     count.clear();
-    const auto vertices = seg.vertices_of(static_cast<model::SupervertexIndex>(s));
-    for (const auto v : vertices) ++count[static_cast<std::uint32_t>(t.object_of_vertex[v])];
+    std::size_t counted = 0;
+    for (const auto v : seg.vertices_of(static_cast<model::SupervertexIndex>(s)))
+      if (t.object_of_vertex[v] >= 0) ++count[static_cast<std::uint32_t>(t.object_of_vertex[v])], ++counted;
     std::size_t best = 0;
     for (const auto& [o, c] : count)
       if (c > best) best = c, t.object_of_sv[s] = o;
-    t.impure_vertices += vertices.size() - best;
+    t.counted_vertices += counted;
+    t.impure_vertices += counted - best;
   }
   return t;
 }
@@ -61,7 +60,8 @@ std::vector<std::uint32_t> region_labels(const model::Document& doc) {
 std::vector<std::pair<std::uint32_t, std::uint64_t>> objects_in(const model::Document& doc, RegionId region,
                                                                 const Target& t) {
   std::map<std::uint32_t, std::uint64_t> size;
-  for (const auto s : doc.region(region)->supervertices) size[t.object_of_sv[s]] += doc.segmentation()->size_of(s);
+  for (const auto s : doc.region(region)->supervertices)
+    if (t.object_of_sv[s] != kNoObject) size[t.object_of_sv[s]] += doc.segmentation()->size_of(s);
   std::vector<std::pair<std::uint32_t, std::uint64_t>> out(size.begin(), size.end());
   std::stable_sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.second > b.second; });
   return out;
@@ -80,17 +80,17 @@ model::SupervertexIndex largest_of(const model::Document& doc, RegionId region, 
 
 }  // namespace
 
-Result<EffortReport> simulate_annotation(const model::Document& doc, const model::Document& truth) {
+Result<EffortReport> simulate_annotation(const model::Document& doc, const model::Document& truth, Unlabelled unlabelled) {
   if (doc.mesh().content_hash() != truth.mesh().content_hash())
     return Error(ErrorCode::invalid_argument, "the document and the ground truth are not over the same mesh");
   if (!doc.is_segmented()) return Error(ErrorCode::precondition, "the document is not segmented (run segment first)");
   if (!truth.is_segmented()) return Error(ErrorCode::precondition, "the ground truth is not segmented");
-  const Target t = target_of(doc, truth);
+  const Target t = target_of(doc, truth, unlabelled);
   EffortReport report;
-  report.objects = t.truth_region.size();
+  report.objects = t.objects;
   report.regions_before = doc.region_count();
   report.impure_vertex_fraction =
-      doc.mesh().vertex_count() ? static_cast<double>(t.impure_vertices) / static_cast<double>(doc.mesh().vertex_count()) : 0.0;
+      t.counted_vertices ? static_cast<double>(t.impure_vertices) / static_cast<double>(t.counted_vertices) : 0.0;
   report.oce_before = algo::oce(t.object_of_vertex, region_labels(doc)).oce;
   {
     std::vector<std::uint32_t> reachable(doc.mesh().vertex_count());
@@ -149,7 +149,8 @@ Result<EffortReport> simulate_annotation(const model::Document& doc, const model
   // REF-43 merge: the regions of each object become one (one stroke across them).
   std::map<std::uint32_t, std::vector<RegionId>> regions_of_object;
   for (const RegionId id : history.current().region_ids_sorted())
-    regions_of_object[objects_in(history.current(), id, t)[0].first].push_back(id);
+    if (const auto objects = objects_in(history.current(), id, t); !objects.empty())  // else all void
+      regions_of_object[objects[0].first].push_back(id);
   for (const auto& entry : regions_of_object) {
     const std::vector<RegionId>& regions = entry.second;  // named: a structured binding cannot be captured (clang)
     if (regions.size() < 2) continue;
@@ -161,19 +162,29 @@ Result<EffortReport> simulate_annotation(const model::Document& doc, const model
     ++report.merges;
   }
 
-  // REF-44 label: each object's region gets the truth's label, created first when missing.
+  // REF-44 label: the labels the document lacks are created first, all with one `labels import`
+  // of the truth's label set (as an annotator loads the dataset's label table once); then each
+  // object's region gets the truth's label.
+  std::vector<LabelSpec> missing;
+  for (const auto& entry : regions_of_object) {
+    const auto* truth_label = truth.label(truth.region(t.truth_region[entry.first])->annotation.label);
+    if (!truth_label || history.current().label_by_name(truth_label->name)) continue;
+    if (std::any_of(missing.begin(), missing.end(), [&](const LabelSpec& s) { return s.name == truth_label->name; })) continue;
+    missing.push_back({truth_label->name, truth_label->color, truth_label->nyu40_id, truth_label->scannet_id});
+  }
+  if (!missing.empty()) {
+    auto created = history.edit(meta, [&](ChangeBuilder& b) -> Status {
+      auto r = import_labels(b, missing);
+      return r ? Status{} : Status{r.error()};
+    });
+    if (!created) return created.error().within("simulated label import");
+    report.label_creations = 1;
+    report.labels_created = missing.size();
+  }
   for (const auto& [object, object_regions] : regions_of_object) {
     const RegionId region = object_regions[0];  // captured below: a structured binding cannot be (clang)
     const auto* truth_label = truth.label(truth.region(t.truth_region[object])->annotation.label);
     if (!truth_label) continue;
-    if (!history.current().label_by_name(truth_label->name)) {
-      auto created = history.edit(meta, [&](ChangeBuilder& b) -> Status {
-        auto id = create_label(b, {truth_label->name, truth_label->color, truth_label->nyu40_id, truth_label->scannet_id});
-        return id ? Status{} : Status{id.error()};
-      });
-      if (!created) return created.error().within("simulated label creation");
-      ++report.label_creations;
-    }
     const LabelId label = history.current().label_by_name(truth_label->name)->id;
     auto labelled = history.edit(meta, [&](ChangeBuilder& b) -> Status { return label_region(b, region, label); });
     if (!labelled) return labelled.error().within("simulated labelling");

@@ -34,12 +34,28 @@ std::vector<double> vertex_areas(const model::Mesh& mesh) {
 
 }  // namespace
 
+std::vector<std::int32_t> truth_objects(const model::Document& truth, Unlabelled unlabelled) {
+  std::vector<std::int32_t> out(truth.mesh().vertex_count(), -1);
+  if (!truth.is_segmented()) return out;
+  const auto& seg = *truth.segmentation();
+  std::int32_t object = 0;
+  for (const model::RegionId id : truth.region_ids_sorted()) {
+    const model::RegionEntry& region = *truth.region(id);
+    const bool counted = unlabelled == Unlabelled::object || region.annotation.label != model::LabelId::none;
+    if (counted)
+      for (const auto s : region.supervertices)
+        for (const auto v : seg.vertices_of(s)) out[v] = object;
+    ++object;
+  }
+  return out;
+}
+
 Result<algo::OceResult> evaluate_oce(const model::Document& doc, const model::Document& truth, const OceRequest& request) {
   if (doc.mesh().content_hash() != truth.mesh().content_hash())
     return Error(ErrorCode::invalid_argument, "the document and the ground truth are not over the same mesh");
   if (!doc.is_segmented()) return Error(ErrorCode::precondition, "the document is not segmented (run segment first)");
   if (!truth.is_segmented()) return Error(ErrorCode::precondition, "the ground truth is not segmented");
-  const auto g = algo::without_label_boundaries(vertex_labels(truth, Level::region), truth.mesh().faces(),
+  const auto g = algo::without_label_boundaries(truth_objects(truth, request.unlabelled), truth.mesh().faces(),
                                                 request.boundary_tolerance);
   const auto s = vertex_labels(doc, request.level);
   const auto weights = request.area_weighted ? vertex_areas(doc.mesh()) : std::vector<double>{};

@@ -9,8 +9,20 @@ namespace sm::ops {
 
 enum class Level { supervertex, region };
 
+// How a truth region without a label counts (SEG-35): `void_` (default) — its vertices are
+// ignored, as ScanNet's benchmark ignores unannotated vertices; `object` — it is an object like
+// any other (every region of a truth is an object; `--count-unlabelled`).
+enum class Unlabelled { void_, object };
+
+// The truth's object of each vertex: the dense index of its region in region-id order, or −1
+// (void, SEG-31) when the region has no label and `unlabelled` is `void_`. Objects are numbered
+// over every region either way, so the ids of labelled regions do not depend on the rule.
+// The one place the void rule lives: eval oce, eval effort and eval search call it.
+std::vector<std::int32_t> truth_objects(const model::Document& truth, Unlabelled unlabelled);
+
 struct OceRequest {
   Level level = Level::region;
+  Unlabelled unlabelled = Unlabelled::void_;
   bool area_weighted = false;  // weigh vertices by a third of their faces' area
   unsigned boundary_tolerance = 0;  // face rings around the truth's object boundaries left out (SEG-34)
 };

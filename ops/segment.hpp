@@ -3,7 +3,9 @@
 // supervertices, then MRF regions, recorded as one change that holds the whole result and the
 // parameters used — replay never re-runs the algorithm.
 
+#include <optional>
 #include <string>
+#include <string_view>
 
 #include "algorithms/graph_segmentation.hpp"
 #include "algorithms/mrf_grouping.hpp"
@@ -11,13 +13,26 @@
 
 namespace sm::ops {
 
+// The segmentation modes of the segment command (spec/segmentation.md SEG-39):
+//  - `scan` (default): the paper's graph segmentation with its k referred to the resolution of
+//    the paper's meshes (GraphSegmentationOptions::scan(), SEG-37), grouped by the
+//    colour-contrast MRF (MrfGroupingOptions::scan(), SEG-38) — right on real scans;
+//  - `paper`: the paper's literal parameters (smoothing 0.5, k 500, min size 20, γ 0.5);
+//  - `scannet`: ScanNet's Segmentator supervertices grouped by the paper's MRF.
+enum class SegmentMode { scan, paper, scannet };
+std::optional<SegmentMode> segment_mode(std::string_view name);  // "scan" | "paper" | "scannet"
+const char* to_string(SegmentMode mode);
+
 struct SegmentRequest {
-  algo::GraphSegmentationOptions graph;
-  algo::MrfGroupingOptions mrf;
+  algo::GraphSegmentationOptions graph = algo::GraphSegmentationOptions::scan();
+  algo::MrfGroupingOptions mrf = algo::MrfGroupingOptions::scan();
   bool group_regions = true;  // false: one region per supervertex
 
+  static SegmentRequest of(SegmentMode mode);
+
   std::string validate() const;
-  // "mode=paper k=500 min_size=20 smoothing=0.5 gamma=0.5": what the change records.
+  // "mode=scannet k=0.01 min_size=20 smoothing=0.5 gamma=1.000000 color_sigma=0.1 contrast_sigma=0.05":
+  // what the change records (options beyond the paper's only when they differ from it).
   std::string describe() const;
 };
 

@@ -32,6 +32,7 @@ sm_test_suite(sm_ops_tests
   ops/test_history_points.cpp
   ops/test_generate.cpp
   ops/test_refine.cpp
+  ops/test_void_evaluation.cpp
   ops/test_merge.cpp
 )
 
@@ -53,6 +54,7 @@ sm_test_suite(sm_format_tests
   format/test_scenenn_interop.cpp
   # -- image files (PNG, JPEG, PGM) --
   format/test_image_codec.cpp
+  format/test_truth_masks.cpp
 )
 target_link_libraries(sm_format_tests PRIVATE sm_format)
 add_executable(sm_crash_worker format/crash_worker.cpp)
@@ -82,6 +84,7 @@ sm_test_suite(sm_algorithms_tests
   algorithms/test_graph_segmentation.cpp
   algorithms/test_mrf_grouping.cpp
   algorithms/test_oce.cpp
+  algorithms/test_segmentation_quality.cpp
 )
 target_link_libraries(sm_algorithms_tests PRIVATE sm_algorithms sm_format nlohmann_json::nlohmann_json)
 

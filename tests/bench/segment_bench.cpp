@@ -12,7 +12,9 @@
 //   oce_1500k_{supervertices,regions}_r{0,1}  OCE per stage, exact and boundary tolerance 1
 //   graph_3500k_*, mrf_3500k_*       a 3.5M-vertex room: growth per vertex against 1.5M, target 1.2
 // plus supervertex and region counts, the scannet mode on the same mesh, and, when
-// ../shared/data is present, both modes on scannet/scene0000_00. `--quick`: 200k vertices, 1 run.
+// ../shared/data is present, the default and scannet modes on scannet/scene0000_00 against its
+// annotation (void-aware, SEG-35): supervertex and region OCE, merged-object regions (target ≤ 3),
+// crossing share (target ≤ 3 %), seconds (SEG-36). `--quick`: 200k vertices, 1 run.
 
 #include <sys/resource.h>
 
@@ -29,9 +31,11 @@
 #include "algorithms/mrf_grouping.hpp"
 #include "algorithms/oce.hpp"
 #include "algorithms/scene_generator.hpp"
+#include "algorithms/segmentation_quality.hpp"
 #include "format/mesh_io.hpp"
 #include "model/mesh.hpp"
-#include "tests/support/shared_data.hpp"
+#include "ops/segment.hpp"
+#include "tests/support/real_scan.hpp"
 #include "tests/bench/bench_report.hpp"
 #include "tests/support/temp_dir.hpp"
 
@@ -71,8 +75,6 @@ double median(std::vector<T> v) {
   std::sort(v.begin(), v.end());
   return v[v.size() / 2];
 }
-
-std::filesystem::path data_root() { return sm::testing::shared_data_dir(); }
 
 }  // namespace
 
@@ -190,6 +192,36 @@ int main(int argc, char** argv) {
     }
   }
 
+  // The default segmentation (scan mode, SEG-39) on the same room: its k follows the mesh's
+  // resolution (SEG-37) and its grouping is contrast-sensitive (SEG-38).
+  {
+    const ops::SegmentRequest defaults;
+    algo::GraphSegmentationResult d;
+    const double t = bench::median_seconds(runs, [&] { d = algo::graph_segmentation(room.positions, room.faces, room.colors, defaults.graph); });
+    algo::MrfGroupingResult dm;
+    const double tm = bench::median_seconds(runs, [&] {
+      dm = algo::mrf_grouping(room.faces, d.normals, room.colors, d.supervertex, d.supervertex_count, defaults.mrf);
+    });
+    report.figure("scan_mode_" + tag + "_graph_wall", t, "s", quick ? std::optional<double>{} : 0.5);
+    report.figure("scan_mode_" + tag + "_mrf_wall", tm, "s", 0.5);
+    report.figure("scan_mode_" + tag + "_supervertices", d.supervertex_count, "count");
+    report.figure("scan_mode_" + tag + "_vertices_per_supervertex", static_cast<double>(nv) / d.supervertex_count, "count");
+    report.figure("scan_mode_" + tag + "_regions", dm.region_count, "count");
+    const std::span<const std::array<std::uint32_t, 3>> faces(
+        reinterpret_cast<const std::array<std::uint32_t, 3>*>(room.faces.data()), static_cast<std::size_t>(nf));
+    const std::span<const std::int32_t> instances(room.instance_of_vertex.data(), static_cast<std::size_t>(nv));
+    for (unsigned rings : {0u, 1u}) {
+      const auto q = algo::segmentation_figures(algo::without_label_boundaries(instances, faces, rings), d.supervertex, dm.region);
+      const std::string r = "_r" + std::to_string(rings);
+      report.figure("scan_mode_" + tag + "_oce_supervertices" + r, q.supervertex_oce, "");
+      report.figure("scan_mode_" + tag + "_oce_regions" + r, q.region_oce, "", rings == 1 ? std::optional<double>(q.supervertex_oce) : std::nullopt);
+      if (rings == 0) {
+        report.figure("scan_mode_" + tag + "_merged_object_regions", static_cast<double>(q.merged_regions.size()), "count", 3.0);
+        report.figure("scan_mode_" + tag + "_crossing_share", q.crossing_share, "", 0.03);
+      }
+    }
+  }
+
   // Baseline: a plain comparison sort of as many 64-bit keys as the graph has edges.
   {
     std::vector<std::uint64_t> keys(g.stats.edges);
@@ -230,29 +262,43 @@ int main(int argc, char** argv) {
     report.figure("mrf_3500k_regions", bm.region_count, "count");
   }
 
-  // The real scan, when present.
-  const auto scan = data_root() / "scannet" / "scene0000_00" / "scene0000_00_vh_clean_2.ply";
-  if (std::filesystem::exists(scan)) {
-    const double scan_read = bench::median_seconds(runs, [&] { SM_ASSERT(format::read_mesh(scan).has_value(), "scan"); });
-    auto mesh = format::read_mesh(scan);
-    const auto sv = static_cast<Eigen::Index>(mesh->positions.size());
-    const Eigen::Map<const Positions> p(mesh->positions.data()->data(), sv, 3);
-    const Eigen::Map<const Faces> f(mesh->faces.data()->data(), static_cast<Eigen::Index>(mesh->faces.size()), 3);
-    const Eigen::Map<const Colors> c(mesh->colors.data()->data(), sv, 3);
-    report.figure("scene0000_00_read", scan_read, "s");
-    for (const auto& options : {algo::GraphSegmentationOptions::paper(), algo::GraphSegmentationOptions::scannet()}) {
-      const std::string mode = options.mode == algo::GraphSegmentationMode::paper ? "paper" : "scannet";
+  // The real scan, when present (issue 21): the default segmentation and scannet mode with
+  // the figures of SEG-36 against its annotation (unlabelled segments void, SEG-35).
+  if (const auto scan = testing::load_scene0000_00()) {
+    const auto sv = static_cast<Eigen::Index>(scan->mesh->vertex_count());
+    const auto p = scan->mesh->position_matrix();
+    const auto f = scan->mesh->face_matrix();
+    const Colors c = Eigen::Map<const Colors>(scan->mesh->colors()[0].data(), sv, 3);
+    for (const auto segment_mode : {ops::SegmentMode::scan, ops::SegmentMode::paper, ops::SegmentMode::scannet}) {
+      const auto request = ops::SegmentRequest::of(segment_mode);
+      const bool other = segment_mode != ops::SegmentMode::scan;  // the targets apply to the default only
+      const std::string mode = ops::to_string(segment_mode);
       algo::GraphSegmentationResult r;
-      const double t = bench::median_seconds(runs, [&] { r = algo::graph_segmentation(p, f, options); });
+      const double t = bench::median_seconds(runs, [&] { r = algo::graph_segmentation(p, f, c, request.graph); });
       algo::MrfGroupingResult mr;
       const double tm = bench::median_seconds(runs, [&] {
-        mr = algo::mrf_grouping(f, r.normals, c, r.supervertex, r.supervertex_count, {});
+        mr = algo::mrf_grouping(f, r.normals, c, r.supervertex, r.supervertex_count, request.mrf);
       });
-      report.figure("scene0000_00_" + mode + "_graph_wall", t, "s");
-      report.figure("scene0000_00_" + mode + "_supervertices", r.supervertex_count, "count");
-      report.figure("scene0000_00_" + mode + "_mrf_wall", tm, "s");
-      report.figure("scene0000_00_" + mode + "_regions", mr.region_count, "count");
+      const auto q = algo::segmentation_figures(scan->truth, r.supervertex, mr.region);
+      const std::string key = "scene0000_00_" + mode;
+      report.figure(key + "_graph_wall", t, "s");
+      report.figure(key + "_mrf_wall", tm, "s");
+      report.figure(key + "_supervertices", r.supervertex_count, "count");
+      report.figure(key + "_regions", mr.region_count, "count");
+      report.figure(key + "_supervertex_oce", q.supervertex_oce, "");
+      report.figure(key + "_region_oce", q.region_oce, "", other ? std::optional<double>{} : q.supervertex_oce);
+      report.figure(key + "_merged_object_regions", static_cast<double>(q.merged_regions.size()), "count",
+                    other ? std::optional<double>{} : 3.0);
+      report.figure(key + "_crossing_share", q.crossing_share, "", other ? std::optional<double>{} : 0.03);
+      for (const auto& m : q.merged_regions) {
+        std::string objects;
+        for (const auto o : m.objects) objects += " " + std::to_string(o);
+        std::printf("  %s: region %u holds objects%s (+%zu void vertices)\n", mode.c_str(), m.segment, objects.c_str(),
+                    m.void_vertices);
+      }
     }
+  } else {
+    std::printf("(no ../shared/data: the real-scan figures are skipped)\n");
   }
   return 0;
 }

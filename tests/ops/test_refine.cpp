@@ -321,7 +321,8 @@ TEST_CASE("REF-40: the simulated annotator reaches the best OCE the supervertice
       if (b.document().region(id)->supervertices.empty()) SM_TRY(b.delete_region(id));
     return {};
   }));
-  auto exact = ops::simulate_annotation(doc, aligned.current());
+  // Its regions carry no labels: counted as objects (SEG-35), not void.
+  auto exact = ops::simulate_annotation(doc, aligned.current(), ops::Unlabelled::object);
   REQUIRE_MESSAGE(exact, testing::error_text(exact));
   CHECK(exact->oce_reachable == 0.0);
   CHECK(exact->oce_after == 0.0);
