@@ -32,7 +32,9 @@ inline Result<ScannedRoom> scanned_room(std::uint64_t seed, std::size_t vertices
   room.doc = ops::scene_document(*scene, request);
   room.truth = ops::ground_truth_document(*scene, request);
   auto done = room.doc.edit(meta("Segment"), [](ops::ChangeBuilder& b) -> Status {
-    auto r = ops::segment(b, ops::SegmentRequest{});
+    // The paper's segmentation, which search's thresholds were measured on (spec/search.md); the
+    // default `scan` mode's finer regions (SEG-39) give F 0.642 on SRC-40 and fail SRC-21.
+    auto r = ops::segment(b, ops::SegmentRequest::of(ops::SegmentMode::paper));
     return r ? Status{} : Status{r.error()};
   });
   if (!done) return done.error();
