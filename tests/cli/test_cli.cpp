@@ -291,6 +291,40 @@ TEST_CASE("CLI-11: segment records one undoable change, eval oce compares it wit
   CHECK(scenemark({"verify", doc}).exit_code == 0);
 }
 
+// SEG-35 end to end: a truth region whose label is cleared is void for eval oce and eval effort;
+// --count-unlabelled counts it as an object again.
+TEST_CASE("SEG-35: eval oce and eval effort leave unlabelled truth regions void unless --count-unlabelled") {
+  testing::TempDir dir;
+  const auto room = dir.path() / "room";
+  REQUIRE(scenemark({"--quiet", "generate", "--seed", "3", "--vertices", "20000", "--frames", "0", "-o", room.string()})
+              .exit_code == 0);
+  const std::string truth = (dir.path() / "truth.smk").string(), doc = (dir.path() / "doc.smk").string();
+  std::filesystem::copy_file(room / "ground_truth.smk", truth);
+  std::filesystem::copy_file(room / "ground_truth.smk", doc);
+  const auto regions = nlohmann::json::parse(scenemark({"regions", truth, "--json"}).out);
+  REQUIRE(regions.size() >= 2);
+  const std::string kept = regions[0]["id"], voided = regions[1]["id"];
+  REQUIRE(scenemark({"--quiet", "label", truth, "--clear", "--region", voided}).exit_code == 0);
+  REQUIRE(scenemark({"--quiet", "merge", doc, kept, voided}).exit_code == 0);  // wrong only on the void part
+  auto json = [&](std::vector<std::string> command) {
+    const auto r = scenemark(command);
+    REQUIRE_MESSAGE(r.exit_code == 0, r.err);
+    return nlohmann::json::parse(r.out);
+  };
+  const auto v = json({"eval", "oce", doc, "--truth", truth, "--json"});
+  const auto c = json({"eval", "oce", doc, "--truth", truth, "--json", "--count-unlabelled"});
+  CHECK(v["oce"].get<double>() == 0.0);
+  CHECK(c["oce"].get<double>() > 0.0);
+  CHECK(c["objects"].get<int>() == v["objects"].get<int>() + 1);
+  const auto ev = json({"eval", "effort", doc, "--truth", truth, "--json"});
+  const auto ec = json({"eval", "effort", doc, "--truth", truth, "--json", "--count-unlabelled"});
+  CHECK(ev["unlabelled"] == "void");
+  CHECK(ev["commands"].get<int>() == 0);  // nothing to separate, every object already labelled
+  CHECK(ec["unlabelled"] == "object");
+  CHECK(ec["splits"].get<int>() + ec["extracts"].get<int>() == 1);  // the void region separated again
+  CHECK(ec["commands_per_object"].get<double>() > 0.0);
+}
+
 namespace {
 std::string content_hash(const std::string& doc) {
   const auto r = scenemark({"info", doc, "--json"});
