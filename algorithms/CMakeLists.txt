@@ -20,6 +20,7 @@ add_library(sm_algorithms STATIC
   scene_models.cpp
   scene_sdf.cpp
   scene_texture.cpp
+  photo_clutter.cpp
   # -- automatic 3D segmentation and its evaluation --
   vertex_normals.cpp
   graph_segmentation.cpp
@@ -43,6 +44,10 @@ add_library(sm_algorithms STATIC
   contour_alignment_dp.cpp
   contour_alignment.cpp
   polygon_fill.cpp
+  photo_edges.cpp
+  label_boundaries.cpp
+  supported_changes.cpp
+  alignment_measure.cpp
 )
 target_include_directories(sm_algorithms PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sm_algorithms PUBLIC Eigen3::Eigen ${OpenCV_LIBS} TBB::tbb)

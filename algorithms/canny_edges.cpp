@@ -22,8 +22,12 @@ std::vector<std::uint8_t> canny_edges(const RgbImage& image, const CannyOptions&
   cv::cvtColor(rgb, grey, cv::COLOR_RGB2GRAY);
   const double sigma = options.blur_sigma * std::max(image.width, image.height) / 640.0;
   if (sigma > 0) cv::GaussianBlur(grey, grey, cv::Size(0, 0), sigma);
+  // The thresholds are on the gradient magnitude, which the blur divides by σ: at 640 wide
+  // (σ as given) they are as given, at another size they scale with 1/σ, so that the same
+  // contrast makes an edge at every resolution (FR2D-15).
+  const double gain = sigma > 0 ? options.blur_sigma / sigma : 1.0;
   cv::Mat edges;
-  cv::Canny(grey, edges, options.low, options.high, options.aperture, true);
+  cv::Canny(grey, edges, options.low * gain, options.high * gain, options.aperture, true);
   for (int y = 0; y < image.height; ++y) {
     const std::uint8_t* row = edges.ptr<std::uint8_t>(y);
     for (int x = 0; x < image.width; ++x)

@@ -2,7 +2,6 @@
 
 #include <opencv2/imgproc.hpp>
 #include <tbb/parallel_for.h>
-#include <tbb/parallel_invoke.h>
 #include <tbb/task_arena.h>
 
 #include <algorithm>
@@ -69,10 +68,27 @@ std::string ContourAlignmentOptions::validate() const {
 
 ContourAlignmentResult align_contours(int width, int height, std::span<const std::int32_t> labels,
                                       std::span<const std::uint8_t> edges, const ContourAlignmentOptions& o) {
+  const std::size_t npix = static_cast<std::size_t>(std::max(width, 0)) * static_cast<std::size_t>(std::max(height, 0));
+  if (width <= 0 || height <= 0 || labels.size() != npix || edges.size() != npix) {
+    ContourAlignmentResult result;
+    result.labels.assign(labels.begin(), labels.end());
+    return result;
+  }
+  EdgeMap map;
+  map.width = width, map.height = height;
+  map.edges.assign(edges.begin(), edges.end());
+  map.valid.assign(npix, 1);
+  map.distance = edge_distance(width, height, map.edges);
+  return align_contours(labels, map, o);
+}
+
+ContourAlignmentResult align_contours(std::span<const std::int32_t> labels, const EdgeMap& map, const ContourAlignmentOptions& o) {
   ContourAlignmentResult result;
+  const int width = map.width, height = map.height;
+  const std::span<const std::uint8_t> edges = map.edges;
   const std::size_t npix = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
   result.labels.assign(labels.begin(), labels.end());
-  if (width <= 0 || height <= 0 || labels.size() != npix || edges.size() != npix)
+  if (width <= 0 || height <= 0 || labels.size() != npix || edges.size() != npix || map.distance.size() != npix || map.valid.size() != npix)
     return result;
   const auto at = [&](int x, int y) { return static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x); };
 
@@ -85,7 +101,10 @@ ContourAlignmentResult align_contours(int width, int height, std::span<const std
   const float k1 = o.continuity ? static_cast<float>(o.kappa1 / scale) : 0.0f;  // per 640-scale pixel
   const float k2 = o.smoothness ? static_cast<float>(o.kappa2) : 0.0f;
   const OrientationHistograms histograms(half_window, o.bins);
-  auto offsets = offsets_by_distance(radius);
+  auto offsets = offsets_by_distance(o.search == CandidateSearch::nearest ? radius : 0.0);
+  // Candidates along the normal reach as far as a change may (FR2D-21), in half-pixel steps.
+  const int normal_reach = static_cast<int>(std::floor(o.supported.reach_fraction * side));
+  const int normal_span = std::max(2, static_cast<int>(std::lround(3 * scale)));
 
   // Edge histograms, once per edge pixel (the set E is the frame's whole edge map). The edge
   // index has a border of the search radius, so that the candidate scan (the k nearest of
@@ -105,24 +124,12 @@ ContourAlignmentResult align_contours(int width, int height, std::span<const std
     }
   const auto bins = static_cast<std::size_t>(o.bins);
   std::vector<float> edge_hist(o.local_shape ? edge_pixels.size() * bins : 0);
-  // And the distance of every pixel to the nearest edge pixel, for the edge gate: OpenCV's
-  // transform is one thread's work, done while the others compute histograms.
-  cv::Mat edge_distance;
-  tbb::parallel_invoke(
-      [&] {
-        if (o.local_shape)
-          tbb::parallel_for(tbb::blocked_range<std::size_t>(0, edge_pixels.size(), 512), [&](const auto& r) {
-            for (std::size_t e = r.begin(); e != r.end(); ++e)
-              histograms.at(edges, width, height, static_cast<int>(edge_pixels[e] % static_cast<std::size_t>(width)),
-                            static_cast<int>(edge_pixels[e] / static_cast<std::size_t>(width)), edge_hist.data() + e * bins);
-          });
-      },
-      [&] {
-        if (!o.edge_gate) return;
-        cv::Mat not_edge(height, width, CV_8UC1);
-        for (std::size_t p = 0; p < npix; ++p) not_edge.data[p] = edges[p] ? 0 : 255;
-        cv::distanceTransform(not_edge, edge_distance, cv::DIST_L2, 3);
-      });
+  if (o.local_shape)
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, edge_pixels.size(), 512), [&](const auto& r) {
+      for (std::size_t e = r.begin(); e != r.end(); ++e)
+        histograms.at(edges, width, height, static_cast<int>(edge_pixels[e] % static_cast<std::size_t>(width)),
+                      static_cast<int>(edge_pixels[e] / static_cast<std::size_t>(width)), edge_hist.data() + e * bins);
+    });
   // Mean distance to the edges of the outline of `inside` (a box of the frame at x0, y0): its
   // pixels with a 4-neighbour outside it, the frame's border left out (it is no boundary). Row
   // by row; the boxes are the objects' grown by δ, so the whole frame for the room's shell.
@@ -135,7 +142,7 @@ ContourAlignmentResult align_contours(int width, int height, std::span<const std
       const std::uint8_t* row = inside.data() + static_cast<std::size_t>(y) * static_cast<std::size_t>(w);
       const std::uint8_t* up = y > 0 ? row - w : nullptr;
       const std::uint8_t* down = y + 1 < h ? row + w : nullptr;
-      const float* distance = edge_distance.ptr<float>(fy) + x0;
+      const float* distance = map.distance.data() + static_cast<std::size_t>(fy) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x0);
       for (int x = 0; x < w; ++x) {
         if (!row[x]) continue;
         if (x > 0 && row[x - 1] && x + 1 < w && row[x + 1] && up && up[x] && down && down[x]) continue;
@@ -232,20 +239,60 @@ ContourAlignmentResult align_contours(int width, int height, std::span<const std
       problem.smoothness = k2;
       problem.closed = true;
       problem.first.push_back(0);
-      for (const auto& u : pts) {
-        const bool border = u.x == 0 || u.y == 0 || u.x == width - 1 || u.y == height - 1;
+      // The contour's normal at each aligned point, from its neighbours `normal_span` pixels on
+      // either side (FR2D-14: candidates along the normal).
+      const std::size_t span = static_cast<std::size_t>(normal_span);
+      for (std::size_t pi = 0; pi < pts.size(); ++pi) {
+        const PixelPoint& u = pts[pi];
+        const bool border = u.x == 0 || u.y == 0 || u.x == width - 1 || u.y == height - 1 || !map.valid[at(u.x, u.y)];
         std::size_t found = 0;
+        const auto add = [&](int ex, int ey, std::int32_t e) {
+          problem.x.push_back(static_cast<float>(ex));
+          problem.y.push_back(static_cast<float>(ey));
+          problem.cost.push_back(o.local_shape ? chi_square(hu.data(), edge_hist.data() + static_cast<std::size_t>(e) * bins, o.bins) : 0.0f);
+          ++found;
+        };
         if (!border) {
           if (o.local_shape) histograms.at(on_contour, uw, uh, u.x - ux0, u.y - uy0, hu.data());
-          const std::int32_t* around = edge_index.data() + padded_at(u.x, u.y);
-          for (const Offset& d : offsets) {
-            const std::int32_t e = around[d.delta];
-            if (e < 0) continue;
-            const int ex = u.x + d.dx, ey = u.y + d.dy;
-            problem.x.push_back(static_cast<float>(ex));
-            problem.y.push_back(static_cast<float>(ey));
-            problem.cost.push_back(o.local_shape ? chi_square(hu.data(), edge_hist.data() + static_cast<std::size_t>(e) * bins, o.bins) : 0.0f);
-            if (++found == static_cast<std::size_t>(o.candidates)) break;
+          if (o.search == CandidateSearch::normal) {
+            const std::size_t ci = pi * static_cast<std::size_t>(step), cn = contour.size();
+            const PixelPoint& ahead = contour[(ci + span) % cn];
+            const PixelPoint& behind = contour[(ci + cn - span % cn) % cn];
+            double nx = -(ahead.y - behind.y), ny = ahead.x - behind.x;
+            const double len = std::hypot(nx, ny);
+            if (len > 0) {
+              nx /= len, ny /= len;
+              // Walk out both ways, nearest first; each crossing of an edge (a run of edge
+              // pixels on the walk) gives one candidate, its first pixel. A step of half a pixel
+              // does not jump over a one-pixel-wide diagonal edge.
+              int last_x[2] = {u.x, u.x}, last_y[2] = {u.y, u.y};
+              bool on_edge[2] = {false, false}, stopped[2] = {false, false};
+              for (int t = 0; t <= 2 * normal_reach && found < static_cast<std::size_t>(o.candidates); ++t) {
+                for (int side = 0; side < 2 && found < static_cast<std::size_t>(o.candidates); ++side) {
+                  if (stopped[side] || (t == 0 && side == 1)) continue;
+                  const double r = 0.5 * t * (side ? -1 : 1);
+                  const int ex = static_cast<int>(std::lround(u.x + r * nx)), ey = static_cast<int>(std::lround(u.y + r * ny));
+                  if (ex == last_x[side] && ey == last_y[side] && t > 0) continue;
+                  last_x[side] = ex, last_y[side] = ey;
+                  if (ex < 0 || ey < 0 || ex >= width || ey >= height || !map.valid[at(ex, ey)]) {
+                    stopped[side] = true;
+                    continue;
+                  }
+                  const std::int32_t e = edge_index[padded_at(ex, ey)];
+                  if (e >= 0 && !on_edge[side]) add(ex, ey, e);
+                  on_edge[side] = e >= 0;
+                  if (t == 0) on_edge[1] = on_edge[0];
+                }
+              }
+            }
+          } else {
+            const std::int32_t* around = edge_index.data() + padded_at(u.x, u.y);
+            for (const Offset& d : offsets) {
+              const std::int32_t e = around[d.delta];
+              if (e < 0) continue;
+              add(u.x + d.dx, u.y + d.dy, e);
+              if (found == static_cast<std::size_t>(o.candidates)) break;
+            }
           }
         }
         // On the image border (the frame cuts the object, there is no edge to find) or with no
@@ -350,6 +397,7 @@ ContourAlignmentResult align_contours(int width, int height, std::span<const std
       }
     }
   });
+  if (o.keep_supported) result.supported = keep_supported_changes(labels, result.labels, map, o.supported);
   return result;
 }
 

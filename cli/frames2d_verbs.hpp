@@ -10,5 +10,6 @@ Verb add_project(CLI::App& app, const GlobalOptions& options);
 Verb add_mask(CLI::App& app, const GlobalOptions& options);
 Verb add_export_masks(CLI::App& exporter, const GlobalOptions& options);
 Verb add_eval_oce2d(CLI::App& eval, const GlobalOptions& options);
+Verb add_eval_align(CLI::App& eval, const GlobalOptions& options);
 
 }  // namespace sm::cli

@@ -3,6 +3,7 @@
 // scenemark mask overlay DOC --frame N -o PNG [--color-by region|label]
 // scenemark export masks DOC -o DIR [--packing scannet|scenenn] [--tsv TABLE] [--force]
 // scenemark eval oce2d DOC --truth DIR [--frames …] [--depth-test] [--filter] [--boundary-tolerance R] [--json]
+// scenemark eval align DOC [--frames …] [--fresh] [--json] [alignment options]
 #include <cstdio>
 #include <mutex>
 
@@ -14,6 +15,7 @@
 #include "format/image_io.hpp"
 #include "format/mask_export.hpp"
 #include "ops/evaluate_2d.hpp"
+#include "ops/evaluate_alignment.hpp"
 #include "ops/mask_edit.hpp"
 #include "ops/mask_overlay.hpp"
 #include "ops/project_masks.hpp"
@@ -56,7 +58,7 @@ Result<std::vector<std::size_t>> parse_frames(const std::string& text) {
 struct ProjectionArgs {
   std::string frames;
   bool depth_test = false, filter = false;
-  bool no_local_shape = false, no_continuity = false, no_smoothness = false, no_edge_gate = false;
+  bool no_local_shape = false, no_continuity = false, no_smoothness = false, no_edge_gate = false, keep_unsupported = false;
   algo::ContourAlignmentOptions alignment;
 };
 
@@ -70,6 +72,8 @@ void add_projection_options(CLI::App& cmd, ProjectionArgs& a, bool terms) {
     cmd.add_flag("--no-smoothness", a.no_smoothness, "Alignment without the smoothness term");
   }
   cmd.add_flag("--no-edge-gate", a.no_edge_gate, "Keep every aligned outline, even one farther from the edges than the projection");
+  cmd.add_flag("--keep-unsupported", a.keep_unsupported,
+               "Keep every change the aligned outlines make, also where no edge supports it (FR2D-21 off: the paper's method)");
   cmd.add_option("--kappa1", a.alignment.kappa1, "Continuity weight κ₁ (default 0.1)");
   cmd.add_option("--kappa2", a.alignment.kappa2, "Smoothness weight κ₂ (default 3.0)");
   cmd.add_option("--candidates", a.alignment.candidates, "Nearest edge points per contour point, k (default 30)");
@@ -90,6 +94,7 @@ Result<ops::ProjectRequest> projection_request(const ProjectionArgs& a, bool ali
   r.alignment.continuity = !a.no_continuity;
   r.alignment.smoothness = !a.no_smoothness;
   r.alignment.edge_gate = !a.no_edge_gate;
+  r.alignment.keep_supported = !a.keep_unsupported;
   if (auto problem = r.validate(); !problem.empty()) return Error(ErrorCode::invalid_argument, problem);
   if (auto problem = r.alignment.validate(); !problem.empty()) return Error(ErrorCode::invalid_argument, problem);
   return r;
@@ -298,6 +303,72 @@ Verb add_eval_oce2d(CLI::App& eval, const GlobalOptions& options) {
             std::printf("%-40s %8s %9s %7s\n", "method", "OCE", "mean IoU", "frames");
             for (const auto& row : *rows)
               std::printf("%-40s %8.4f %9.4f %7zu\n", row.method.c_str(), row.oce, row.mean_iou, row.frames);
+            return ok;
+          }};
+}
+
+namespace {
+struct AlignEvalArgs {
+  std::string document;
+  ProjectionArgs projection;
+  bool fresh = false, json = false;
+};
+}  // namespace
+
+Verb add_eval_align(CLI::App& eval, const GlobalOptions& options) {
+  auto args = std::make_shared<AlignEvalArgs>();
+  CLI::App* cmd = eval.add_subcommand(
+      "align", "What contour alignment changed against the projection, on the photos' edges (no ground truth needed)");
+  cmd->add_option("document", args->document, "Segmented document with frames and colour images (.smk); not changed")->required();
+  cmd->add_flag("--fresh", args->fresh, "Align afresh even where the document has a mask (the options below apply)");
+  add_projection_options(*cmd, args->projection, true);
+  cmd->add_flag("--json", args->json, "Print one JSON object");
+  return {cmd, [args, &options]() -> VerbResult {
+            auto request = projection_request(args->projection, true);
+            if (!request) return report(request.error());
+            auto store = format::DocumentStore::open(args->document, format::OpenMode::read);
+            if (!store) return report(store.error());
+            const auto& doc = store->history().current();
+            ops::AlignEvalRequest r;
+            r.projection = *request;
+            r.fresh = args->fresh;
+            Progress evaluating(options, "measuring the alignment of " + args->document);
+            auto frames = ops::evaluate_alignment(doc, r, format::frame_image_source(folder_of(args->document), doc), frame_progress(options));
+            if (!frames) return report(frames.error());
+            evaluating.done();
+            if (args->json) {
+              std::string out = "{\"frames\": [";
+              for (std::size_t i = 0; i < frames->size(); ++i) {
+                const auto& f = (*frames)[i].figures;
+                char line[1024];
+                std::snprintf(line, sizeof line,
+                              "%s{\"frame\": %zu, \"mask\": \"%s\", \"interior_pixels\": %zu, \"interior_kept\": %.6f, "
+                              "\"objects\": %zu, \"objects_lost\": %zu, \"least_kept\": %.6f, \"chords\": %zu, "
+                              "\"occlusion_pixels_before\": %zu, \"occlusion_pixels_after\": %zu, "
+                              "\"occlusion_distance_before\": %.4f, \"occlusion_distance_after\": %.4f, "
+                              "\"boundary_pixels_before\": %zu, \"boundary_pixels_after\": %zu, "
+                              "\"boundary_distance_before\": %.4f, \"boundary_distance_after\": %.4f}",
+                              i ? ", " : "", (*frames)[i].position, (*frames)[i].document_mask ? "document" : "fresh",
+                              f.interior_pixels, f.interior_kept, f.objects, f.objects_lost, f.least_kept, f.chords,
+                              f.occlusion_pixels_before, f.occlusion_pixels_after, f.occlusion_before, f.occlusion_after,
+                              f.boundary_pixels_before, f.boundary_pixels_after, f.boundary_before, f.boundary_after);
+                out += line;
+              }
+              std::printf("%s]}\n", out.c_str());
+              return ok;
+            }
+            std::printf("%6s %-9s %9s %12s %7s %22s %18s\n", "frame", "mask", "interior", "objects lost", "chords",
+                        "occlusion d (before→after)", "boundary d");
+            for (const auto& fr : *frames) {
+              const auto& f = fr.figures;
+              char lost[32], occlusion[48], boundary[40];
+              std::snprintf(lost, sizeof lost, "%zu/%zu", f.objects_lost, f.objects);
+              std::snprintf(occlusion, sizeof occlusion, "%.2f→%.2f (%+.0f %%)", f.occlusion_before, f.occlusion_after,
+                            -100.0 * f.occlusion_gain());
+              std::snprintf(boundary, sizeof boundary, "%.2f→%.2f", f.boundary_before, f.boundary_after);
+              std::printf("%6zu %-9s %8.2f%% %12s %7zu %26s %18s\n", fr.position, fr.document_mask ? "document" : "fresh",
+                          100.0 * f.interior_kept, lost, f.chords, occlusion, boundary);
+            }
             return ok;
           }};
 }

@@ -34,6 +34,8 @@ Verb add_generate(CLI::App& app, const GlobalOptions& options) {
   cmd->add_option("--depth-noise", f.depth_noise, "Depth noise, × a Kinect-like σ(z)");
   cmd->add_option("--pose-drift", f.pose_drift, "Recorded poses drift by this many degrees a frame (random walk)");
   cmd->add_option("--misregistration", f.misregistration, "Colour shifted against depth by this many pixels");
+  cmd->add_flag("--clutter", f.clutter, "Real-photo clutter on the colour frames: tiles, book spines, curtains, pictures, "
+                                        "highlights, exposure, motion blur, noise, a black border");
   cmd->add_option("-o,--output", args->output, "Folder to create")->required();
   cmd->add_flag("-f,--force", args->force, "Replace the folder if it exists");
   return {cmd, [args, &options]() -> VerbResult {

@@ -118,7 +118,9 @@ Verb add_eval(CLI::App& app, const GlobalOptions& options) {
   auto run_search = std::make_shared<std::function<VerbResult()>>();
   CLI::App* search = add_eval_search(*cmd, options, *run_search);
   const Verb oce2d = add_eval_oce2d(*cmd, options);
-  return {cmd, [args, effort, effort_args, search, run_search, oce2d]() -> VerbResult {
+  const Verb align = add_eval_align(*cmd, options);
+  return {cmd, [args, effort, effort_args, search, run_search, oce2d, align]() -> VerbResult {
+            if (align.command->parsed()) return align.run();
             if (effort->parsed()) return run_effort(*effort_args);
             if (search->parsed()) return (*run_search)();
             if (oce2d.command->parsed()) return oce2d.run();

@@ -34,6 +34,7 @@ add_library(sm_ops STATIC
   project_masks.cpp
   mask_edit.cpp
   evaluate_2d.cpp
+  evaluate_alignment.cpp
   mask_overlay.cpp
 )
 target_link_libraries(sm_ops PUBLIC sm_model sm_algorithms PRIVATE PkgConfig::XXHASH)

@@ -6,7 +6,7 @@
 #include <mutex>
 #include <optional>
 
-#include "algorithms/canny_edges.hpp"
+#include "algorithms/photo_edges.hpp"
 #include "algorithms/oce.hpp"
 
 namespace sm::ops {
@@ -86,10 +86,10 @@ Result<std::vector<Oce2dRow>> evaluate_oce_2d(const model::Document& doc, const 
       if (!img) return img.error();
       auto projected = projector->project(position, projection, *img);
       if (!projected) return projected.error();
-      const auto edges = algo::canny_edges(img->color, request.alignment.canny);
+      const auto edges = algo::photo_edges(img->color, request.alignment.canny);
       for (std::size_t m = 0; m < methods.size(); ++m) {
         std::vector<std::int32_t> labels =
-            methods[m].alignment ? algo::align_contours(w, h, projected->labels, edges, *methods[m].alignment).labels
+            methods[m].alignment ? algo::align_contours(projected->labels, edges, *methods[m].alignment).labels
                                  : projected->labels;
         s.oce[m] = algo::oce(*t, labels).oce;
         s.iou[m] = mean_best_iou(*t, labels);

@@ -142,6 +142,13 @@ Status render_frames(const GeneratedScene& scene, const FrameOptions& options,
   const auto& k = scene.intrinsics;
   const std::size_t pixels = std::size_t{k.width} * k.height;
   const auto chunks = algo::chunk_faces(positions, faces);  // once for all the frames
+  // What real-photo clutter paints on each instance (GEN-F8).
+  std::vector<algo::ClutterSurface> surfaces;
+  for (const auto& instance : scene.scene.instances)
+    surfaces.push_back(instance.category == "floor"                                               ? algo::ClutterSurface::floor
+                       : instance.category == "wall"                                              ? algo::ClutterSurface::wall
+                       : instance.category == "bookshelf" || instance.category.starts_with("book") ? algo::ClutterSurface::books
+                                                                                                  : algo::ClutterSurface::plain);
   for (std::size_t i = 0; i < scene.true_poses.size(); ++i) {
     GeneratedFrame frame;
     frame.index = i;
@@ -181,6 +188,13 @@ Status render_frames(const GeneratedScene& scene, const FrameOptions& options,
     frame.instance.assign(pixels, 0);
     for (std::size_t p = 0; p < pixels; ++p)
       if (vertex[p] >= 0) frame.instance[p] = static_cast<std::uint16_t>(scene.scene.instance_of_vertex(vertex[p]) + 1);
+    if (options.clutter) {
+      std::vector<std::int32_t> seen(pixels);
+      for (std::size_t p = 0; p < pixels; ++p) seen[p] = static_cast<std::int32_t>(frame.instance[p]) - 1;
+      algo::PhotoClutterOptions clutter = options.clutter_options;
+      clutter.seed ^= scene.scene.instances.size() * 0x2545f4914f6cdd1dull;
+      algo::add_photo_clutter(frame.color, seen, color_raster.depth, surfaces, color_options.camera, scene.scene.room_bounds, i, clutter);
+    }
     SM_TRY(sink(frame));
   }
   return {};

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "algorithms/image.hpp"
+#include "algorithms/photo_clutter.hpp"
 #include "algorithms/scene_generator.hpp"
 #include "ops/history.hpp"
 
@@ -19,6 +20,8 @@ struct FrameOptions {
   double depth_noise = 0.0;       // × the Kinect-like axial noise σ(z) = 1.2 mm + 1.9 mm·(z − 0.4 m)²
   double pose_drift = 0.0;        // degrees of random-walk rotation per frame (and 1 mm per 0.05°)
   double misregistration = 0.0;   // pixels the colour image is shifted against depth, right and down
+  bool clutter = false;           // real-photo clutter on the colour frames (GEN-F8, algorithms/photo_clutter)
+  algo::PhotoClutterOptions clutter_options;
 
   std::string validate() const;
 };

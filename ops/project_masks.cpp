@@ -6,7 +6,7 @@
 #include <mutex>
 #include <optional>
 
-#include "algorithms/canny_edges.hpp"
+#include "algorithms/photo_edges.hpp"
 #include "algorithms/project_labels.hpp"
 
 namespace sm::ops {
@@ -142,8 +142,8 @@ Result<ProjectReport> project_masks(ChangeBuilder& b, const ProjectRequest& requ
       if (!projected) return projected.error();
       std::vector<std::int32_t> labels = std::move(projected->labels);
       if (request.align) {
-        const auto edges = algo::canny_edges(img->color, request.alignment.canny);
-        auto aligned = algo::align_contours(projected->width, projected->height, labels, edges, request.alignment);
+        const auto edges = algo::photo_edges(img->color, request.alignment.canny);
+        auto aligned = algo::align_contours(labels, edges, request.alignment);
         d.objects = aligned.objects;
         d.contours = aligned.contours;
         labels = std::move(aligned.labels);

@@ -143,8 +143,10 @@ sm_test_suite(sm_frames_tests
   frames/test_contour_alignment_dp.cpp
   frames/test_contour_alignment.cpp
   frames/test_project_masks.cpp
+  frames/test_supported_changes.cpp
+  frames/test_alignment_measure.cpp
 )
-sm_test_suite(sm_frames_cli_tests cli/test_cli_frames2d.cpp)
+sm_test_suite(sm_frames_cli_tests cli/test_cli_frames2d.cpp cli/test_cli_real_photos.cpp)
 target_link_libraries(sm_frames_cli_tests PRIVATE sm_format nlohmann_json::nlohmann_json)
 target_compile_definitions(sm_frames_cli_tests PRIVATE SM_CLI_PATH="$<TARGET_FILE:scenemark>")
 add_dependencies(sm_frames_cli_tests scenemark)
