@@ -1,11 +1,7 @@
 #include "algorithms/alignment_measure.hpp"
 
 #include <algorithm>
-#include <cstdio>
-#include <cstdlib>
-#include <string>
 #include <cmath>
-#include <unordered_map>
 
 #include "algorithms/label_boundaries.hpp"
 
@@ -46,11 +42,13 @@ AlignmentFigures measure_alignment(std::span<const std::int32_t> projected, std:
   };
   const auto capped = [&](std::size_t p) { return std::min<double>(edges.distance[p], cap); };
   double occ_before = 0, occ_after = 0, all_before = 0, all_after = 0;
-  std::unordered_map<std::int32_t, std::pair<std::size_t, std::size_t>> area;  // label → (projected, kept)
+  std::int32_t max_label = -1;
+  for (std::size_t p = 0; p < n; ++p) max_label = std::max(max_label, projected[p]);
+  std::vector<std::pair<std::size_t, std::size_t>> area(static_cast<std::size_t>(max_label + 2));  // label + 1 → (projected, kept)
   std::size_t interior_kept = 0;
   for (std::size_t p = 0; p < n; ++p) {
     if (!edges.valid[p]) continue;
-    auto& a = area[projected[p]];
+    auto& a = area[static_cast<std::size_t>(projected[p] + 1)];
     ++a.first;
     if (aligned[p] == projected[p]) ++a.second;
     if (from_distance[p] > interior) {
@@ -69,53 +67,15 @@ AlignmentFigures measure_alignment(std::span<const std::int32_t> projected, std:
       }
     }
   }
-  if (std::getenv("SM_DEBUG_MEASURE")) {
-    std::size_t hist[8] = {0};
-    std::size_t hist_after[8] = {0};
-    for (std::size_t p = 0; p < n; ++p) {
-      if (!edges.valid[p]) continue;
-      const double d = edges.distance[p];
-      const int b = d <= 1.5 ? 0 : d <= 3 ? 1 : d <= 6 ? 2 : d <= 10 ? 3 : d <= 15 ? 4 : d <= 20 ? 5 : d <= 30 ? 6 : 7;
-      if (before[p] && occluding[p]) ++hist[b];
-      if (after[p] && from_distance[p] <= interior) {
-        const std::size_t q = nearest.pixel[p];
-        if (occluding[q] && on_either_side(q, aligned[p])) ++hist_after[b];
-      }
-    }
-    if (const char* path = std::getenv("SM_DEBUG_PPM")) {
-      static int counter = 0;
-      const std::string name = std::string(path) + std::to_string(counter++) + ".ppm";
-      if (FILE* out = std::fopen(name.c_str(), "wb")) {
-        std::fprintf(out, "P6 %d %d 255\n", w, h);
-        for (std::size_t p = 0; p < n; ++p) {
-          unsigned char c[3] = {0, 0, 0};
-          if (edges.edges[p]) c[0] = c[1] = c[2] = 90;
-          if (before[p]) c[2] = 255;
-          if (before[p] && occluding[p]) {
-            const double d = edges.distance[p];
-            if (d <= 3) c[0] = 0, c[1] = 255, c[2] = 0;
-            else if (d <= 20) c[0] = 255, c[1] = 255, c[2] = 0;
-            else c[0] = 255, c[1] = 0, c[2] = 0;
-          }
-          std::fwrite(c, 1, 3, out);
-        }
-        std::fclose(out);
-      }
-    }
-    std::fprintf(stderr, "occlusion d histogram (<=1.5, 3, 6, 10, 15, 20, 30, more): before");
-    for (auto v : hist) std::fprintf(stderr, " %zu", v);
-    std::fprintf(stderr, "  after");
-    for (auto v : hist_after) std::fprintf(stderr, " %zu", v);
-    std::fprintf(stderr, "\n");
-  }
   f.interior_kept = f.interior_pixels ? static_cast<double>(interior_kept) / static_cast<double>(f.interior_pixels) : 1.0;
   const auto mean = [](double s, std::size_t c) { return c ? s / static_cast<double>(c) : 0.0; };
   f.occlusion_before = mean(occ_before, f.occlusion_pixels_before);
   f.occlusion_after = mean(occ_after, f.occlusion_pixels_after);
   f.boundary_before = mean(all_before, f.boundary_pixels_before);
   f.boundary_after = mean(all_after, f.boundary_pixels_after);
-  for (const auto& [label, a] : area) {
-    if (label < 0 || static_cast<double>(a.first) < min_pixels) continue;
+  for (std::size_t label = 1; label < area.size(); ++label) {
+    const auto& a = area[label];
+    if (a.first == 0 || static_cast<double>(a.first) < min_pixels) continue;
     ++f.objects;
     const double kept = static_cast<double>(a.second) / static_cast<double>(a.first);
     f.least_kept = std::min(f.least_kept, kept);

@@ -11,6 +11,7 @@
 
 #include "algorithms/contour_alignment_dp.hpp"
 #include "algorithms/contour_trace.hpp"
+#include "algorithms/label_boundaries.hpp"
 #include "algorithms/orientation_histogram.hpp"
 #include "algorithms/polygon_fill.hpp"
 
@@ -96,7 +97,11 @@ ContourAlignmentResult align_contours(std::span<const std::int32_t> labels, cons
   const double side = std::max(width, height);
   const double scale = side / 640.0;
   const int half_window = std::max(1, static_cast<int>(std::lround((o.window / 2) * scale)));
-  const double radius = o.search_radius_fraction * side;
+  // How far a contour point may move: δ for the nearest-edge search, the reach of a change
+  // (FR2D-21) for the search along the normal. Claims, the edge index's border and the edges
+  // whose histograms are needed all follow from it.
+  const double radius = o.search == CandidateSearch::nearest ? o.search_radius_fraction * side
+                                                             : std::floor(o.supported.reach_fraction * side) + 1.0;
   const int step = std::max(1, static_cast<int>(std::lround(o.contour_step * scale)));
   const float k1 = o.continuity ? static_cast<float>(o.kappa1 / scale) : 0.0f;  // per 640-scale pixel
   const float k2 = o.smoothness ? static_cast<float>(o.kappa2) : 0.0f;
@@ -124,11 +129,17 @@ ContourAlignmentResult align_contours(std::span<const std::int32_t> labels, cons
     }
   const auto bins = static_cast<std::size_t>(o.bins);
   std::vector<float> edge_hist(o.local_shape ? edge_pixels.size() * bins : 0);
+  // Only an edge pixel within reach of a projected boundary can be a candidate: a cluttered photo
+  // has most of its edges inside objects, farther than that.
+  std::vector<float> boundary_distance;
+  if (o.local_shape && o.search == CandidateSearch::normal)
+    boundary_distance = distance_to(width, height, label_boundary(width, height, labels, {}));
   if (o.local_shape)
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, edge_pixels.size(), 512), [&](const auto& r) {
       for (std::size_t e = r.begin(); e != r.end(); ++e)
-        histograms.at(edges, width, height, static_cast<int>(edge_pixels[e] % static_cast<std::size_t>(width)),
-                      static_cast<int>(edge_pixels[e] / static_cast<std::size_t>(width)), edge_hist.data() + e * bins);
+        if (boundary_distance.empty() || boundary_distance[edge_pixels[e]] <= radius + 1)
+          histograms.at(edges, width, height, static_cast<int>(edge_pixels[e] % static_cast<std::size_t>(width)),
+                        static_cast<int>(edge_pixels[e] / static_cast<std::size_t>(width)), edge_hist.data() + e * bins);
     });
   // Mean distance to the edges of the outline of `inside` (a box of the frame at x0, y0): its
   // pixels with a 4-neighbour outside it, the frame's border left out (it is no boundary). Row

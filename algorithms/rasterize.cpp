@@ -9,6 +9,8 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <memory>
+#include <mutex>
 
 // Using chunks of another mesh is a caller's bug.
 #define SM_RASTER_CHECK(cond) \
@@ -89,24 +91,45 @@ void draw(const std::vector<ScreenVertex>& sv, const FacesView& faces, std::size
     // With y pointing down, a face counter-clockwise seen from the camera has negative area.
     if (area == 0 || (o.cull_back_faces && area > 0)) continue;
     const float inv_area = 1.0f / area;
+    // The edge functions are affine in x: evaluated exactly at the row's first pixel, then
+    // stepped by their x-derivative (b.y − c.y, …) along the row.
+    const float d0 = b.y - c.y, d1 = c.y - a.y, d2 = a.y - b.y;
+    const float px0 = static_cast<float>(x0);
     for (int y = y0; y <= y1; ++y) {
       const float py = static_cast<float>(y);
-      for (int x = x0; x <= x1; ++x) {
-        const float px = static_cast<float>(x);
-        float w0 = (b.x - px) * (c.y - py) - (b.y - py) * (c.x - px);
-        float w1 = (c.x - px) * (a.y - py) - (c.y - py) * (a.x - px);
-        float w2 = (a.x - px) * (b.y - py) - (a.y - py) * (b.x - px);
-        w0 *= inv_area, w1 *= inv_area, w2 *= inv_area;
+      float e0 = (b.x - px0) * (c.y - py) - (b.y - py) * (c.x - px0);
+      float e1 = (c.x - px0) * (a.y - py) - (c.y - py) * (a.x - px0);
+      float e2 = (a.x - px0) * (b.y - py) - (a.y - py) * (b.x - px0);
+      Packed* row = buffer.data() + static_cast<std::size_t>(y) * static_cast<std::size_t>(w);
+      for (int x = x0; x <= x1; ++x, e0 += d0, e1 += d1, e2 += d2) {
+        const float w0 = e0 * inv_area, w1 = e1 * inv_area, w2 = e2 * inv_area;
         // Top-left fill rule approximated by a tiny tolerance: shared edges are drawn by one of
         // their triangles or both, never by neither.
         if (w0 < -1e-6f || w1 < -1e-6f || w2 < -1e-6f) continue;
         const float inv_z = w0 * a.inv_z + w1 * b.inv_z + w2 * c.inv_z;
         const Packed candidate = pack(1.0f / inv_z, static_cast<std::uint32_t>(f));
-        Packed& slot = buffer[static_cast<std::size_t>(y) * w + x];
-        if (candidate < slot) slot = candidate;
+        if (candidate < row[x]) row[x] = candidate;
       }
     }
   }
+}
+
+// Z-buffers kept for the next rasterization: one call holds a buffer alone (taken while it
+// draws, given back when it has merged), so calls on other threads never share one.
+std::mutex buffer_pool_mutex;
+std::vector<std::unique_ptr<std::vector<Packed>>> buffer_pool;
+std::vector<Packed>* take_buffer() {
+  std::lock_guard lock(buffer_pool_mutex);
+  if (buffer_pool.empty()) return new std::vector<Packed>();
+  std::vector<Packed>* b = buffer_pool.back().release();
+  buffer_pool.pop_back();
+  return b;
+}
+void give_back(std::vector<Packed>* b) {
+  std::lock_guard lock(buffer_pool_mutex);
+  buffer_pool.emplace_back(b);
+  // A few frames' worth stays; more would be memory held for nothing.
+  if (buffer_pool.size() > 8) buffer_pool.erase(buffer_pool.begin());
 }
 
 // Whether any part of `box` can project into the image in front of the near plane.
@@ -168,7 +191,9 @@ RasterResult rasterize(const PositionsView& positions, const FacesView& faces, c
   // does not depend on scheduling (the minimum is unique). The faces are dealt out in runs of
   // chunks as the threads ask for them: a static split by face index left one thread with the
   // visible half of the room and the other idle.
-  std::vector<std::vector<Packed>> buffers(static_cast<std::size_t>(threads));
+  // The buffers are each thread's own and kept from call to call (a frame's 1296 × 968 buffer is
+  // 10 MB: allocated afresh, its pages faulted in cost more than drawing into it).
+  std::vector<std::vector<Packed>*> buffers(static_cast<std::size_t>(threads), nullptr);
   RasterResult r;
   r.width = w;
   r.height = h;
@@ -179,8 +204,11 @@ RasterResult rasterize(const PositionsView& positions, const FacesView& faces, c
     const std::size_t nf = static_cast<std::size_t>(faces.rows());
     const auto buffer_of_this_thread = [&]() -> std::vector<Packed>& {
       auto& buffer = buffers[static_cast<std::size_t>(tbb::this_task_arena::current_thread_index())];
-      if (buffer.empty()) buffer.assign(pixels, kEmpty);
-      return buffer;
+      if (!buffer) {
+        buffer = take_buffer();
+        buffer->assign(pixels, kEmpty);
+      }
+      return *buffer;
     };
     if (chunks) {
       SM_RASTER_CHECK(chunks->bounds.size() * chunks->chunk_size >= nf);
@@ -200,8 +228,8 @@ RasterResult rasterize(const PositionsView& positions, const FacesView& faces, c
     tbb::parallel_for(0, h, [&](int y) {
       for (std::size_t i = static_cast<std::size_t>(y) * w, end = i + static_cast<std::size_t>(w); i < end; ++i) {
         Packed best = kEmpty;
-        for (const auto& b : buffers)
-          if (!b.empty()) best = std::min(best, b[i]);
+        for (const auto* b : buffers)
+          if (b) best = std::min(best, (*b)[i]);
         if (best == kEmpty) continue;
         const std::uint32_t bits = static_cast<std::uint32_t>(best >> 32);
         std::memcpy(&r.depth[i], &bits, 4);
@@ -209,6 +237,8 @@ RasterResult rasterize(const PositionsView& positions, const FacesView& faces, c
       }
     });
   });
+  for (auto* b : buffers)
+    if (b) give_back(b);
   return r;
 }
 

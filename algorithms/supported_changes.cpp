@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <numeric>
-#include <unordered_map>
 
 #include "algorithms/label_boundaries.hpp"
 
@@ -27,7 +26,7 @@ struct PieceStats {
   float reach = 0;
   std::size_t new_boundary = 0, new_supported = 0, old_boundary = 0, old_supported = 0;
   bool chord = false;
-  std::int32_t from = -1;  // the projected object the piece took pixels from
+  bool back = false;
 };
 
 }  // namespace
@@ -45,33 +44,63 @@ SupportedChangeReport keep_supported_changes(std::span<const std::int32_t> proje
     if (!edges.valid[p]) aligned[p] = projected[p];
   const auto projected_boundary = label_boundary(w, h, projected, edges.valid);
   const auto from_distance = distance_to(w, h, projected_boundary);
-  std::unordered_map<std::int32_t, std::size_t> projected_area;
+  // Objects are labels ≥ 0 (void, −1, is never restored); areas by label.
+  std::int32_t max_label = -1;
+  for (std::size_t p = 0; p < n; ++p) max_label = std::max({max_label, projected[p], aligned[p]});
+  std::vector<std::size_t> projected_area(static_cast<std::size_t>(max_label + 1), 0);
   for (std::size_t p = 0; p < n; ++p)
-    if (edges.valid[p]) ++projected_area[projected[p]];
+    if (edges.valid[p] && projected[p] >= 0) ++projected_area[static_cast<std::size_t>(projected[p])];
 
   Pieces pieces;
   pieces.parent.resize(n);
-  bool first_round = true;
+  std::vector<std::int32_t> piece_of_root(n, -1);
+  std::vector<std::uint32_t> changed;
+  std::vector<PieceStats> stats;
+  std::vector<std::uint8_t> aligned_boundary(n, 0);
   for (int round = 0; round < o.rounds; ++round) {
     // The pieces: 4-connected changed pixels of one (projected, aligned) pair.
-    std::iota(pieces.parent.begin(), pieces.parent.end(), 0u);
-    const auto changed = [&](std::size_t p) { return aligned[p] != projected[p]; };
-    for (std::size_t p = 0; p < n; ++p) {
-      if (!changed(p)) continue;
-      const std::size_t x = p % uw;
-      const auto same = [&](std::size_t q) {
-        return changed(q) && aligned[q] == aligned[p] && projected[q] == projected[p];
-      };
-      if (x > 0 && same(p - 1)) pieces.unite(static_cast<std::uint32_t>(p), static_cast<std::uint32_t>(p - 1));
-      if (p >= uw && same(p - uw)) pieces.unite(static_cast<std::uint32_t>(p), static_cast<std::uint32_t>(p - uw));
+    changed.clear();
+    for (std::size_t p = 0; p < n; ++p)
+      if (aligned[p] != projected[p]) changed.push_back(static_cast<std::uint32_t>(p));
+    if (changed.empty()) break;
+    for (const std::uint32_t p : changed) pieces.parent[p] = p;
+    const auto same = [&](std::size_t p, std::size_t q) {
+      return aligned[q] != projected[q] && aligned[q] == aligned[p] && projected[q] == projected[p];
+    };
+    for (const std::uint32_t p : changed) {
+      if (p % uw > 0 && same(p, p - 1)) pieces.unite(p, p - 1);
+      if (p >= uw && same(p, p - uw)) pieces.unite(p, static_cast<std::uint32_t>(p - uw));
     }
-    const auto aligned_boundary = label_boundary(w, h, aligned, edges.valid);
+    stats.clear();
+    for (const std::uint32_t p : changed) {
+      const std::uint32_t root = pieces.find(p);
+      if (piece_of_root[root] < 0) {
+        piece_of_root[root] = static_cast<std::int32_t>(stats.size());
+        stats.emplace_back();
+      }
+    }
+    if (round == 0) report.pieces = stats.size();
+    // The aligned boundary where it can be new: at a changed pixel or next to one (elsewhere
+    // both sides are as projected, and the projected boundary is no chord).
+    std::fill(aligned_boundary.begin(), aligned_boundary.end(), 0);
+    const auto mark = [&](std::size_t p) {
+      if (!edges.valid[p] || aligned_boundary[p]) return;
+      const std::size_t x = p % uw, y = p / uw;
+      const auto differs = [&](std::size_t q) { return edges.valid[q] && aligned[q] != aligned[p]; };
+      aligned_boundary[p] = (x > 0 && differs(p - 1)) || (x + 1 < uw && differs(p + 1)) || (y > 0 && differs(p - uw)) ||
+                            (y + 1 < static_cast<std::size_t>(h) && differs(p + uw));
+    };
+    for (const std::uint32_t p : changed) {
+      const std::size_t x = p % uw, y = p / uw;
+      mark(p);
+      if (x > 0) mark(p - 1);
+      if (x + 1 < uw) mark(p + 1);
+      if (y > 0) mark(p - uw);
+      if (y + 1 < static_cast<std::size_t>(h)) mark(p + uw);
+    }
     const auto chords = find_chords(w, h, aligned_boundary, edges.distance, from_distance, o.support, chord_length);
-    std::unordered_map<std::uint32_t, PieceStats> stats;
-    for (std::size_t p = 0; p < n; ++p) {
-      if (!changed(p)) continue;
-      PieceStats& s = stats[pieces.find(static_cast<std::uint32_t>(p))];
-      s.from = projected[p];
+    for (const std::uint32_t p : changed) {
+      PieceStats& s = stats[static_cast<std::size_t>(piece_of_root[pieces.find(p)])];
       s.reach = std::max(s.reach, from_distance[p]);
       const bool on_edge = edges.distance[p] <= o.support;
       const std::size_t x = p % uw, y = p / uw;
@@ -90,44 +119,38 @@ SupportedChangeReport keep_supported_changes(std::span<const std::int32_t> proje
       if (new_side) ++s.new_boundary, s.new_supported += on_edge;
       if (old_side) ++s.old_boundary, s.old_supported += on_edge;
     }
-    if (first_round) report.pieces = stats.size();
     // Which pieces go back, and why (the first rule each failed).
-    std::unordered_map<std::uint32_t, bool> revert;
-    std::unordered_map<std::int32_t, std::size_t> lost;  // projected object → pixels it lost in kept pieces
-    for (const auto& [root, s] : stats) {
+    for (PieceStats& s : stats) {
       const double support = s.new_boundary ? static_cast<double>(s.new_supported) / static_cast<double>(s.new_boundary) : 1.0;
       const double old_support = s.old_boundary ? static_cast<double>(s.old_supported) / static_cast<double>(s.old_boundary) : 0.0;
-      bool back = true;
+      s.back = true;
       if (s.reach > reach) ++report.too_far;
       else if (support < o.min_support || support <= old_support) ++report.unsupported;
       else if (s.chord) ++report.chords;
-      else back = false;
-      if (back) revert[root] = true;
+      else s.back = false;
     }
-    for (std::size_t p = 0; p < n; ++p)
-      if (changed(p) && !revert.count(pieces.find(static_cast<std::uint32_t>(p)))) ++lost[projected[p]];
     // Objects that would keep less than min_kept of their projected area get it all back.
-    std::unordered_map<std::int32_t, bool> restore;
-    for (const auto& [label, count] : lost)
-      if (label >= 0 && static_cast<double>(projected_area[label] - count) < o.min_kept * static_cast<double>(projected_area[label])) {
-        restore[label] = true;
+    std::vector<std::size_t> lost(projected_area.size(), 0);
+    for (const std::uint32_t p : changed)
+      if (projected[p] >= 0 && !stats[static_cast<std::size_t>(piece_of_root[pieces.find(p)])].back) ++lost[static_cast<std::size_t>(projected[p])];
+    std::vector<char> restore(projected_area.size(), 0);
+    for (std::size_t l = 0; l < lost.size(); ++l)
+      if (lost[l] && static_cast<double>(projected_area[l] - lost[l]) < o.min_kept * static_cast<double>(projected_area[l])) {
+        restore[l] = 1;
         ++report.objects_restored;
       }
     bool any = false;
-    for (std::size_t p = 0; p < n; ++p)
-      if (changed(p) && (revert.count(pieces.find(static_cast<std::uint32_t>(p))) || restore.count(projected[p]))) {
-        aligned[p] = projected[p];
-        any = true;
-      }
-    first_round = false;
+    for (const std::uint32_t p : changed) {
+      const bool back = stats[static_cast<std::size_t>(piece_of_root[pieces.find(p)])].back ||
+                        (projected[p] >= 0 && restore[static_cast<std::size_t>(projected[p])]);
+      if (back) aligned[p] = projected[p];
+      any |= back;
+    }
+    for (const std::uint32_t p : changed) piece_of_root[p] = -1;
+    report.kept = 0;
+    for (const PieceStats& s : stats) report.kept += s.back ? 0 : 1;
     if (!any) break;
   }
-  // What is left changed is kept.
-  std::unordered_map<std::uint32_t, bool> kept;
-  for (std::size_t p = 0; p < n; ++p)
-    if (aligned[p] != projected[p]) kept[pieces.find(static_cast<std::uint32_t>(p))] = true;
-  report.kept = kept.size();
-
   return report;
 }
 

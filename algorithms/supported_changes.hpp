@@ -24,10 +24,10 @@
 namespace sm::algo {
 
 struct SupportedChangeOptions {
-  double reach_fraction = 0.02;     // of the larger image side: 13 px at 640, 26 px at 1296
+  double reach_fraction = 0.009;    // of the larger image side: 5.8 px at 640, 11.7 px at 1296
   double support = 1.5;             // px
   double min_support = 0.75;        // fraction of the new boundary on edges
-  double chord_fraction = 0.0075;   // a chord is an unsupported run longer than this × the larger side
+  double chord_fraction = 0.009;    // a chord is an unsupported run longer than this × the larger side
   double min_kept = 0.8;            // of an object's projected area
   int rounds = 8;
 };

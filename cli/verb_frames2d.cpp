@@ -58,7 +58,8 @@ Result<std::vector<std::size_t>> parse_frames(const std::string& text) {
 struct ProjectionArgs {
   std::string frames;
   bool depth_test = false, filter = false;
-  bool no_local_shape = false, no_continuity = false, no_smoothness = false, no_edge_gate = false, keep_unsupported = false;
+  bool no_local_shape = false, no_continuity = false, no_smoothness = false, no_edge_gate = false, keep_unsupported = false,
+       nearest_candidates = false;
   algo::ContourAlignmentOptions alignment;
 };
 
@@ -74,6 +75,8 @@ void add_projection_options(CLI::App& cmd, ProjectionArgs& a, bool terms) {
   cmd.add_flag("--no-edge-gate", a.no_edge_gate, "Keep every aligned outline, even one farther from the edges than the projection");
   cmd.add_flag("--keep-unsupported", a.keep_unsupported,
                "Keep every change the aligned outlines make, also where no edge supports it (FR2D-21 off: the paper's method)");
+  cmd.add_flag("--nearest-candidates", a.nearest_candidates,
+               "Candidates: the k edge pixels nearest each contour point within --delta (the paper), not the edges its normal crosses");
   cmd.add_option("--kappa1", a.alignment.kappa1, "Continuity weight κ₁ (default 0.1)");
   cmd.add_option("--kappa2", a.alignment.kappa2, "Smoothness weight κ₂ (default 3.0)");
   cmd.add_option("--candidates", a.alignment.candidates, "Nearest edge points per contour point, k (default 30)");
@@ -95,6 +98,7 @@ Result<ops::ProjectRequest> projection_request(const ProjectionArgs& a, bool ali
   r.alignment.smoothness = !a.no_smoothness;
   r.alignment.edge_gate = !a.no_edge_gate;
   r.alignment.keep_supported = !a.keep_unsupported;
+  r.alignment.search = a.nearest_candidates ? algo::CandidateSearch::nearest : algo::CandidateSearch::normal;
   if (auto problem = r.validate(); !problem.empty()) return Error(ErrorCode::invalid_argument, problem);
   if (auto problem = r.alignment.validate(); !problem.empty()) return Error(ErrorCode::invalid_argument, problem);
   return r;

@@ -134,6 +134,16 @@ History ground_truth_document(const GeneratedScene& scene, const GenerateRequest
   return h;
 }
 
+std::vector<algo::ClutterSurface> clutter_surfaces(const algo::SceneResult& scene) {
+  std::vector<algo::ClutterSurface> surfaces;
+  for (const auto& instance : scene.instances)
+    surfaces.push_back(instance.category == "floor"                                               ? algo::ClutterSurface::floor
+                       : instance.category == "wall"                                              ? algo::ClutterSurface::wall
+                       : instance.category == "bookshelf" || instance.category.starts_with("book") ? algo::ClutterSurface::books
+                                                                                                  : algo::ClutterSurface::plain);
+  return surfaces;
+}
+
 Status render_frames(const GeneratedScene& scene, const FrameOptions& options,
                      const std::function<Status(const GeneratedFrame&)>& sink) {
   const auto positions = scene.mesh->position_matrix();
@@ -142,13 +152,7 @@ Status render_frames(const GeneratedScene& scene, const FrameOptions& options,
   const auto& k = scene.intrinsics;
   const std::size_t pixels = std::size_t{k.width} * k.height;
   const auto chunks = algo::chunk_faces(positions, faces);  // once for all the frames
-  // What real-photo clutter paints on each instance (GEN-F8).
-  std::vector<algo::ClutterSurface> surfaces;
-  for (const auto& instance : scene.scene.instances)
-    surfaces.push_back(instance.category == "floor"                                               ? algo::ClutterSurface::floor
-                       : instance.category == "wall"                                              ? algo::ClutterSurface::wall
-                       : instance.category == "bookshelf" || instance.category.starts_with("book") ? algo::ClutterSurface::books
-                                                                                                  : algo::ClutterSurface::plain);
+  const auto surfaces = clutter_surfaces(scene.scene);
   for (std::size_t i = 0; i < scene.true_poses.size(); ++i) {
     GeneratedFrame frame;
     frame.index = i;

@@ -58,6 +58,9 @@ History scene_document(const GeneratedScene& scene, const GenerateRequest& reque
 // (ScanNet raw category; NYU40 and ScanNet ids; ScanNet's palette colour).
 History ground_truth_document(const GeneratedScene& scene, const GenerateRequest& request);
 
+// What real-photo clutter paints on each instance of the scene, by its category (GEN-F8).
+std::vector<algo::ClutterSurface> clutter_surfaces(const algo::SceneResult& scene);
+
 // Renders every frame and hands it to `sink`, in order; stops at the first error.
 Status render_frames(const GeneratedScene& scene, const FrameOptions& options,
                      const std::function<Status(const GeneratedFrame&)>& sink);

@@ -153,3 +153,35 @@ TEST_CASE("FR2D-5: project names the frame whose image is missing or the wrong s
   CHECK(g.bytes(g.truth) == before);
   CHECK(scenemark({"--quiet", "project", g.truth}).exit_code == 0);  // projection alone needs no image
 }
+
+TEST_CASE("FR2D-64: eval align measures the document's aligned masks against the projection, frames without a mask afresh") {
+  testing::TempDir dir;
+  const fs::path scene = dir.path() / "scene";
+  auto r = scenemark({"--quiet", "generate", "--seed", "7", "--vertices", "30000", "--frames", "2", "--width", "320", "--height", "240",
+                      "--misregistration", "1", "--clutter", "-o", scene.string()});
+  REQUIRE_MESSAGE(r.exit_code == 0, r.err);
+  const std::string truth = (scene / "ground_truth.smk").string();
+  r = scenemark({"--quiet", "project", truth, "--align", "--frames", "0"});
+  REQUIRE_MESSAGE(r.exit_code == 0, r.err);
+  r = scenemark({"--quiet", "eval", "align", truth, "--json"});
+  REQUIRE_MESSAGE(r.exit_code == 0, r.err);
+  const auto j = nlohmann::json::parse(r.out);
+  REQUIRE(j["frames"].size() == 2);
+  CHECK(j["frames"][0]["mask"] == "document");
+  CHECK(j["frames"][1]["mask"] == "fresh");
+  for (const auto& f : j["frames"]) {
+    CHECK(f["interior_kept"].get<double>() >= 0.995);
+    CHECK(f["chords"].get<int>() == 0);
+    CHECK(f["objects_lost"].get<int>() == 0);
+    CHECK(f["boundary_pixels_before"].get<int>() > 0);
+  }
+  // The table form names the figures; bad input is an error that says what is wrong.
+  r = scenemark({"--quiet", "eval", "align", truth, "--frames", "1"});
+  CHECK(r.exit_code == 0);
+  CHECK(r.out.find("occlusion d") != std::string::npos);
+  r = scenemark({"--quiet", "eval", "align", truth, "--frames", "9"});
+  CHECK(r.exit_code != 0);
+  CHECK(r.err.find("frame 9") != std::string::npos);
+  r = scenemark({"--quiet", "eval", "align", (dir.path() / "missing.smk").string()});
+  CHECK(r.exit_code != 0);
+}

@@ -2,6 +2,7 @@
 // whose figures are known, and the photo edge map's dark border.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "algorithms/alignment_measure.hpp"

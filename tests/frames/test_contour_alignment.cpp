@@ -45,9 +45,15 @@ TEST_CASE("FR2D-10: alignment moves a misregistered box onto its edges, and keep
   const auto truth = box_labels(50, 40, 110, 80);
   const auto projected = box_labels(55, 44, 115, 84);  // 5 px right, 4 px down
   const auto edges = algo::canny_edges(box_image(50, 40, 110, 80), {});
+  // The paper's method: the k nearest edges within δ, every change kept. (5 px on a 160-px frame
+  // is 3 % of it, beyond the reach of the supported-change rules, which keep the projection:
+  // checked below.)
   algo::ContourAlignmentOptions o;
+  o.search = algo::CandidateSearch::nearest;
+  o.keep_supported = false;
   const auto r = algo::align_contours(kW, kH, projected, edges, o);
   REQUIRE(r.labels.size() == truth.size());
+  CHECK(algo::align_contours(kW, kH, projected, edges, {}).labels == projected);  // FR2D-21: beyond reach
   CHECK(r.objects == 2);
   const double before = iou_of(projected, truth, 1), after = iou_of(r.labels, truth, 1);
   MESSAGE("box IoU projected ", before, ", aligned ", after);
@@ -60,7 +66,9 @@ TEST_CASE("FR2D-10: alignment moves a misregistered box onto its edges, and keep
 TEST_CASE("FR2D-16: with local shape, continuity and smoothness all off, nothing pulls the contour anywhere in particular") {
   const auto projected = box_labels(55, 44, 115, 84);
   const auto edges = algo::canny_edges(box_image(50, 40, 110, 80), {});
-  algo::ContourAlignmentOptions o;
+  algo::ContourAlignmentOptions o;  // the paper's method, as in FR2D-10
+  o.search = algo::CandidateSearch::nearest;
+  o.keep_supported = false;
   o.local_shape = o.continuity = o.smoothness = false;
   const auto all_off = algo::align_contours(kW, kH, projected, edges, o);
   o.local_shape = o.continuity = o.smoothness = true;
