@@ -26,7 +26,7 @@ namespace sm::algo {
 struct SupportedChangeOptions {
   double reach_fraction = 0.009;    // of the larger image side: 5.8 px at 640, 11.7 px at 1296
   double support = 1.5;             // px
-  double min_support = 0.75;        // fraction of the new boundary on edges
+  double min_support = 0.5;         // fraction of the new boundary on edges (and more than of the projected one)
   double chord_fraction = 0.009;    // a chord is an unsupported run longer than this × the larger side
   double min_kept = 0.8;            // of an object's projected area
   int rounds = 8;

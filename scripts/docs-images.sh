@@ -36,6 +36,31 @@ $sm -q dataset plan "$work/dataset" --layout generated -o "$work/dataset_work" >
 $sm -q dataset run "$work/dataset_work" -j 2 >/dev/null
 cp "$work/dataset_work/contact_sheet.png" docs/images/dataset_contact_sheet.png  # docs/walkthrough.md §12
 
+# A real photo (docs/walkthrough.md §10, spec/frames2d.md FR2D-21 …): scene0000_00's frame 0 from
+# ../shared/data, projected, aligned by the paper's DP alone, and aligned with the supported-change
+# rules; only the tool's overlays are kept (cropped to the desk, side by side, as one small PNG),
+# never the photo. Skipped without the data.
+data=${SM_SHARED_DATA:-$(cd .. && pwd)/shared/data}
+[ -d "$data" ] || data=/work/shared/data
+scan=$data/scannet/scene0000_00
+if [ -f "$scan/scene0000_00.aggregation.json" ] && [ -f "$data/scannet/scene0000_00-frames/color/0.jpg" ] && command -v convert >/dev/null; then
+  real=$work/real
+  mkdir -p "$real"
+  cp -r "$data/scannet/scene0000_00-frames/." "$real/"
+  $sm -q import scannet "$scan" -o "$real/s.smk" --tsv "$scan/scannet-labels.combined.tsv" --allow-unknown-labels
+  $sm -q frames add "$real/s.smk" --trajectory "$real/pose" --format scannet --intrinsics "$real/intrinsic/intrinsic_color.txt" \
+      --width 1296 --height 968 --color 'color/{}.jpg'
+  $sm -q project "$real/s.smk" --frames 0
+  $sm -q mask overlay "$real/s.smk" --frame 0 --opacity 0.4 -o "$real/projected.png"
+  $sm -q project "$real/s.smk" --frames 0 --align --nearest-candidates --keep-unsupported
+  $sm -q mask overlay "$real/s.smk" --frame 0 --opacity 0.4 -o "$real/paper.png"
+  $sm -q project "$real/s.smk" --frames 0 --align
+  $sm -q mask overlay "$real/s.smk" --frame 0 --opacity 0.4 -o "$real/aligned.png"
+  $sm -q eval align "$real/s.smk" --frames 0
+  for f in projected paper aligned; do convert "$real/$f.png" -crop 760x520+520+300 +repage -resize 50% "$real/$f.crop.png"; done
+  convert "$real/projected.crop.png" "$real/paper.crop.png" "$real/aligned.crop.png" +append -colors 128 docs/images/real_photo_masks.png
+fi
+
 # The desktop app (docs/walkthrough.md §9, README) on the refined scene, under its own Xvfb, driven by
 # a --self-test script of real input events (app/self_test.hpp); `import` (ImageMagick) grabs
 # the window while the script waits for it.
