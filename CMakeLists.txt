@@ -15,6 +15,7 @@ option(SM_WARNINGS_AS_ERRORS "Treat compiler warnings as errors (CI turns this o
 option(SM_BUILD_TESTS "Build the doctest suite" ON)
 option(SM_BUILD_BENCH "Build the benchmark programs under tests/bench" ON)
 option(SM_BUILD_APP "Build the desktop app scenemark-app (wxWidgets 3.2, OpenGL 3.3)" ON)
+option(SM_BUILD_PYTHON "Build the Python module scenemark (pybind11, python/; docs/python.md)" ON)
 option(SM_BUILD_FUZZERS "Build the libFuzzer targets under tests/fuzz (Clang only; instruments our libraries)" OFF)
 
 # Fuzzing (scripts/fuzz.sh): libFuzzer coverage, ASan and UBSan on our libraries, so that the
@@ -41,6 +42,16 @@ add_subdirectory(ops)
 add_subdirectory(format)
 add_subdirectory(dataset)  # whole datasets as batch work: format → dataset → cli (spec/dataset.md)
 add_subdirectory(cli)
+if(SM_BUILD_PYTHON)
+  # The module is a shared object, so the libraries it links are compiled position-independent;
+  # -fno-semantic-interposition keeps calls within them as direct (and inlinable) as in the
+  # executables' default PIE code.
+  foreach(lib sm_algorithms sm_model sm_ops sm_format)
+    set_target_properties(${lib} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+    target_compile_options(${lib} PRIVATE -fno-semantic-interposition)
+  endforeach()
+  add_subdirectory(python)  # bindings: ops, format → the scenemark Python module
+endif()
 if(SM_BUILD_APP)
   add_subdirectory(app)
 endif()

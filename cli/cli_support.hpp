@@ -9,17 +9,19 @@
 
 #include "ops/change.hpp"
 #include "ops/change_builder.hpp"
+#include "ops/exit_codes.hpp"
+#include "ops/refine_commands.hpp"
 
 namespace sm::cli {
 
 enum Exit : int {
-  ok = 0,
-  internal_error = 1,
-  usage = 2,
-  io_error = 3,
-  invalid_input = 4,
-  conflict = 5,
-  verification_failed = 6,
+  ok = int(ops::ExitCode::ok),
+  internal_error = int(ops::ExitCode::internal_error),
+  usage = int(ops::ExitCode::usage),
+  io_error = int(ops::ExitCode::io_error),
+  invalid_input = int(ops::ExitCode::invalid_input),
+  conflict = int(ops::ExitCode::conflict),
+  verification_failed = int(ops::ExitCode::verification_failed),
 };
 
 // The exit code an error of this kind leads to.
@@ -31,7 +33,7 @@ int report(const Error& error);
 using VerbResult = int;
 
 struct GlobalOptions {
-  std::string author;  // --author, else $SCENEMARK_AUTHOR, else $USER
+  std::string author;  // --author, else format::default_author()
   bool quiet = false;  // --quiet: no progress on stderr
 };
 
@@ -57,6 +59,8 @@ class Progress {
 // ("… (change 12: 3 ops)"). Nothing is recorded when `edit` fails or adds nothing.
 VerbResult record_change(const std::string& document, const GlobalOptions& options, const std::string& title,
                          const std::function<Result<std::string>(ops::ChangeBuilder&)>& edit);
+// The same for a command the Python module shares (ops/refine_commands.hpp, format/command_run.hpp).
+VerbResult record_change(const std::string& document, const GlobalOptions& options, const ops::EditCommand& command);
 
 // A new document at `output` over `mesh`, its first change titled `title` made by `edit`, saved
 // with progress on stderr: what every importing verb ends with.

@@ -2,15 +2,14 @@
 
 #include "cli/interop_verbs.hpp"
 #include "format/camera_poses.hpp"
+#include "format/command_run.hpp"
 
 namespace sm::cli {
 
 int report_warnings(const std::vector<std::string>& warnings, bool strict) {
   for (const auto& w : warnings) std::fprintf(stderr, "scenemark: warning: %s\n", w.c_str());
-  if (strict && !warnings.empty())
-    return report(Error(ErrorCode::invalid_argument, std::to_string(warnings.size()) +
-                                                         " warnings, and --strict makes them errors; nothing was written"));
-  return ok;
+  Status refused = format::refuse_warnings(warnings, strict);
+  return refused ? ok : report(refused.error());
 }
 
 Result<std::optional<format::LabelTable>> read_optional_label_table(const std::string& path) {

@@ -4,6 +4,7 @@
 
 #include "cli/interop_verbs.hpp"
 #include "format/camera_poses.hpp"
+#include "format/command_run.hpp"
 #include "format/document_store.hpp"
 
 namespace sm::cli {
@@ -80,7 +81,7 @@ Verb add_frames(CLI::App& app, const GlobalOptions& options) {
             });
             if (!recorded) return report(recorded.error());
             if (!options.quiet) std::fprintf(stderr, "%s\n", title.c_str());
-            Status folded = store->save_if_journal_large();
+            Status folded = format::finish_command(*store);
             return folded ? ok : report(folded.error());
           }};
 }

@@ -9,6 +9,7 @@
 #include "cli/frames2d_verbs.hpp"
 #include "cli/interop_verbs.hpp"
 #include "cli/stroke_options.hpp"
+#include "format/command_run.hpp"
 #include "format/document_store.hpp"
 #include "format/frame_images.hpp"
 #include "format/image_io.hpp"
@@ -16,6 +17,7 @@
 #include "ops/evaluate_2d.hpp"
 #include "ops/mask_edit.hpp"
 #include "ops/mask_overlay.hpp"
+#include "ops/command_requests.hpp"
 #include "ops/project_masks.hpp"
 
 namespace sm::cli {
@@ -60,6 +62,11 @@ struct ProjectionArgs {
   algo::ContourAlignmentOptions alignment;
 };
 
+ops::ProjectFlags project_flags(const ProjectionArgs& a, bool align, std::vector<std::size_t> frames) {
+  return {std::move(frames), align, a.depth_test, a.filter, a.no_local_shape, a.no_continuity, a.no_smoothness,
+          a.no_edge_gate, a.alignment};
+}
+
 void add_projection_options(CLI::App& cmd, ProjectionArgs& a, bool terms) {
   cmd.add_option("--frames", a.frames, "Frames by position: '0,5,10-20' (default: all)");
   cmd.add_flag("--depth-test", a.depth_test, "Drop pixels the sensor depth disagrees with (0.2 m + 1 % of depth)");
@@ -78,21 +85,9 @@ void add_projection_options(CLI::App& cmd, ProjectionArgs& a, bool terms) {
 }
 
 Result<ops::ProjectRequest> projection_request(const ProjectionArgs& a, bool align) {
-  ops::ProjectRequest r;
   auto frames = parse_frames(a.frames);
   if (!frames) return frames.error();
-  r.frames = *frames;
-  r.depth_test = a.depth_test;
-  r.agreement_filter = a.filter;
-  r.align = align;
-  r.alignment = a.alignment;
-  r.alignment.local_shape = !a.no_local_shape;
-  r.alignment.continuity = !a.no_continuity;
-  r.alignment.smoothness = !a.no_smoothness;
-  r.alignment.edge_gate = !a.no_edge_gate;
-  if (auto problem = r.validate(); !problem.empty()) return Error(ErrorCode::invalid_argument, problem);
-  if (auto problem = r.alignment.validate(); !problem.empty()) return Error(ErrorCode::invalid_argument, problem);
-  return r;
+  return ops::project_request(project_flags(a, align, *frames));
 }
 
 // "  frame 10/58" on stderr every tenth frame and at the end, unless --quiet.
@@ -102,9 +97,7 @@ ops::FrameProgress frame_progress(const GlobalOptions& options) {
   };
 }
 
-std::filesystem::path folder_of(const std::string& document) {
-  return std::filesystem::absolute(document).lexically_normal().parent_path();
-}
+std::filesystem::path folder_of(const std::string& document) { return format::document_folder(document); }
 
 }  // namespace
 
@@ -119,17 +112,11 @@ Verb add_project(CLI::App& app, const GlobalOptions& options) {
   return {cmd, [args, document, align, &options]() -> VerbResult {
             auto request = projection_request(*args, *align);
             if (!request) return report(request.error());
-            const std::string title = std::string(*align ? "Project and align" : "Project") + " regions into frames";
             Progress projecting(options, "projecting " + *document + " (" + request->describe() + ")");
             ops::ProjectReport result;
-            const VerbResult code = record_change(*document, options, title, [&](ops::ChangeBuilder& b) -> Result<std::string> {
-              auto r = ops::project_masks(b, *request, format::frame_image_source(folder_of(*document), b.document()),
-                                          frame_progress(options));
-              if (!r) return r.error();
-              result = *r;
-              return std::to_string(r->frames) + " frame masks" +
-                     (*align ? " (" + std::to_string(r->contours) + " contours aligned)" : std::string());
-            });
+            const VerbResult code = record_change(
+                *document, options,
+                format::project_command(*document, *request, frame_progress(options), result));
             if (code == ok) {
               char detail[96];
               std::snprintf(detail, sizeof detail, "%.1f ms a frame", 1e3 * result.seconds / static_cast<double>(std::max<std::size_t>(result.frames, 1)));

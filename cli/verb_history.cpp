@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "cli/cli_support.hpp"
+#include "format/command_run.hpp"
 #include "format/document_store.hpp"
 #include "format/oplog.hpp"
 #include "format/report_json.hpp"
@@ -35,7 +36,7 @@ VerbResult step(const std::string& path, const GlobalOptions& options, bool undo
   auto done = undo ? store->undo(change_meta(options, "")) : store->redo(change_meta(options, ""));
   if (!done) return report(done.error());
   std::printf("%s\n", (*done)->title.c_str());
-  Status folded = store->save_if_journal_large();
+  Status folded = format::finish_command(*store);
   return folded ? ok : report(folded.error());
 }
 

@@ -75,19 +75,15 @@ Verb add_labels(CLI::App& app, const GlobalOptions& options) {
                             label.scannet_id ? std::to_string(*label.scannet_id).c_str() : "-", label.name.c_str());
               return ok;
             }
-            if (create->parsed())
-              return record_change(args->document, options, "Create label " + args->name,
-                                   [&](ops::ChangeBuilder& b) -> Result<std::string> {
-                                     ops::LabelSpec spec{args->name, std::nullopt, args->nyu40, args->scannet};
-                                     if (!args->color.empty()) {
-                                       auto c = parse_color(args->color);
-                                       if (!c) return c.error();
-                                       spec.color = *c;
-                                     }
-                                     auto id = ops::create_label(b, spec);
-                                     if (!id) return id.error();
-                                     return "created label " + args->name + " (" + model::id_to_hex(raw(*id)) + ")";
-                                   });
+            if (create->parsed()) {
+              ops::LabelSpec spec{args->name, std::nullopt, args->nyu40, args->scannet};
+              if (!args->color.empty()) {
+                auto c = parse_color(args->color);
+                if (!c) return report(c.error());
+                spec.color = *c;
+              }
+              return record_change(args->document, options, ops::create_label_command(std::move(spec)));
+            }
             if (load->parsed()) {
               auto table = format::read_label_table(args->table);
               if (!table) return report(table.error());

@@ -6,19 +6,12 @@
 #include "cli/stroke_options.hpp"
 #include "format/document_store.hpp"
 #include "format/report_json.hpp"
-#include "ops/label_set.hpp"
-#include "ops/refine.hpp"
+#include "ops/refine_commands.hpp"
 #include "ops/region_table.hpp"
 
 namespace sm::cli {
 
 namespace {
-
-std::string hex_list(const std::vector<ops::RegionId>& ids) {
-  std::string out;
-  for (const auto id : ids) out += (out.empty() ? "" : ", ") + region_hex(id);
-  return out;
-}
 
 struct RefineArgs {
   std::string document;
@@ -31,12 +24,19 @@ struct RefineArgs {
   bool has_note = false, clear = false, json = false, members = false;
 };
 
-// The regions a command acts on: listed ids, else those under the stroke.
-Result<std::vector<ops::RegionId>> chosen_regions(const model::Document& doc, const RefineArgs& a) {
-  if (!a.regions.empty()) return parse_region_ids(a.regions);
+// What merge and label act on: listed ids, else the stroke (its options checked here).
+Result<ops::RegionChoice> region_choice(const RefineArgs& a) {
+  ops::RegionChoice choice;
+  if (!a.regions.empty()) {
+    auto ids = parse_region_ids(a.regions);
+    if (!ids) return ids.error();
+    choice.regions = *ids;
+    return choice;
+  }
   auto stroke = a.stroke.stroke();
   if (!stroke) return stroke.error();
-  return ops::stroke_regions(doc, *stroke);
+  choice.stroke = *stroke;
+  return choice;
 }
 
 }  // namespace
@@ -86,13 +86,9 @@ Verb add_merge(CLI::App& app, const GlobalOptions& options) {
               documents.insert(documents.end(), args->regions.begin(), args->regions.end());
               return merge_documents(documents, args->output, args->prefer, args->force, args->json, options);
             }
-            return record_change(args->document, options, "Merge regions", [&](ops::ChangeBuilder& b) -> Result<std::string> {
-              auto regions = chosen_regions(b.document(), *args);
-              if (!regions) return regions.error();
-              auto target = ops::merge_regions(b, *regions);
-              if (!target) return target.error();
-              return "merged " + hex_list(*regions) + " into " + region_hex(*target);
-            });
+            auto choice = region_choice(*args);
+            if (!choice) return report(choice.error());
+            return record_change(args->document, options, ops::merge_command(std::move(*choice)));
           }};
 }
 
@@ -103,22 +99,14 @@ Verb add_extract(CLI::App& app, const GlobalOptions& options) {
   cmd->add_option("--supervertices", args->supervertices, "Supervertex indices (instead of a stroke)")->delimiter(',');
   args->stroke.add_to(*cmd);
   return {cmd, [args, &options]() -> VerbResult {
-            return record_change(args->document, options, "Extract", [&](ops::ChangeBuilder& b) -> Result<std::string> {
-              std::vector<model::SupervertexIndex> chosen(args->supervertices.begin(), args->supervertices.end());
-              if (chosen.empty()) {
-                auto stroke = args->stroke.stroke();
-                if (!stroke) return stroke.error();
-                auto under = ops::stroke_supervertices(b.document(), *stroke);
-                if (!under) return under.error();
-                chosen = *under;
-              }
-              const auto from = chosen.empty() || chosen[0] >= b.document().supervertex_count()
-                                    ? ops::RegionId::none
-                                    : b.document().region_of(chosen[0]);
-              auto id = ops::extract_supervertices(b, chosen);
-              if (!id) return id.error();
-              return "extracted " + std::to_string(chosen.size()) + " supervertices of " + region_hex(from) + " as " + region_hex(*id);
-            });
+            std::optional<ops::Stroke> stroke;
+            if (args->supervertices.empty()) {
+              auto given = args->stroke.stroke();
+              if (!given) return report(given.error());
+              stroke = *given;
+            }
+            return record_change(args->document, options,
+                                 ops::extract_command({args->supervertices.begin(), args->supervertices.end()}, stroke));
           }};
 }
 
@@ -132,28 +120,16 @@ Verb add_split(CLI::App& app, const GlobalOptions& options) {
   args->stroke.add_to(*cmd);
   cmd->add_option("--gamma", args->gamma, "Potts weight of the split's MRF (default 0.05)");
   return {cmd, [args, &options]() -> VerbResult {
-            return record_change(args->document, options, "Split region", [&](ops::ChangeBuilder& b) -> Result<std::string> {
-              ops::SplitRequest request;
-              request.gamma = args->gamma;
-              if (!args->supervertices.empty()) {
-                request.first = args->supervertices[0];
-                request.last = args->supervertices[1];
-              } else {
-                auto stroke = args->stroke.stroke();
-                if (!stroke) return stroke.error();
-                auto vertices = ops::stroke_vertices(b.document(), *stroke);
-                if (!vertices) return vertices.error();
-                if (!b.document().is_segmented())
-                  return Error(ErrorCode::precondition, "the document is not segmented (run segment first)");
-                const auto& seg = *b.document().segmentation();
-                request.first = seg.supervertex_of(vertices->front());
-                request.last = seg.supervertex_of(vertices->back());
-              }
-              auto r = ops::split_region(b, request);
-              if (!r) return r.error();
-              return "split " + region_hex(r->region) + " (" + std::to_string(r->supervertices) + " supervertices) into it and " +
-                     hex_list(r->created);
-            });
+            std::optional<std::pair<model::SupervertexIndex, model::SupervertexIndex>> ends;
+            std::optional<ops::Stroke> stroke;
+            if (!args->supervertices.empty()) {
+              ends.emplace(args->supervertices[0], args->supervertices[1]);
+            } else {
+              auto given = args->stroke.stroke();
+              if (!given) return report(given.error());
+              stroke = *given;
+            }
+            return record_change(args->document, options, ops::split_command(ends, stroke, args->gamma));
           }};
 }
 
@@ -167,23 +143,11 @@ Verb add_label(CLI::App& app, const GlobalOptions& options) {
   cmd->add_flag("--clear", args->clear, "Remove the label instead");
   args->stroke.add_to(*cmd);
   return {cmd, [args, &options]() -> VerbResult {
-            if (args->clear == !args->label.empty())
-              return report(Error(ErrorCode::invalid_argument, "give a label, or --clear, not both"));
-            return record_change(args->document, options, args->clear ? "Clear label" : "Label " + args->label,
-                                 [&](ops::ChangeBuilder& b) -> Result<std::string> {
-                                   auto regions = chosen_regions(b.document(), *args);
-                                   if (!regions) return regions.error();
-                                   ops::LabelId label = ops::LabelId::none;
-                                   if (!args->clear) {
-                                     auto found = ops::find_label(b.document(), args->label);
-                                     if (!found) return found.error();
-                                     label = *found;
-                                   }
-                                   for (const auto r : *regions)
-                                     SM_TRY(ops::label_region(b, r, label, args->has_note ? std::optional(args->note) : std::nullopt));
-                                   return (args->clear ? "cleared the label of " : "labelled " ) + hex_list(*regions) +
-                                          (args->clear ? "" : " " + args->label);
-                                 });
+            auto choice = region_choice(*args);
+            if (!choice) return report(choice.error());
+            return record_change(args->document, options,
+                                 ops::label_command(std::move(*choice), args->label,
+                                                    args->has_note ? std::optional(args->note) : std::nullopt, args->clear));
           }};
 }
 

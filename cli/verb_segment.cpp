@@ -5,7 +5,9 @@
 #include "cli/cli_support.hpp"
 #include "cli/search_verbs.hpp"
 #include "cli/frames2d_verbs.hpp"
+#include "format/command_run.hpp"
 #include "format/document_store.hpp"
+#include "ops/command_requests.hpp"
 #include "ops/effort.hpp"
 #include "ops/evaluate.hpp"
 #include "ops/segment.hpp"
@@ -65,22 +67,15 @@ Verb add_segment(CLI::App& app, const GlobalOptions& options) {
   cmd->add_option("--gamma", args->gamma, "Potts weight of the MRF grouping (default 0.5)");
   cmd->add_flag("--no-regions", args->no_regions, "Stop at supervertices: one region each");
   return {cmd, [args, &options]() -> VerbResult {
-            ops::SegmentRequest request;
-            request.graph = args->mode == "scannet" ? algo::GraphSegmentationOptions::scannet()
-                                                    : algo::GraphSegmentationOptions::paper();
-            if (args->k) request.graph.k = *args->k;
-            if (args->min_size) request.graph.min_size = *args->min_size;
-            if (args->smoothing) request.graph.smoothing = *args->smoothing;
-            request.mrf.gamma = args->gamma;
-            request.group_regions = !args->no_regions;
-            if (auto problem = request.validate(); !problem.empty())
-              return report(Error(ErrorCode::invalid_argument, problem, "segment"));
+            const ops::SegmentFlags flags{args->mode, args->k, args->smoothing, args->min_size, args->gamma, args->no_regions};
+            auto request = ops::segment_request(flags);
+            if (!request) return report(request.error());
             auto store = format::DocumentStore::open(args->document, format::OpenMode::write);
             if (!store) return report(store.error());
-            Progress segmenting(options, "segmenting " + args->document + " (" + request.describe() + ")");
+            Progress segmenting(options, "segmenting " + args->document + " (" + request->describe() + ")");
             ops::SegmentReport result;
-            auto done = store->edit(change_meta(options, "Segment (" + args->mode + ")"), [&](ops::ChangeBuilder& b) -> Status {
-              auto r = ops::segment(b, request);
+            auto done = store->edit(change_meta(options, ops::segment_title(flags)), [&](ops::ChangeBuilder& b) -> Status {
+              auto r = ops::segment(b, *request);
               if (!r) return r.error();
               result = *r;
               return {};
@@ -91,7 +86,7 @@ Verb add_segment(CLI::App& app, const GlobalOptions& options) {
                           result.graph_seconds, result.regions, result.mrf_seconds);
             segmenting.done(detail);
             std::printf("%zu supervertices, %zu regions\n", result.supervertices, result.regions);
-            Status folded = store->save_if_journal_large();
+            Status folded = format::finish_command(*store);
             return folded ? ok : report(folded.error());
           }};
 }

@@ -12,6 +12,7 @@ add_library(sm_format STATIC
   # -- native document file and journal --
   array_codec.cpp
   capnp_codec.cpp
+  command_run.cpp
   container.cpp
   document_file.cpp
   document_store.cpp

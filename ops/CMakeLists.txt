@@ -5,6 +5,7 @@ add_library(sm_ops STATIC
   blame.cpp
   change.cpp
   change_builder.cpp
+  command_requests.cpp
   generate.cpp
   diff.cpp
   effort.cpp
@@ -18,6 +19,7 @@ add_library(sm_ops STATIC
   inverse.cpp
   op.cpp
   refine.cpp
+  refine_commands.cpp
   reconstruct.cpp
   correspondences.cpp
   region_table.cpp

@@ -10,6 +10,8 @@ packages=(
   libwxgtk3.2-dev libepoxy-dev xvfb xauth mesa-utils libgl1-mesa-dri imagemagick
   # the dataset tests start a single-node Slurm cluster (spec/dataset.md, DS-33)
   munge slurmctld slurmd slurm-client
+  # the Python module (python/, docs/python.md), its tests, and its pip install into a venv
+  pybind11-dev python3-dev python3-numpy python3-pytest python3-venv python3-pip python3-setuptools python3-wheel
 )
 sudo_if_needed() { if [ "$(id -u)" -eq 0 ]; then "$@"; else sudo "$@"; fi; }
 missing=()

@@ -148,3 +148,18 @@ sm_test_suite(sm_frames_cli_tests cli/test_cli_frames2d.cpp)
 target_link_libraries(sm_frames_cli_tests PRIVATE sm_format nlohmann_json::nlohmann_json)
 target_compile_definitions(sm_frames_cli_tests PRIVATE SM_CLI_PATH="$<TARGET_FILE:scenemark>")
 add_dependencies(sm_frames_cli_tests scenemark)
+
+# The Python module (python/, docs/python.md): its pytest suite, one ctest per file, run with the
+# interpreter the module was built for; and the pip install of the source tree into a venv.
+if(SM_BUILD_PYTHON)
+  foreach(suite document edit errors pipeline docs)
+    add_test(NAME python.${suite}
+             COMMAND ${SM_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python/test_${suite}.py)
+    set_tests_properties(python.${suite} PROPERTIES ENVIRONMENT
+                         "PYTHONPATH=${PROJECT_BINARY_DIR}/python;SCENEMARK_CLI=$<TARGET_FILE:scenemark>;PYTHONDONTWRITEBYTECODE=1")
+  endforeach()
+  add_test(NAME python.pip_installs_the_source_tree_into_a_venv_offline
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/python/pip_install_check.sh ${SM_PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}
+                   ${PROJECT_BINARY_DIR})
+  set_tests_properties(python.pip_installs_the_source_tree_into_a_venv_offline PROPERTIES RUN_SERIAL TRUE)
+endif()

@@ -5,15 +5,17 @@
 #   format     → model, ops, Cap'n Proto, zstd, OpenMesh IO, JSON
 #   dataset    → ops, format, algorithms' image composition (spec/dataset.md, DS-1)
 #   cli, app   → ops, format (app also wxWidgets; cli also dataset)
+#   python     → ops, format (pybind11)
 # Only ops/ and format/ may use model/document_editor.hpp (the document's mutators).
 set(rules
-  "algorithms|^(model|ops|format|cli|app)/|^wx/|^capnp/|^kj/|^zstd|^nlohmann/"
-  "model|^(ops|format|algorithms|cli|app)/|^OpenMesh/|^capnp/|^kj/|^opencv2/|^ceres/|^zstd|^nlohmann/|^wx/"
-  "ops|^(format|cli|app)/|^OpenMesh/|^capnp/|^kj/|^opencv2/|^zstd|^nlohmann/|^wx/"
-  "format|^(cli|app|dataset)/|^wx/"
-  "dataset|^(cli|app)/|^model/document_editor|^OpenMesh/|^capnp/|^kj/|^opencv2/|^ceres/|^zstd|^nlohmann/|^wx/"
-  "cli|^algorithms/|^model/document_editor|^OpenMesh/|^capnp/|^kj/|^opencv2/|^ceres/|^zstd|^wx/"
-  "app|^algorithms/|^model/document_editor|^OpenMesh/|^capnp/|^kj/|^opencv2/|^ceres/|^zstd"
+  "algorithms|^(model|ops|format|cli|app|python)/|^wx/|^capnp/|^kj/|^zstd|^nlohmann/"
+  "model|^(ops|format|algorithms|cli|app|python)/|^OpenMesh/|^capnp/|^kj/|^opencv2/|^ceres/|^zstd|^nlohmann/|^wx/"
+  "ops|^(format|cli|app|python)/|^OpenMesh/|^capnp/|^kj/|^opencv2/|^zstd|^nlohmann/|^wx/"
+  "format|^(cli|app|dataset|python)/|^wx/"
+  "dataset|^(cli|app|python)/|^model/document_editor|^OpenMesh/|^capnp/|^kj/|^opencv2/|^ceres/|^zstd|^nlohmann/|^wx/"
+  "cli|^algorithms/|^python/|^model/document_editor|^OpenMesh/|^capnp/|^kj/|^opencv2/|^ceres/|^zstd|^wx/"
+  "app|^algorithms/|^python/|^model/document_editor|^OpenMesh/|^capnp/|^kj/|^opencv2/|^ceres/|^zstd"
+  "python|^algorithms/|^(cli|app|dataset)/|^model/document_editor|^OpenMesh/|^capnp/|^kj/|^opencv2/|^ceres/|^zstd|^nlohmann/|^wx/"
 )
 set(violations "")
 foreach(rule IN LISTS rules)
