@@ -159,7 +159,7 @@ if(SM_BUILD_PYTHON)
                          "PYTHONPATH=${PROJECT_BINARY_DIR}/python;SCENEMARK_CLI=$<TARGET_FILE:scenemark>;PYTHONDONTWRITEBYTECODE=1")
   endforeach()
   add_test(NAME python.pip_installs_the_source_tree_into_a_venv_offline
-           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/python/pip_install_check.sh ${SM_PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}
+           COMMAND ${PROJECT_SOURCE_DIR}/python/pip_install_check.sh ${SM_PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}
                    ${PROJECT_BINARY_DIR})
   set_tests_properties(python.pip_installs_the_source_tree_into_a_venv_offline PROPERTIES RUN_SERIAL TRUE)
 endif()
