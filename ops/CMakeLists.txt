@@ -7,6 +7,7 @@ add_library(sm_ops STATIC
   change.cpp
   carry_labels.cpp
   change_builder.cpp
+  command_requests.cpp
   generate.cpp
   diff.cpp
   effort.cpp
@@ -20,6 +21,7 @@ add_library(sm_ops STATIC
   inverse.cpp
   op.cpp
   refine.cpp
+  refine_commands.cpp
   reconstruct.cpp
   correspondences.cpp
   region_table.cpp
