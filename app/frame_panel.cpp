@@ -1,6 +1,7 @@
 #include "app/frame_panel.hpp"
 
 #include <wx/dcbuffer.h>
+#include <wx/dirdlg.h>
 #include <wx/image.h>
 #include <wx/sizer.h>
 
@@ -55,7 +56,10 @@ FramePanel::FramePanel(wxWindow* parent, DocumentSession& session, FramePanelHoo
   project_ = new wxButton(this, wxID_ANY, "Project", wxDefaultPosition, wxDefaultSize, wxBU_EXACTFIT);
   project_->SetToolTip("Compute every frame's mask in the background (one change)");
   projection->Add(method_, 0, wxALIGN_CENTER_VERTICAL | wxRIGHT, 4);
-  projection->Add(project_, 0, wxALIGN_CENTER_VERTICAL);
+  projection->Add(project_, 0, wxALIGN_CENTER_VERTICAL | wxRIGHT, 4);
+  relink_ = new wxButton(this, wxID_ANY, "Images…", wxDefaultPosition, wxDefaultSize, wxBU_EXACTFIT);
+  relink_->SetToolTip("The frames' images are elsewhere (a copied document): choose the folder they are in (one change)");
+  projection->Add(relink_, 0, wxALIGN_CENTER_VERTICAL);
   sizer->Add(projection, 0, wxLEFT | wxRIGHT, 4);
 
   auto* progress = new wxBoxSizer(wxHORIZONTAL);
@@ -89,6 +93,12 @@ FramePanel::FramePanel(wxWindow* parent, DocumentSession& session, FramePanelHoo
   previous->Bind(wxEVT_BUTTON, [this](wxCommandEvent&) { step(-1); });
   next->Bind(wxEVT_BUTTON, [this](wxCommandEvent&) { step(1); });
   project_->Bind(wxEVT_BUTTON, [this](wxCommandEvent&) { start_projection(); });
+  relink_->Bind(wxEVT_BUTTON, [this](wxCommandEvent&) {
+    wxDirDialog dialog(this, "The folder the frames' images are in",
+                       wxString::FromUTF8(format::frame_image_folder(session_.folder(), session_.document()).string()),
+                       wxDD_DEFAULT_STYLE | wxDD_DIR_MUST_EXIST);
+    if (dialog.ShowModal() == wxID_OK) relink_images(std::filesystem::path(dialog.GetPath().utf8_string()));
+  });
   cancel_->Bind(wxEVT_BUTTON, [this](wxCommandEvent&) { cancel_projection(); });
   show_mask_->Bind(wxEVT_CHECKBOX, [this](wxCommandEvent&) {
     make_overlay();
@@ -150,7 +160,7 @@ void FramePanel::load() {
   if (f.color_image.empty()) {
     problem_ = "this frame has no colour image";
   } else {
-    auto rgb = format::read_image(session_.folder() / f.color_image);
+    auto rgb = format::read_image(format::frame_image_folder(session_.folder(), session_.document()) / f.color_image);
     if (!rgb) problem_ = rgb.error().what();
     else rgb_ = std::move(*rgb);
   }
@@ -231,11 +241,26 @@ void FramePanel::set_brush(bool on) {
   refresh_controls();
 }
 
+void FramePanel::relink_images(const std::filesystem::path& images) {
+  if (!session_.is_open()) return;
+  const std::string title = "Relink frame images to " + images.string();  // the CLI's title
+  Status s = session_.edit(title, [&](ops::ChangeBuilder& b) -> Status {
+    auto root = format::relinked_image_root(session_.folder(), images, b.document());
+    if (!root) return root.error();
+    return b.set_metadata(format::kImageRootKey, *root);
+  });
+  if (!s) return hooks_.failed("Cannot relink the frames' images", s.error());
+  load();
+  canvas_->Refresh();
+  if (hooks_.status) hooks_.status(title);
+}
+
 void FramePanel::set_aligned(bool aligned) { method_->SetSelection(aligned ? 1 : 0); }
 
 void FramePanel::refresh_controls() {
   const bool frames = session_.is_open() && !session_.document().frames().empty();
   project_->Enable(frames && !projecting());
+  relink_->Enable(frames && !projecting());
   method_->Enable(!projecting());
   cancel_->Enable(projecting());
   brush_->Enable(frames);

@@ -23,6 +23,8 @@
 #include <memory>
 #include <optional>
 
+#include <filesystem>
+
 #include "app/background_job.hpp"
 #include "app/document_session.hpp"
 #include "ops/change.hpp"
@@ -59,6 +61,9 @@ class FramePanel : public wxPanel {
   wxWindow& canvas() { return *canvas_; }
   // Paints (or erases) a brush stroke through image pixels, as a drag on the canvas does.
   void paint(const std::vector<algo::PixelPoint>& path);
+  // Points the frames at their image folder again, as `scenemark frames relink` does (FR2D-51):
+  // one change; a folder that lacks a frame's image is an error dialog and records nothing.
+  void relink_images(const std::filesystem::path& images);
 
  private:
   struct Outcome;
@@ -80,7 +85,7 @@ class FramePanel : public wxPanel {
   FramePanelHooks hooks_;
   wxStaticText* caption_ = nullptr;
   wxWindow* canvas_ = nullptr;
-  wxButton *project_ = nullptr, *cancel_ = nullptr;
+  wxButton *project_ = nullptr, *cancel_ = nullptr, *relink_ = nullptr;
   wxRadioBox* method_ = nullptr;
   wxCheckBox *show_mask_ = nullptr, *erase_ = nullptr;
   wxToggleButton* brush_ = nullptr;

@@ -146,9 +146,15 @@ void MainFrame::opened() {
   else
     status("Opened " + session_.path().filename().string());
   report_import_warnings();
-  if (!journal.problem.empty())
-    show_error(this, "The journal of " + session_.path().filename().string() + " ends early",
-               Error(ErrorCode::corrupt_data, journal.problem));
+  // What was found beside the document (FMT-41, FMT-45 … FMT-47): a damaged journal (recovered
+  // and set aside), temporaries of interrupted saves, a journal set aside by a new document.
+  const auto notices = journal.notices();
+  if (!notices.empty()) {
+    std::string text;
+    for (const auto& line : notices) text += (text.empty() ? "" : "\n") + line;
+    show_error(this, "Found beside " + session_.path().filename().string(),
+               Error(journal.problem.empty() ? ErrorCode::precondition : ErrorCode::corrupt_data, text));
+  }
 }
 
 void MainFrame::report_import_warnings() {

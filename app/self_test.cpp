@@ -337,6 +337,12 @@ SelfTest::Step SelfTest::run(const std::string& line) {
     return waiting(accepted ? have == n : have >= n,
                    std::to_string(n) + (accepted ? " accepted proposals" : " proposals") + " (have " + std::to_string(have) + ")");
   }
+  if (command == "relink-images") {
+    // After this step returns: a refused relink opens a modal error dialog, which the next
+    // step (expect-error) closes as a user would.
+    frame_.frames().CallAfter([this, images = arg] { frame_.frames().relink_images(images); });
+    return Step::next;
+  }
   if (command == "projection") {
     if (arg != "projected" && arg != "aligned") return fail("projection wants projected or aligned"), Step::failed;
     frame_.frames().set_aligned(arg == "aligned");

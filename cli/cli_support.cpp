@@ -57,9 +57,28 @@ void Progress::done(const std::string& detail) {
   std::fprintf(stderr, "%s: done in %.2f s%s%s\n", what_.c_str(), seconds, detail.empty() ? "" : ", ", detail.c_str());
 }
 
+void warn_about(const format::DocumentStore& store) {
+  for (const auto& line : store.journal_report().notices()) std::fprintf(stderr, "scenemark: warning: %s\n", line.c_str());
+}
+
+Result<format::DocumentStore> open_document(const std::string& document, format::OpenMode mode) {
+  auto store = format::DocumentStore::open(document, mode);
+  if (store) warn_about(*store);
+  return store;
+}
+
+VerbResult finish_edit(format::DocumentStore& store, const std::optional<Error>& failure) {
+  Status folded = store.journaled_changes() > 0 ? store.save() : Status{};
+  if (failure) {
+    if (!folded) std::fprintf(stderr, "scenemark: error: %s\n", folded.error().what().c_str());
+    return report(*failure);
+  }
+  return folded ? ok : report(folded.error());
+}
+
 VerbResult record_change(const std::string& document, const GlobalOptions& options, const std::string& title,
                          const std::function<Result<std::string>(ops::ChangeBuilder&)>& edit) {
-  auto store = format::DocumentStore::open(document, format::OpenMode::write);
+  auto store = open_document(document, format::OpenMode::write);
   if (!store) return report(store.error());
   std::string said;
   bool unchanged = false;
@@ -77,8 +96,7 @@ VerbResult record_change(const std::string& document, const GlobalOptions& optio
   }
   if (!done) return report(done.error());
   std::printf("%s (change %zu: %zu ops)\n", said.c_str(), store->history().changes().size() - 1, (*done)->ops.size());
-  Status folded = store->save_if_journal_large();
-  return folded ? ok : report(folded.error());
+  return finish_edit(*store);
 }
 
 VerbResult create_document(const std::string& output, bool force, const GlobalOptions& options,
@@ -87,6 +105,7 @@ VerbResult create_document(const std::string& output, bool force, const GlobalOp
   Progress writing(options, "writing " + output);
   auto store = format::create_document(output, std::move(mesh), change_meta(options, title), edit, force);
   if (!store) return report(store.error());
+  warn_about(*store);
   writing.done();
   return ok;
 }

@@ -5,8 +5,10 @@
 #include <CLI/CLI.hpp>
 
 #include <chrono>
+#include <optional>
 #include <string>
 
+#include "format/document_store.hpp"
 #include "ops/change.hpp"
 #include "ops/change_builder.hpp"
 
@@ -51,6 +53,17 @@ class Progress {
   std::string what_;
   std::chrono::steady_clock::time_point start_;
 };
+
+// Opens a document (FMT-40 …), telling the user on stderr what was found beside it: a damaged
+// journal (recovered, or set aside by a writer), temporaries of interrupted saves (FMT-47).
+Result<format::DocumentStore> open_document(const std::string& document, format::OpenMode mode);
+// Prints the store's findings as "scenemark: warning: …" lines (also after create).
+void warn_about(const format::DocumentStore& store);
+
+// Ends a verb that edited `store`: folds the journal into the file, so the document is one
+// whole file again when the command returns (spec/cli.md CLI-20: `cp doc.smk` copies the edit).
+// `failure` is the verb's own error, reported after the fold (which keeps what was committed).
+VerbResult finish_edit(format::DocumentStore& store, const std::optional<Error>& failure = std::nullopt);
 
 // Opens `document` for writing and records what `edit` adds as one change titled `title`. `edit`
 // returns the line that tells the user what it did; it is printed with the change it made

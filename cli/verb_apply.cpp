@@ -26,7 +26,7 @@ Verb add_apply(CLI::App& app, const GlobalOptions& options) {
             if (!in) return report(Error(ErrorCode::io, "cannot open " + args->changes));
             auto changes = format::read_oplog(in);
             if (!changes) return report(changes.error().within(args->changes));
-            auto store = format::DocumentStore::open(args->document, format::OpenMode::write);
+            auto store = open_document(args->document, format::OpenMode::write);
             if (!store) return report(store.error());
 
             // Scripts may leave id and parent nil: a fresh id, and the head it lands on.
@@ -49,10 +49,9 @@ Verb add_apply(CLI::App& app, const GlobalOptions& options) {
             }
             for (auto& c : *changes) {
               auto committed = store->commit(std::move(c));
-              if (!committed) return report(committed.error());
+              if (!committed) return finish_edit(*store, committed.error());
             }
-            Status folded = store->save_if_journal_large();
-            if (!folded) return report(folded.error());
+            if (int folded = finish_edit(*store); folded != ok) return folded;
             std::printf("applied %zu change%s\n", changes->size(), changes->size() == 1 ? "" : "s");
             return ok;
           }};

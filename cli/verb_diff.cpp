@@ -67,9 +67,9 @@ Verb add_diff(CLI::App& app, const GlobalOptions&) {
   cmd->add_flag("--json", args->json, "Print one JSON object");
   cmd->add_flag("-v,--verbose", args->verbose, "List the supervertices moved");
   return {cmd, [args]() -> VerbResult {
-            auto a = format::DocumentStore::open(args->a, format::OpenMode::read);
+            auto a = open_document(args->a, format::OpenMode::read);
             if (!a) return report(a.error());
-            auto b = format::DocumentStore::open(args->b, format::OpenMode::read);
+            auto b = open_document(args->b, format::OpenMode::read);
             if (!b) return report(b.error());
             auto d = ops::diff(a->history(), b->history());
             if (!d) return report(d.error());
@@ -88,7 +88,7 @@ Verb add_blame(CLI::App& app, const GlobalOptions&) {
   cmd->add_option("--region", args->region, "Only this region (16 hex digits)");
   cmd->add_flag("--json", args->json, "Print a JSON array");
   return {cmd, [args]() -> VerbResult {
-            auto store = format::DocumentStore::open(args->document, format::OpenMode::read);
+            auto store = open_document(args->document, format::OpenMode::read);
             if (!store) return report(store.error());
             auto lines = ops::blame(store->history());
             if (!args->region.empty()) {
@@ -113,7 +113,7 @@ VerbResult merge_documents(const std::vector<std::string>& documents, const std:
     return report(Error(ErrorCode::invalid_argument, "merge -o takes OURS THEIRS or BASE OURS THEIRS"));
   std::vector<format::DocumentStore> stores;
   for (const auto& path : documents) {
-    auto s = format::DocumentStore::open(path, format::OpenMode::read);
+    auto s = open_document(path, format::OpenMode::read);
     if (!s) return report(s.error());
     stores.push_back(std::move(*s));
   }

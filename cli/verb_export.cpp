@@ -28,7 +28,7 @@ Verb add_export(CLI::App& app, const GlobalOptions& options) {
   return {cmd, [forms, args, &options]() -> VerbResult {
             for (const auto& form : forms)
               if (form.command->parsed()) return form.run();
-            auto store = format::DocumentStore::open(args->document, format::OpenMode::read);
+            auto store = open_document(args->document, format::OpenMode::read);
             if (!store) return report(store.error());
             const auto& doc = store->history().current();
             const auto colors = ops::vertex_colors(doc, *ops::parse_color_by(args->color_by));

@@ -1,10 +1,13 @@
 // scenemark frames add DOC --trajectory FILE --format redwood|tum|scannet|plain [intrinsics]:
 // camera frames from a trajectory, recorded as one change (spec/interop.md, IO-50 …).
+// scenemark frames relink DOC --images DIR: the frames read their images from DIR again
+// (spec/frames2d.md FR2D-51).
 #include <cstdio>
 
 #include "cli/interop_verbs.hpp"
 #include "format/camera_poses.hpp"
 #include "format/document_store.hpp"
+#include "format/frame_images.hpp"
 
 namespace sm::cli {
 
@@ -14,6 +17,10 @@ struct FramesArgs {
   std::string document, trajectory, format = "redwood", color, depth;
   IntrinsicsArgs intrinsics;
   bool strict = false;
+};
+
+struct RelinkArgs {
+  std::string document, images;
 };
 
 // "color/{:06}.png" with frame 42 → "color/000042.png"; "{}" without padding.
@@ -48,7 +55,26 @@ Verb add_frames(CLI::App& app, const GlobalOptions& options) {
   add->add_option("--color", args->color, "Colour image path per frame, relative to the document: 'color/{:06}.png'");
   add->add_option("--depth", args->depth, "Depth image path per frame: 'depth/{}.png' ({} is the frame number)");
   add->add_flag("--strict", args->strict, "Treat every warning (a skipped frame) as an error");
-  return {cmd, [args, &options]() -> VerbResult {
+
+  auto relink_args = std::make_shared<RelinkArgs>();
+  CLI::App* relink = cmd->add_subcommand(
+      "relink", "Point the frames at their image folder again (a copied or moved document), as one change");
+  relink->add_option("document", relink_args->document, "Document (.smk)")->required();
+  relink->add_option("--images", relink_args->images, "The folder the frames' image paths start from (the scan's folder)")
+      ->required();
+  auto run_relink = [relink_args, &options]() -> VerbResult {
+    const auto folder = std::filesystem::absolute(relink_args->document).lexically_normal().parent_path();
+    return record_change(relink_args->document, options, "Relink frame images to " + relink_args->images,
+                         [&](ops::ChangeBuilder& b) -> Result<std::string> {
+                           auto root = format::relinked_image_root(folder, relink_args->images, b.document());
+                           if (!root) return root.error();
+                           SM_TRY(b.set_metadata(format::kImageRootKey, *root));
+                           return std::to_string(b.document().frames().size()) + " frames now read their images from " +
+                                  (root->has_value() ? **root : std::string("the document's folder"));
+                         });
+  };
+
+  auto run_add = [args, &options]() -> VerbResult {
             for (const auto* pattern : {&args->color, &args->depth})
               if (!expand(*pattern, 0)) {
                 std::fprintf(stderr, "scenemark: error: the image pattern '%s' needs one {} or {:0N}\n", pattern->c_str());
@@ -61,7 +87,7 @@ Verb add_frames(CLI::App& app, const GlobalOptions& options) {
             if (int stop = report_warnings(trajectory->warnings, args->strict); stop != ok) return stop;
             if (trajectory->frames.empty()) return report(Error(ErrorCode::invalid_argument, args->trajectory + " holds no frame"));
 
-            auto store = format::DocumentStore::open(args->document, format::OpenMode::write);
+            auto store = open_document(args->document, format::OpenMode::write);
             if (!store) return report(store.error());
             const std::string title = "Add " + std::to_string(trajectory->frames.size()) + " frames from " +
                                       std::filesystem::path(args->trajectory).filename().string();
@@ -80,9 +106,9 @@ Verb add_frames(CLI::App& app, const GlobalOptions& options) {
             });
             if (!recorded) return report(recorded.error());
             if (!options.quiet) std::fprintf(stderr, "%s\n", title.c_str());
-            Status folded = store->save_if_journal_large();
-            return folded ? ok : report(folded.error());
-          }};
+            return finish_edit(*store);
+          };
+  return {cmd, [relink, run_add, run_relink]() -> VerbResult { return relink->parsed() ? run_relink() : run_add(); }};
 }
 
 }  // namespace sm::cli

@@ -195,7 +195,7 @@ Verb add_mask(CLI::App& app, const GlobalOptions& options) {
                 return std::to_string(*n) + " pixels of frame " + std::to_string(args->frame) + (args->erase ? " erased" : " painted");
               });
             }
-            auto store = format::DocumentStore::open(args->document, format::OpenMode::read);
+            auto store = open_document(args->document, format::OpenMode::read);
             if (!store) return report(store.error());
             const auto& doc = store->history().current();
             ops::OverlayRequest request;
@@ -204,7 +204,8 @@ Verb add_mask(CLI::App& app, const GlobalOptions& options) {
             request.opacity = args->opacity;
             algo::RgbImage color;
             if (args->frame < doc.frames().size() && !doc.frames()[args->frame].color_image.empty()) {
-              auto read = format::read_image(folder_of(args->document) / doc.frames()[args->frame].color_image);
+              auto read = format::read_image(format::frame_image_folder(folder_of(args->document), doc) /
+                                             doc.frames()[args->frame].color_image);
               if (!read) return report(read.error().within("frame " + std::to_string(args->frame)));
               color = std::move(*read);
             }
@@ -234,7 +235,7 @@ Verb add_export_masks(CLI::App& exporter, const GlobalOptions& options) {
   return {cmd, [args, &options]() -> VerbResult {
             auto table = read_optional_label_table(args->tsv);
             if (!table) return report(table.error());
-            auto store = format::DocumentStore::open(args->document, format::OpenMode::read);
+            auto store = open_document(args->document, format::OpenMode::read);
             if (!store) return report(store.error());
             format::MaskExportOptions o;
             o.packing = args->packing == "scenenn" ? format::MaskPacking::scenenn : format::MaskPacking::scannet;
@@ -270,7 +271,7 @@ Verb add_eval_oce2d(CLI::App& eval, const GlobalOptions& options) {
   return {cmd, [args, &options]() -> VerbResult {
             auto request = projection_request(args->projection, false);
             if (!request) return report(request.error());
-            auto store = format::DocumentStore::open(args->document, format::OpenMode::read);
+            auto store = open_document(args->document, format::OpenMode::read);
             if (!store) return report(store.error());
             if (!std::filesystem::is_directory(args->truth))
               return report(Error(ErrorCode::not_found, args->truth + " is not a folder"));

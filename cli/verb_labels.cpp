@@ -62,7 +62,7 @@ Verb add_labels(CLI::App& app, const GlobalOptions& options) {
 
   return {cmd, [=, &options]() -> VerbResult {
             if (list->parsed()) {
-              auto store = format::DocumentStore::open(args->document, format::OpenMode::read);
+              auto store = open_document(args->document, format::OpenMode::read);
               if (!store) return report(store.error());
               const auto& doc = store->history().current();
               if (args->json) {

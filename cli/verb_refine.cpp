@@ -48,7 +48,7 @@ Verb add_regions(CLI::App& app, const GlobalOptions&) {
   cmd->add_flag("--json", args->json, "Print a JSON array");
   cmd->add_flag("--members", args->members, "With --json: each region's supervertex indices");
   return {cmd, [args]() -> VerbResult {
-            auto store = format::DocumentStore::open(args->document, format::OpenMode::read);
+            auto store = open_document(args->document, format::OpenMode::read);
             if (!store) return report(store.error());
             const auto rows = ops::region_rows(store->history().current(), args->members);
             if (args->json) {

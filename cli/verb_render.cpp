@@ -26,7 +26,7 @@ Verb add_render(CLI::App& app, const GlobalOptions& options) {
   return {cmd, [args, &options]() -> VerbResult {
             auto view = ops::RenderView::parse(args->view);
             if (!view) return report(view.error());
-            auto store = format::DocumentStore::open(args->document, format::OpenMode::read);
+            auto store = open_document(args->document, format::OpenMode::read);
             if (!store) return report(store.error());
             ops::RenderRequest request;
             request.color_by = *ops::parse_color_by(args->color_by);

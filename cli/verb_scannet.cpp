@@ -56,7 +56,7 @@ Verb add_export_scannet(CLI::App& exporter, const GlobalOptions& options) {
   return {cmd, [args, &options]() -> VerbResult {
             auto table = read_optional_label_table(args->tsv);
             if (!table) return report(table.error());
-            auto store = format::DocumentStore::open(args->document, format::OpenMode::read);
+            auto store = open_document(args->document, format::OpenMode::read);
             if (!store) return report(store.error());
             format::ScannetExportOptions o;
             o.scene = args->scene;

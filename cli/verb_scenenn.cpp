@@ -60,7 +60,7 @@ Verb add_export_scenenn(CLI::App& exporter, const GlobalOptions& options) {
   cmd->add_option("--scene", args->scene, "Scene id for the file names (default: metadata scene_id, else 'scene')");
   cmd->add_flag("-f,--force", args->force, "Replace the folder if it exists");
   return {cmd, [args, &options]() -> VerbResult {
-            auto store = format::DocumentStore::open(args->document, format::OpenMode::read);
+            auto store = open_document(args->document, format::OpenMode::read);
             if (!store) return report(store.error());
             Progress writing(options, "writing " + args->output);
             auto written = format::write_scenenn_scene(args->output, store->history().current(), {args->scene, args->force});

@@ -132,7 +132,7 @@ VerbResult run_search(const SearchArgs& a, const GlobalOptions& options) {
   };
 
   if (!a.accept) {
-    auto store = format::DocumentStore::open(a.document, format::OpenMode::read);
+    auto store = open_document(a.document, format::OpenMode::read);
     if (!store) return report(store.error());
     const model::Document& doc = store->history().current();
     auto found = find(doc);
@@ -228,9 +228,9 @@ CLI::App* add_eval_search(CLI::App& eval, const GlobalOptions& options, std::fun
   cmd->add_flag("--json", args->json, "Print one JSON object");
   args->search.add_to(*cmd);
   run = [args, &options]() -> VerbResult {
-    auto doc = format::DocumentStore::open(args->document, format::OpenMode::read);
+    auto doc = open_document(args->document, format::OpenMode::read);
     if (!doc) return report(doc.error());
-    auto truth = format::DocumentStore::open(args->truth, format::OpenMode::read);
+    auto truth = open_document(args->truth, format::OpenMode::read);
     if (!truth) return report(truth.error());
     ops::SearchEvaluationRequest request;
     request.options = args->search.search;

@@ -26,9 +26,9 @@ struct OceArgs {
   unsigned boundary_tolerance = 0;
 };
 VerbResult run_effort(const OceArgs& args) {
-  auto doc = format::DocumentStore::open(args.document, format::OpenMode::read);
+  auto doc = open_document(args.document, format::OpenMode::read);
   if (!doc) return report(doc.error());
-  auto truth = format::DocumentStore::open(args.truth, format::OpenMode::read);
+  auto truth = open_document(args.truth, format::OpenMode::read);
   if (!truth) return report(truth.error());
   auto r = ops::simulate_annotation(doc->history().current(), truth->history().current());
   if (!r) return report(r.error());
@@ -75,7 +75,7 @@ Verb add_segment(CLI::App& app, const GlobalOptions& options) {
             request.group_regions = !args->no_regions;
             if (auto problem = request.validate(); !problem.empty())
               return report(Error(ErrorCode::invalid_argument, problem, "segment"));
-            auto store = format::DocumentStore::open(args->document, format::OpenMode::write);
+            auto store = open_document(args->document, format::OpenMode::write);
             if (!store) return report(store.error());
             Progress segmenting(options, "segmenting " + args->document + " (" + request.describe() + ")");
             ops::SegmentReport result;
@@ -91,8 +91,7 @@ Verb add_segment(CLI::App& app, const GlobalOptions& options) {
                           result.graph_seconds, result.regions, result.mrf_seconds);
             segmenting.done(detail);
             std::printf("%zu supervertices, %zu regions\n", result.supervertices, result.regions);
-            Status folded = store->save_if_journal_large();
-            return folded ? ok : report(folded.error());
+            return finish_edit(*store);
           }};
 }
 
@@ -122,9 +121,9 @@ Verb add_eval(CLI::App& app, const GlobalOptions& options) {
             if (effort->parsed()) return run_effort(*effort_args);
             if (search->parsed()) return (*run_search)();
             if (oce2d.command->parsed()) return oce2d.run();
-            auto doc = format::DocumentStore::open(args->document, format::OpenMode::read);
+            auto doc = open_document(args->document, format::OpenMode::read);
             if (!doc) return report(doc.error());
-            auto truth = format::DocumentStore::open(args->truth, format::OpenMode::read);
+            auto truth = open_document(args->truth, format::OpenMode::read);
             if (!truth) return report(truth.error());
             ops::OceRequest request;
             request.level = args->level == "supervertex" ? ops::Level::supervertex : ops::Level::region;

@@ -19,7 +19,7 @@ Verb add_replay(CLI::App& app, const GlobalOptions& options) {
   CLI::App* cmd = app.add_subcommand("replay", "Rebuild the document from its base and compare content hashes");
   cmd->add_option("document", args->document, "Document (.smk)")->required();
   return {cmd, [args, &options]() -> VerbResult {
-            auto store = format::DocumentStore::open(args->document, format::OpenMode::read);
+            auto store = open_document(args->document, format::OpenMode::read);
             if (!store) return report(store.error());
             const auto& h = store->history();
             Progress replaying(options, "replaying " + std::to_string(h.version()) + " changes");

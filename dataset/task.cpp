@@ -128,7 +128,7 @@ Status gather_chunks(const fs::path& work, const format::DatasetPlan& plan, cons
     if (!bytes) return bytes.error();
     auto journal = format::decode_journal(std::as_bytes(std::span(bytes->data(), bytes->size())));
     if (!journal) return journal.error();
-    if (journal->torn_at || journal->changes.size() != 1)
+    if (journal->torn_at || !journal->header_problem.empty() || journal->changes.size() != 1)
       return Error(ErrorCode::corrupt_data, "does not hold exactly one whole change" +
                                                 (journal->torn_reason.empty() ? "" : ": " + journal->torn_reason), file.string());
     if (journal->base_head != context.document->head())

@@ -13,6 +13,12 @@ namespace {
 
 Error bad(const std::string& what) { return Error(ErrorCode::corrupt_data, what); }
 
+// Text with its length (FMT-14): Cap'n Proto's conversion from std::string goes through
+// c_str() and would cut the text at its first NUL byte; whatever a document holds is saved whole.
+kj::StringPtr text(const std::string& s) { return kj::StringPtr(s.c_str(), s.size()); }
+// …and read back with its length, the same way.
+std::string str(capnp::Text::Reader t) { return std::string(t.begin(), t.size()); }
+
 std::span<const std::byte> bytes_of(capnp::Data::Reader d) {
   return {reinterpret_cast<const std::byte*>(d.begin()), d.size()};
 }
@@ -49,7 +55,7 @@ model::Uuid decode_uuid(schema::Uuid::Reader in) { return {in.getHi(), in.getLo(
 
 void encode_label(schema::Label::Builder out, const model::Label& l) {
   out.setId(raw(l.id));
-  out.setName(l.name);
+  out.setName(text(l.name));
   out.setColor(pack(l.color));
   out.setNyu40(l.nyu40_id.value_or(-1));
   out.setScannet(l.scannet_id.value_or(-1));
@@ -57,7 +63,7 @@ void encode_label(schema::Label::Builder out, const model::Label& l) {
 model::Label decode_label(schema::Label::Reader in) {
   model::Label l;
   l.id = LabelId{in.getId()};
-  l.name = in.getName();
+  l.name = str(in.getName());
   l.color = unpack(in.getColor());
   if (in.getNyu40() >= 0) l.nyu40_id = in.getNyu40();
   if (in.getScannet() >= 0) l.scannet_id = in.getScannet();
@@ -67,10 +73,10 @@ model::Label decode_label(schema::Label::Reader in) {
 void encode_region(schema::RegionRecord::Builder out, const model::RegionRecord& r) {
   out.setId(raw(r.id));
   out.setLabel(raw(r.annotation.label));
-  out.setNote(r.annotation.note);
+  out.setNote(text(r.annotation.note));
 }
 model::RegionRecord decode_region(schema::RegionRecord::Reader in) {
-  return {RegionId{in.getId()}, {LabelId{in.getLabel()}, in.getNote()}};
+  return {RegionId{in.getId()}, {LabelId{in.getLabel()}, str(in.getNote())}};
 }
 
 void encode_frame(schema::Frame::Builder out, const model::Frame& f) {
@@ -84,8 +90,8 @@ void encode_frame(schema::Frame::Builder out, const model::Frame& f) {
   auto m = out.initCameraToWorld(16);
   for (unsigned r = 0; r < 4; ++r)
     for (unsigned c = 0; c < 4; ++c) m.set(r * 4 + c, f.camera_to_world(r, c));
-  out.setColorImage(f.color_image);
-  out.setDepthImage(f.depth_image);
+  out.setColorImage(text(f.color_image));
+  out.setDepthImage(text(f.depth_image));
   out.setTimestamp(f.timestamp);
 }
 Result<model::Frame> decode_frame(schema::Frame::Reader in) {
@@ -96,8 +102,8 @@ Result<model::Frame> decode_frame(schema::Frame::Reader in) {
   if (m.size() != 16) return bad("frame " + model::id_to_hex(raw(f.id)) + " has a pose of " + std::to_string(m.size()) + " values");
   for (unsigned r = 0; r < 4; ++r)
     for (unsigned c = 0; c < 4; ++c) f.camera_to_world(r, c) = m[r * 4 + c];
-  f.color_image = in.getColorImage();
-  f.depth_image = in.getDepthImage();
+  f.color_image = str(in.getColorImage());
+  f.depth_image = str(in.getDepthImage());
   f.timestamp = in.getTimestamp();
   return f;
 }
@@ -127,7 +133,8 @@ void encode_mask(schema::Mask::Builder out, FrameId frame, const model::Mask& m)
   auto tiles = out.initTiles(static_cast<unsigned>(m.tile_count()));
   for (std::size_t i = 0; i < m.tile_count(); ++i) encode_tile(tiles[static_cast<unsigned>(i)], *m.tile(i));
 }
-Result<model::Mask> decode_mask(schema::Mask::Reader in) {
+Result<model::Mask> decode_mask(schema::Mask::Reader in, DecodeBudget& budget) {
+  SM_TRY(budget.take(in.getTiles().size(), "mask tiles"));
   std::vector<model::Mask::TilePtr> tiles;
   tiles.reserve(in.getTiles().size());
   for (auto t : in.getTiles()) {
@@ -144,19 +151,19 @@ void encode_optional_mask(schema::OptionalMask::Builder out, FrameId frame, cons
   out.setPresent(m.has_value());
   if (m) encode_mask(out.initMask(), frame, *m);
 }
-Result<std::optional<model::Mask>> decode_optional_mask(schema::OptionalMask::Reader in) {
+Result<std::optional<model::Mask>> decode_optional_mask(schema::OptionalMask::Reader in, DecodeBudget& budget) {
   if (!in.getPresent()) return std::optional<model::Mask>{};
-  auto m = decode_mask(in.getMask());
+  auto m = decode_mask(in.getMask(), budget);
   if (!m) return m.error();
   return std::optional<model::Mask>(std::move(*m));
 }
 
 void encode_optional_text(schema::OptionalText::Builder out, const std::optional<std::string>& t) {
   out.setPresent(t.has_value());
-  if (t) out.setValue(*t);
+  if (t) out.setValue(text(*t));
 }
 std::optional<std::string> decode_optional_text(schema::OptionalText::Reader in) {
-  return in.getPresent() ? std::optional<std::string>(in.getValue()) : std::nullopt;
+  return in.getPresent() ? std::optional<std::string>(str(in.getValue())) : std::nullopt;
 }
 void encode_optional_int(schema::OptionalInt::Builder out, const std::optional<int>& v) {
   out.setPresent(v.has_value());
@@ -173,7 +180,8 @@ void encode_hierarchy(schema::Hierarchy::Builder out, const ops::SegmentationSta
   auto regions = out.initRegions(static_cast<unsigned>(s.regions.size()));
   for (std::size_t i = 0; i < s.regions.size(); ++i) encode_region(regions[static_cast<unsigned>(i)], s.regions[i]);
 }
-Result<ops::SegmentationState> decode_hierarchy(schema::Hierarchy::Reader in, const Segmentations& segmentations) {
+Result<ops::SegmentationState> decode_hierarchy(schema::Hierarchy::Reader in, const Segmentations& segmentations,
+                                               DecodeBudget& budget) {
   ops::SegmentationState s;
   const std::int32_t index = in.getSegmentation();
   if (index >= 0) {
@@ -186,6 +194,8 @@ Result<ops::SegmentationState> decode_hierarchy(schema::Hierarchy::Reader in, co
   auto regions_of = decode_std_vector<RegionId>(in.getRegionOfSupervertex(), "region of supervertex");
   if (!regions_of) return regions_of.error();
   s.region_of_supervertex = std::move(*regions_of);
+  SM_TRY(budget.take(in.getRegions().size(), "regions"));
+  s.regions.reserve(in.getRegions().size());
   for (auto r : in.getRegions()) s.regions.push_back(decode_region(r));
   return s;
 }
@@ -216,16 +226,16 @@ struct OpEncoder {
   void operator()(const ops::SetRegionNote& op) {
     auto g = out.initSetRegionNote();
     g.setRegion(raw(op.region));
-    g.setBefore(op.before);
-    g.setAfter(op.after);
+    g.setBefore(text(op.before));
+    g.setAfter(text(op.after));
   }
   void operator()(const ops::CreateLabel& op) { encode_label(out.initCreateLabel(), op.label); }
   void operator()(const ops::DeleteLabel& op) { encode_label(out.initDeleteLabel(), op.label); }
   void operator()(const ops::RenameLabel& op) {
     auto g = out.initRenameLabel();
     g.setLabel(raw(op.label));
-    g.setBefore(op.before);
-    g.setAfter(op.after);
+    g.setBefore(text(op.before));
+    g.setAfter(text(op.after));
   }
   void operator()(const ops::RecolorLabel& op) {
     auto g = out.initRecolorLabel();
@@ -270,20 +280,20 @@ struct OpEncoder {
   }
   void operator()(const ops::SetMetadata& op) {
     auto g = out.initSetMetadata();
-    g.setKey(op.key);
+    g.setKey(text(op.key));
     encode_optional_text(g.initBefore(), op.before);
     encode_optional_text(g.initAfter(), op.after);
   }
 };
 
-Result<ops::Op> decode_op(schema::Op::Reader in, const Segmentations& segmentations) {
+Result<ops::Op> decode_op(schema::Op::Reader in, const Segmentations& segmentations, DecodeBudget& budget) {
   using W = schema::Op::Which;
   switch (in.which()) {
     case W::REPLACE_SEGMENTATION: {
       auto g = in.getReplaceSegmentation();
-      auto before = decode_hierarchy(g.getBefore(), segmentations);
+      auto before = decode_hierarchy(g.getBefore(), segmentations, budget);
       if (!before) return before.error();
-      auto after = decode_hierarchy(g.getAfter(), segmentations);
+      auto after = decode_hierarchy(g.getAfter(), segmentations, budget);
       if (!after) return after.error();
       return ops::Op(ops::ReplaceSegmentation{std::move(*before), std::move(*after)});
     }
@@ -305,13 +315,13 @@ Result<ops::Op> decode_op(schema::Op::Reader in, const Segmentations& segmentati
     }
     case W::SET_REGION_NOTE: {
       auto g = in.getSetRegionNote();
-      return ops::Op(ops::SetRegionNote{RegionId{g.getRegion()}, g.getBefore(), g.getAfter()});
+      return ops::Op(ops::SetRegionNote{RegionId{g.getRegion()}, str(g.getBefore()), str(g.getAfter())});
     }
     case W::CREATE_LABEL: return ops::Op(ops::CreateLabel{decode_label(in.getCreateLabel())});
     case W::DELETE_LABEL: return ops::Op(ops::DeleteLabel{decode_label(in.getDeleteLabel())});
     case W::RENAME_LABEL: {
       auto g = in.getRenameLabel();
-      return ops::Op(ops::RenameLabel{LabelId{g.getLabel()}, g.getBefore(), g.getAfter()});
+      return ops::Op(ops::RenameLabel{LabelId{g.getLabel()}, str(g.getBefore()), str(g.getAfter())});
     }
     case W::RECOLOR_LABEL: {
       auto g = in.getRecolorLabel();
@@ -337,15 +347,16 @@ Result<ops::Op> decode_op(schema::Op::Reader in, const Segmentations& segmentati
     }
     case W::SET_MASK: {
       auto g = in.getSetMask();
-      auto before = decode_optional_mask(g.getBefore());
+      auto before = decode_optional_mask(g.getBefore(), budget);
       if (!before) return before.error();
-      auto after = decode_optional_mask(g.getAfter());
+      auto after = decode_optional_mask(g.getAfter(), budget);
       if (!after) return after.error();
       return ops::Op(ops::SetMask{FrameId{g.getFrame()}, std::move(*before), std::move(*after)});
     }
     case W::PAINT_MASK: {
       auto g = in.getPaintMask();
       ops::PaintMask op{FrameId{g.getFrame()}, {}};
+      SM_TRY(budget.take(g.getEdits().size(), "mask edits"));
       for (auto e : g.getEdits()) {
         auto before = decode_tile(e.getBefore());
         if (!before) return before.error();
@@ -357,13 +368,22 @@ Result<ops::Op> decode_op(schema::Op::Reader in, const Segmentations& segmentati
     }
     case W::SET_METADATA: {
       auto g = in.getSetMetadata();
-      return ops::Op(ops::SetMetadata{g.getKey(), decode_optional_text(g.getBefore()), decode_optional_text(g.getAfter())});
+      return ops::Op(ops::SetMetadata{str(g.getKey()), decode_optional_text(g.getBefore()), decode_optional_text(g.getAfter())});
     }
   }
   return bad("unknown op kind " + std::to_string(static_cast<unsigned>(in.which())));
 }
 
 }  // namespace
+
+Status DecodeBudget::take(std::uint64_t elements, const char* what) {
+  if (elements > left_)
+    return bad(std::string("the ") + what + " take the file past its budget of " +
+               std::to_string(kFloor + kPerFileByte * file_bytes_) + " list elements for " + std::to_string(file_bytes_) +
+               " bytes (FMT-7)");
+  left_ -= elements;
+  return {};
+}
 
 std::int32_t SegmentationTable::index_of(const std::shared_ptr<const model::Segmentation>& s) {
   if (!s) return -1;
@@ -414,11 +434,15 @@ void encode_segmentations(schema::Segmentations::Builder out, const Segmentation
   }
 }
 
-Result<Segmentations> decode_segmentations(schema::Segmentations::Reader in) {
+Result<Segmentations> decode_segmentations(schema::Segmentations::Reader in, std::optional<std::size_t> vertex_count,
+                                           DecodeBudget& budget) {
   Segmentations out;
+  SM_TRY(budget.take(in.getItems().size(), "segmentations"));
   unsigned i = 0;
   for (auto item : in.getItems()) {
     const std::string what = "segmentation " + std::to_string(i++);
+    if (vertex_count && item.getCount() != *vertex_count)
+      return bad(what + " covers " + std::to_string(item.getCount()) + " vertices, the mesh has " + std::to_string(*vertex_count));
     auto sv = decode_vector<model::SupervertexIndex>(item, 1, what);
     if (!sv) return sv.error();
     auto seg = model::Segmentation::create(std::move(*sv));
@@ -441,20 +465,24 @@ void encode_state(schema::State::Builder out, const model::Document& doc, Segmen
   auto md = out.initMetadata(static_cast<unsigned>(doc.metadata().size()));
   i = 0;
   for (const auto& [k, v] : doc.metadata()) {
-    md[i].setKey(k);
-    md[i++].setValue(v);
+    md[i].setKey(text(k));
+    md[i++].setValue(text(v));
   }
 }
 
 Result<model::Document> decode_state(schema::State::Reader in, std::shared_ptr<const model::Mesh> mesh,
-                                     const Segmentations& segmentations) {
+                                     const Segmentations& segmentations, DecodeBudget& budget) {
   model::DocumentParts parts;
   parts.mesh = std::move(mesh);
-  auto h = decode_hierarchy(in.getHierarchy(), segmentations);
+  auto h = decode_hierarchy(in.getHierarchy(), segmentations, budget);
   if (!h) return h.error();
   parts.segmentation = h->segmentation;
   parts.region_of_supervertex = std::move(h->region_of_supervertex);
   parts.regions = std::move(h->regions);
+  SM_TRY(budget.take(in.getLabels().size(), "labels"));
+  SM_TRY(budget.take(in.getFrames().size(), "frames"));
+  SM_TRY(budget.take(in.getMasks().size(), "masks"));
+  SM_TRY(budget.take(in.getMetadata().size(), "metadata"));
   for (auto l : in.getLabels()) parts.labels.push_back(decode_label(l));
   for (auto f : in.getFrames()) {
     auto frame = decode_frame(f);
@@ -462,11 +490,11 @@ Result<model::Document> decode_state(schema::State::Reader in, std::shared_ptr<c
     parts.frames.push_back(std::move(*frame));
   }
   for (auto m : in.getMasks()) {
-    auto mask = decode_mask(m);
+    auto mask = decode_mask(m, budget);
     if (!mask) return mask.error();
     parts.masks.emplace_back(FrameId{m.getFrame()}, std::move(*mask));
   }
-  for (auto e : in.getMetadata()) parts.metadata[e.getKey()] = e.getValue();
+  for (auto e : in.getMetadata()) parts.metadata[str(e.getKey())] = str(e.getValue());
   auto doc = model::Document::assemble(std::move(parts));
   if (!doc) return Error(ErrorCode::corrupt_data, doc.error().message, doc.error().context);
   return doc;
@@ -475,10 +503,10 @@ Result<model::Document> decode_state(schema::State::Reader in, std::shared_ptr<c
 void encode_change(schema::Change::Builder out, const ops::Change& c, SegmentationTable& table) {
   encode_uuid(out.initId(), c.id);
   encode_uuid(out.initParent(), c.parent);
-  out.setAuthor(c.author);
+  out.setAuthor(text(c.author));
   out.setTimeMs(c.time_ms);
-  out.setTitle(c.title);
-  out.setGesture(c.gesture);
+  out.setTitle(text(c.title));
+  out.setGesture(text(c.gesture));
   auto undoes = out.initUndoes(static_cast<unsigned>(c.undoes.size()));
   for (std::size_t i = 0; i < c.undoes.size(); ++i) encode_uuid(undoes[static_cast<unsigned>(i)], c.undoes[i]);
   auto ops_list = out.initOps(static_cast<unsigned>(c.ops.size()));
@@ -490,18 +518,19 @@ void encode_change(schema::Change::Builder out, const ops::Change& c, Segmentati
   }
 }
 
-Result<ops::Change> decode_change(schema::Change::Reader in, const Segmentations& segmentations) {
+Result<ops::Change> decode_change(schema::Change::Reader in, const Segmentations& segmentations, DecodeBudget& budget) {
+  SM_TRY(budget.take(in.getUndoes().size() + in.getOps().size() + in.getMerged().size(), "ops of a change"));
   ops::Change c;
   c.id = decode_uuid(in.getId());
   c.parent = decode_uuid(in.getParent());
-  c.author = in.getAuthor();
+  c.author = str(in.getAuthor());
   c.time_ms = in.getTimeMs();
-  c.title = in.getTitle();
-  c.gesture = in.getGesture();
+  c.title = str(in.getTitle());
+  c.gesture = str(in.getGesture());
   for (auto u : in.getUndoes()) c.undoes.push_back(decode_uuid(u));
   unsigned i = 0;
   for (auto op : in.getOps()) {
-    auto decoded = decode_op(op, segmentations);
+    auto decoded = decode_op(op, segmentations, budget);
     if (!decoded) return decoded.error().within("op " + std::to_string(i));
     c.ops.push_back(std::move(*decoded));
     ++i;
@@ -509,7 +538,7 @@ Result<ops::Change> decode_change(schema::Change::Reader in, const Segmentations
   if (in.hasMergeParent()) c.merge_parent = decode_uuid(in.getMergeParent());
   unsigned k = 0;
   for (auto m : in.getMerged()) {
-    auto decoded = decode_change(m, segmentations);
+    auto decoded = decode_change(m, segmentations, budget);
     if (!decoded) return decoded.error().within("merged change " + std::to_string(k));
     c.merged.push_back(std::move(*decoded));
     ++k;

@@ -5,10 +5,12 @@
 #include <capnp/message.h>
 
 #include <memory>
+#include <optional>
 #include <unordered_map>
 #include <vector>
 
 #include "format/array_codec.hpp"
+#include "format/decode_budget.hpp"
 #include "ops/change.hpp"
 #include "scenemark.capnp.h"
 
@@ -28,6 +30,7 @@ class SegmentationTable {
 
 using Segmentations = std::vector<std::shared_ptr<const model::Segmentation>>;
 
+
 void encode_array_field(schema::Array::Builder out, const void* data, std::size_t count, std::size_t element_size,
                         ArrayCodec codec);
 
@@ -35,15 +38,17 @@ void encode_mesh(schema::Mesh::Builder out, const model::Mesh& mesh);
 Result<std::shared_ptr<const model::Mesh>> decode_mesh(schema::Mesh::Reader in);
 
 void encode_segmentations(schema::Segmentations::Builder out, const Segmentations& items);
-Result<Segmentations> decode_segmentations(schema::Segmentations::Reader in);
+// Every segmentation must cover `vertex_count` vertices (FMT-7), the ones no state uses too.
+Result<Segmentations> decode_segmentations(schema::Segmentations::Reader in, std::optional<std::size_t> vertex_count,
+                                           DecodeBudget& budget);
 
 // A document's state without its mesh.
 void encode_state(schema::State::Builder out, const model::Document& doc, SegmentationTable& table);
 Result<model::Document> decode_state(schema::State::Reader in, std::shared_ptr<const model::Mesh> mesh,
-                                     const Segmentations& segmentations);
+                                     const Segmentations& segmentations, DecodeBudget& budget);
 
 void encode_change(schema::Change::Builder out, const ops::Change& change, SegmentationTable& table);
-Result<ops::Change> decode_change(schema::Change::Reader in, const Segmentations& segmentations);
+Result<ops::Change> decode_change(schema::Change::Reader in, const Segmentations& segmentations, DecodeBudget& budget);
 
 // Reader options for a message of `words` words: the traversal limit follows the real size
 // (Cap'n Proto's 64 MiB default fails on large scans), the nesting limit stays small.

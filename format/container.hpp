@@ -4,8 +4,10 @@
 // what the sections hold.
 
 #include <cstdint>
+#include <new>
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "model/error.hpp"
@@ -26,12 +28,47 @@ struct SectionInput {
   std::span<const std::byte> stored = {};
 };
 
+// Huge-page memory whose elements are left uninitialised: a decompression buffer's pages are
+// touched only as zstd writes them, so a frame that claims more than it holds costs no more
+// memory than it really decodes to (FMT-6).
+template <typename T>
+struct UninitializedAllocator : model::HugePageAllocator<T> {
+  using value_type = T;
+  template <typename U>
+  struct rebind {
+    using other = UninitializedAllocator<U>;
+  };
+  UninitializedAllocator() = default;
+  template <typename U>
+  UninitializedAllocator(const UninitializedAllocator<U>&) noexcept {}
+  template <typename U>
+  void construct(U* p) noexcept {
+    ::new (static_cast<void*>(p)) U;
+  }
+  template <typename U, typename... Args>
+  void construct(U* p, Args&&... args) {
+    ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+  }
+};
+
+// One entry of the section table (FMT-1), checked against the file (FMT-5).
+struct SectionEntry {
+  std::uint32_t kind = 0, compression = 0;
+  std::uint64_t offset = 0, stored_size = 0, raw_size = 0;
+};
+
+struct SectionTable {
+  std::uint32_t version = 0;
+  std::vector<SectionEntry> entries;  // in table order; kinds unique
+  const SectionEntry* find(SectionKind kind) const;
+};
+
 // A decompressed section: 8-byte aligned words, as Cap'n Proto reads them.
 struct Section {
   std::uint32_t kind = 0;
   std::uint64_t file_offset = 0;  // where its stored bytes start, for error messages
   std::uint64_t stored_size = 0;  // how many bytes the file stores them in
-  model::HugeVector<std::uint64_t> words;
+  std::vector<std::uint64_t, UninitializedAllocator<std::uint64_t>> words;
   std::size_t size = 0;  // bytes of `words` that are data
 };
 
@@ -43,9 +80,12 @@ struct ContainerOptions {
 // Serialises the sections into one file image.
 Result<std::vector<std::byte>> write_container(std::span<const SectionInput> sections, const ContainerOptions& options);
 
-// Parses and checks header, table, checksums and sizes, and decompresses every known section.
-// Any damage is an Error naming the section and the file offset; nothing is allocated beyond
-// what the file's size justifies (FMT-4).
+// Parses and checks header, table, every section's checksum and the sizes (FMT-4, FMT-5,
+// FMT-6), decompressing nothing. Any damage is an Error naming the section and the file offset.
+Result<SectionTable> read_section_table(std::span<const std::byte> file);
+// Decompresses one section of a table read_section_table accepted (FMT-6: only when needed).
+Result<Section> read_section(std::span<const std::byte> file, const SectionEntry& entry);
+// The table and every known section, decompressed (tools and fuzzers; documents use the two above).
 Result<std::vector<Section>> read_container(std::span<const std::byte> file);
 
 // The format version of a file read_container accepted.

@@ -22,12 +22,6 @@ std::vector<std::byte> to_bytes(capnp::MessageBuilder& message) {
                                 reinterpret_cast<const std::byte*>(bytes.end()));
 }
 
-const Section* find(const std::vector<Section>& sections, SectionKind kind) {
-  for (const auto& s : sections)
-    if (s.kind == static_cast<std::uint32_t>(kind)) return &s;
-  return nullptr;
-}
-
 std::string where(const Section& s) {
   return std::string("section ") + section_name(s.kind) + " at offset " + std::to_string(s.file_offset);
 }
@@ -69,52 +63,78 @@ Result<std::vector<std::byte>> encode_document(const ops::History& history, cons
   // A mesh read from a file is written back as the file stored it (FMT-22).
   const auto stored_mesh = stored_mesh_section(history.current().mesh());
   if (!stored_mesh) encode_mesh(mesh_msg.initRoot<schema::Mesh>(), history.current().mesh());
-  encode_segmentations(segmentations_msg.initRoot<schema::Segmentations>(), table.items());
+  // So is the segmentations section while the table holds the segmentations it decoded to (FMT-23).
+  const auto stored_segmentations = stored_segmentations_section(table.items());
+  if (!stored_segmentations) encode_segmentations(segmentations_msg.initRoot<schema::Segmentations>(), table.items());
 
-  const auto mesh = stored_mesh ? std::vector<std::byte>{} : to_bytes(mesh_msg), segmentations = to_bytes(segmentations_msg),
+  const auto mesh = stored_mesh ? std::vector<std::byte>{} : to_bytes(mesh_msg),
+             segmentations = stored_segmentations ? std::vector<std::byte>{} : to_bytes(segmentations_msg),
              current = to_bytes(current_msg), changes = to_bytes(history_msg);
-  const SectionInput sections[] = {{SectionKind::mesh, mesh, stored_mesh ? std::span<const std::byte>(*stored_mesh) : std::span<const std::byte>{}},
-                                   {SectionKind::segmentations, segmentations},
+  auto stored_span = [](const std::shared_ptr<const std::vector<std::byte>>& s) {
+    return s ? std::span<const std::byte>(*s) : std::span<const std::byte>{};
+  };
+  const SectionInput sections[] = {{SectionKind::mesh, mesh, stored_span(stored_mesh)},
+                                   {SectionKind::segmentations, segmentations, stored_span(stored_segmentations)},
                                    {SectionKind::current, current},
                                    {SectionKind::history, changes}};
   return write_container(sections, {options.compression_level, options.threads});
 }
 
 Result<ops::History> decode_document(std::span<const std::byte> file) {
-  auto sections = read_container(file);
-  if (!sections) return sections.error();
-  const Section* mesh_s = find(*sections, SectionKind::mesh);
-  const Section* seg_s = find(*sections, SectionKind::segmentations);
-  const Section* current_s = find(*sections, SectionKind::current);
-  const Section* history_s = find(*sections, SectionKind::history);
-  for (auto [s, name] : {std::pair{mesh_s, "mesh"}, {seg_s, "segmentations"}, {current_s, "current"}, {history_s, "history"}})
-    if (!s) return Error(ErrorCode::corrupt_data, std::string("the ") + name + " section is missing", "section table");
+  auto table = read_section_table(file);
+  if (!table) return table.error();
+  for (auto kind : {SectionKind::mesh, SectionKind::segmentations, SectionKind::current, SectionKind::history})
+    if (!table->find(kind))
+      return Error(ErrorCode::corrupt_data, std::string("the ") + section_name(std::uint32_t(kind)) + " section is missing",
+                   "section table");
+  // FMT-6: each section is decompressed when its turn comes and its buffer dropped once decoded.
+  auto section = [&](SectionKind kind) { return read_section(file, *table->find(kind)); };
+  DecodeBudget budget(file.size());  // FMT-7
 
-  auto mesh = decode_section<schema::Mesh>(*mesh_s, [](schema::Mesh::Reader r) { return decode_mesh(r); });
-  if (!mesh) return mesh.error();
-  if (container_version(file) == kFormatVersion)
-    remember_stored_mesh(*mesh, file.subspan(mesh_s->file_offset, mesh_s->stored_size));
-  auto segmentations = decode_section<schema::Segmentations>(
-      *seg_s, [](schema::Segmentations::Reader r) { return decode_segmentations(r); });
-  if (!segmentations) return segmentations.error();
-
-  auto current = decode_section<schema::Current>(*current_s, [&](schema::Current::Reader r) -> Result<model::Document> {
-    auto doc = decode_state(r.getState(), *mesh, *segmentations);
-    if (doc && doc->content_hash() != r.getContentHash())
-      return Error(ErrorCode::corrupt_data, "the current state does not have the content hash recorded with it");
-    return doc;
-  });
-  if (!current) return current.error();
-
+  std::shared_ptr<const model::Mesh> mesh;
+  {
+    auto s = section(SectionKind::mesh);
+    if (!s) return s.error();
+    auto decoded = decode_section<schema::Mesh>(*s, [](schema::Mesh::Reader r) { return decode_mesh(r); });
+    if (!decoded) return decoded.error();
+    mesh = std::move(*decoded);
+    if (table->version == kFormatVersion) remember_stored_mesh(mesh, file.subspan(s->file_offset, s->stored_size));
+  }
+  Segmentations segmentations;
+  {
+    auto s = section(SectionKind::segmentations);
+    if (!s) return s.error();
+    auto decoded = decode_section<schema::Segmentations>(*s, [&](schema::Segmentations::Reader r) {
+      return decode_segmentations(r, mesh->vertex_count(), budget);
+    });
+    if (!decoded) return decoded.error();
+    segmentations = std::move(*decoded);
+    if (table->version == kFormatVersion) remember_stored_segmentations(segmentations, file.subspan(s->file_offset, s->stored_size));
+  }
+  Result<model::Document> current = Error(ErrorCode::corrupt_data, "unread");
+  {
+    auto s = section(SectionKind::current);
+    if (!s) return s.error();
+    current = decode_section<schema::Current>(*s, [&](schema::Current::Reader r) -> Result<model::Document> {
+      auto doc = decode_state(r.getState(), mesh, segmentations, budget);
+      if (doc && doc->content_hash() != r.getContentHash())
+        return Error(ErrorCode::corrupt_data, "the current state does not have the content hash recorded with it");
+      return doc;
+    });
+    if (!current) return current.error();
+  }
   using Parts = std::pair<model::Document, std::vector<ops::Change>>;
+  auto history_s = section(SectionKind::history);
+  if (!history_s) return history_s.error();
   auto parts = decode_section<schema::History>(*history_s, [&](schema::History::Reader r) -> Result<Parts> {
-    auto base = decode_state(r.getBase(), *mesh, *segmentations);
+    auto base = decode_state(r.getBase(), mesh, segmentations, budget);
     if (!base) return base.error().within("base");
+    SM_TRY(budget.take(r.getChanges().size(), "changes"));
     std::vector<ops::Change> changes;
     changes.reserve(r.getChanges().size());
     unsigned i = 0;
     for (auto c : r.getChanges()) {
-      auto change = decode_change(c, *segmentations);
+      auto change = decode_change(c, segmentations, budget);
       if (!change) return change.error().within("change " + std::to_string(i));
       changes.push_back(std::move(*change));
       ++i;

@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <algorithm>
 #include <cstring>
 #include <unordered_set>
 
@@ -27,7 +28,66 @@ Result<int> lock_document(const std::filesystem::path& document) {
   return fd;
 }
 
+// `base`, else `base.1`, `base.2`, …: the first name not taken, so nothing set aside is
+// ever overwritten.
+std::filesystem::path free_name(const std::string& base) {
+  std::error_code ec;
+  if (!std::filesystem::exists(base, ec)) return base;
+  for (int i = 1;; ++i) {
+    std::string candidate = base + "." + std::to_string(i);
+    if (!std::filesystem::exists(candidate, ec)) return candidate;
+  }
+}
+
+Result<std::filesystem::path> set_journal_aside(const std::filesystem::path& document, const char* suffix) {
+  const auto from = journal_path(document);
+  const auto to = free_name(from.string() + suffix);
+  std::error_code ec;
+  std::filesystem::rename(from, to, ec);
+  if (ec) return Error(ErrorCode::io, "cannot set aside the journal " + from.string() + ": " + ec.message());
+  return to;
+}
+
+// Hidden temporaries of saves that were killed before their rename (FMT-20: `.NAME.tmpNNN`),
+// and damaged journals set aside earlier (`NAME.journal.damaged…`), beside `document`.
+void find_leftovers(const std::filesystem::path& document, JournalReport& report) {
+  const std::filesystem::path dir = document.has_parent_path() ? document.parent_path() : std::filesystem::path(".");
+  const std::string temp_prefix = "." + document.filename().string() + ".tmp";
+  const std::string damaged_prefix = document.filename().string() + ".journal.damaged";
+  std::error_code ec;
+  for (std::filesystem::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    if (name.starts_with(temp_prefix) && name.size() > temp_prefix.size() &&
+        name.find_first_not_of("0123456789", temp_prefix.size()) == std::string::npos)
+      report.temporaries.push_back(it->path());
+    else if (name.starts_with(damaged_prefix))
+      report.damaged_journals.push_back(it->path());
+  }
+  std::sort(report.temporaries.begin(), report.temporaries.end());
+  std::sort(report.damaged_journals.begin(), report.damaged_journals.end());
+}
+
 }  // namespace
+
+std::vector<std::string> JournalReport::notices() const {
+  std::vector<std::string> out;
+  if (!problem.empty()) {
+    std::string line = problem;
+    if (!set_aside.empty())
+      line += "; its intact changes were saved into the document and the journal set aside as " + set_aside.string();
+    else if (replayed > 0)
+      line += "; the " + std::to_string(replayed) + " intact changes before it are shown (the next edit or save keeps them)";
+    out.push_back(line);
+  } else if (!set_aside.empty()) {
+    out.push_back("a journal left from an earlier document was set aside as " + set_aside.string());
+  }
+  for (const auto& d : damaged_journals)
+    if (d != set_aside) out.push_back("a damaged journal is kept beside the document: " + d.string() + " (inspect or delete it)");
+  if (!temporaries.empty())
+    out.push_back(std::to_string(temporaries.size()) + " temporary file(s) of an interrupted save " +
+                  (temporaries_removed ? "removed" : "found") + ", e.g. " + temporaries.front().string());
+  return out;
+}
 
 DocumentStore::DocumentStore(std::filesystem::path path, ops::History history, OpenMode mode, int lock_fd)
     : path_(std::move(path)), history_(std::move(history)), mode_(mode), lock_fd_(lock_fd) {}
@@ -93,18 +153,32 @@ Result<DocumentStore> DocumentStore::open(const std::filesystem::path& path, Ope
   }
   store.journaled_ = store.report_.replayed;
   store.report_.torn_at = journal->torn_at;
+  const std::string journal_name = journal_path(path).string();
+  if (!journal->header_problem.empty()) {
+    std::string problem = journal_name + ": " + journal->header_problem + "; " + std::to_string(journal->changes.size()) +
+                          " intact record(s) after it recovered";
+    store.report_.problem = store.report_.problem.empty() ? problem : problem + "; " + store.report_.problem;
+  }
   if (journal->torn_at && store.report_.problem.empty())
-    store.report_.problem = "journal has a torn tail at offset " + std::to_string(*journal->torn_at) + " (" +
+    store.report_.problem = journal_name + ": torn tail at offset " + std::to_string(*journal->torn_at) + " (" +
                             journal->torn_reason + ")";
   if (mode == OpenMode::write && !store.report_.problem.empty()) {
     // Fold what was good into the file first, then keep the damaged journal for inspection,
     // so new changes never follow a bad record. A crash between the two leaves the journal,
     // whose changes the file now holds: the next open skips them.
     SM_TRY(save_document(path, store.history_));
-    std::error_code ec;
-    std::filesystem::rename(journal_path(path), journal_path(path).string() + ".damaged", ec);
-    if (ec) return Error(ErrorCode::io, "cannot set aside the damaged journal of " + path.string() + ": " + ec.message());
+    auto aside = set_journal_aside(path, ".damaged");
+    if (!aside) return aside.error();
+    store.report_.set_aside = *aside;
     store.journaled_ = 0;
+  }
+  find_leftovers(path, store.report_);
+  if (mode == OpenMode::write && !store.report_.temporaries.empty()) {
+    // We hold the writer's lock, so no save of this document is running: each temporary is
+    // a save that died before its rename, a copy of what the file and journal still hold.
+    std::error_code ec;
+    for (const auto& t : store.report_.temporaries) std::filesystem::remove(t, ec);
+    store.report_.temporaries_removed = true;
   }
   return store;
 }
@@ -117,8 +191,26 @@ Result<DocumentStore> DocumentStore::create(const std::filesystem::path& path, o
     ::close(*lock);
     return Error(ErrorCode::already_exists, path.string() + " exists (pass --force to replace it)");
   }
+  // FMT-46: a journal at the new name holds edits of an earlier document (one moved away
+  // without it, or the one being replaced): never deleted without a word.
+  JournalReport report;
+  if (std::filesystem::exists(journal_path(path), ec)) {
+    if (!overwrite) {
+      ::close(*lock);
+      return Error(ErrorCode::already_exists, journal_path(path).string() +
+                                                  " is left from an earlier document and holds edits no file has; move it away "
+                                                  "(or pass --force to set it aside)");
+    }
+    auto aside = set_journal_aside(path, ".replaced");
+    if (!aside) {
+      ::close(*lock);
+      return aside.error();
+    }
+    report.set_aside = *aside;
+  }
   DocumentStore store(path, std::move(history), OpenMode::write, *lock);
   SM_TRY(store.save());
+  store.report_ = std::move(report);
   return store;
 }
 

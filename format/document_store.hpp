@@ -6,6 +6,8 @@
 #include <filesystem>
 #include <functional>
 #include <optional>
+#include <string>
+#include <vector>
 
 #include "format/document_file.hpp"
 #include "format/journal.hpp"
@@ -14,12 +16,19 @@ namespace sm::format {
 
 enum class OpenMode { read, write };
 
-// What opening found in the journal.
+// What opening (or creating) found beside the document; the CLI and the app tell the user
+// (FMT-41, FMT-45 … FMT-47).
 struct JournalReport {
   std::size_t replayed = 0;          // changes applied from the journal
   std::size_t already_saved = 0;     // journaled changes the file already held
   std::optional<std::uint64_t> torn_at;
-  std::string problem;               // torn tail or a change that did not apply
+  std::string problem;               // damaged header, torn tail or a change that did not apply
+  std::filesystem::path set_aside;   // where a writer moved a damaged or leftover journal
+  std::vector<std::filesystem::path> damaged_journals;  // `.journal.damaged*` files beside the document
+  std::vector<std::filesystem::path> temporaries;       // hidden `.NAME.tmp*` files of interrupted saves
+  bool temporaries_removed = false;  // a writer removed them (it holds the lock: no save is running)
+  // One line per finding, for the user ("… set aside as …"); empty when all is well.
+  std::vector<std::string> notices() const;
 };
 
 class DocumentStore {

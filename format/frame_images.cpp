@@ -5,8 +5,43 @@
 
 namespace sm::format {
 
-ops::FrameImageSource frame_image_source(const std::filesystem::path& folder, const model::Document& doc) {
-  return [folder, &doc](std::size_t position, bool color, bool depth) -> Result<ops::FrameImages> {
+namespace fs = std::filesystem;
+
+fs::path frame_image_folder(const fs::path& document_folder, const model::Document& doc) {
+  const auto it = doc.metadata().find(kImageRootKey);
+  if (it == doc.metadata().end() || it->second.empty()) return document_folder;
+  return (document_folder / it->second).lexically_normal();  // an absolute root replaces the folder
+}
+
+Result<std::optional<std::string>> relinked_image_root(const fs::path& document_folder, const fs::path& images,
+                                                       const model::Document& doc) {
+  std::error_code ec;
+  const fs::path root = fs::absolute(images, ec).lexically_normal();
+  if (ec || !fs::is_directory(root, ec))
+    return Error(ErrorCode::not_found, images.string() + " is not a folder", "frames relink");
+  if (doc.frames().empty()) return Error(ErrorCode::precondition, "the document has no frames to relink", "frames relink");
+  for (std::size_t i = 0; i < doc.frames().size(); ++i) {
+    const model::Frame& f = doc.frames()[i];
+    for (const std::string* image : {&f.color_image, &f.depth_image}) {
+      if (image->empty()) continue;
+      const fs::path path = root / *image;
+      if (!fs::is_regular_file(path, ec))
+        return Error(ErrorCode::not_found,
+                     "frame " + std::to_string(i) + "'s image " + *image + " is not in " + images.string() + " (no file " +
+                         path.string() + ")",
+                     "frames relink");
+    }
+  }
+  const fs::path base = fs::absolute(document_folder, ec).lexically_normal();
+  fs::path relative = root.lexically_relative(base);
+  if (relative.empty()) relative = root;
+  const std::string value = relative.generic_string();
+  if (value == "." || value.empty()) return std::optional<std::string>{};
+  return std::optional<std::string>(value);
+}
+
+ops::FrameImageSource frame_image_source(const std::filesystem::path& document_folder, const model::Document& doc) {
+  return [folder = frame_image_folder(document_folder, doc), &doc](std::size_t position, bool color, bool depth) -> Result<ops::FrameImages> {
     const model::Frame& f = doc.frames().at(position);
     ops::FrameImages out;
     if (color) {

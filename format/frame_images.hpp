@@ -3,6 +3,8 @@
 // what ops' projection and 2D evaluation read through their source callbacks.
 
 #include <filesystem>
+#include <optional>
+#include <string>
 
 #include "model/document.hpp"
 #include "ops/evaluate_2d.hpp"
@@ -10,8 +12,24 @@
 
 namespace sm::format {
 
-// Reads frame images by their paths relative to `folder` (the document's folder); the error
-// names the frame's file. `doc` must outlive the source.
+// The metadata key a relink records (FR2D-51): the folder frame image paths are relative to,
+// itself relative to the document's folder (or absolute). Absent: the document's folder.
+inline constexpr const char* kImageRootKey = "image_root";
+
+// Where `doc`'s frame image paths start, for a document in `document_folder` (FR2D-51).
+std::filesystem::path frame_image_folder(const std::filesystem::path& document_folder, const model::Document& doc);
+
+// FR2D-51 `frames relink`: the image root to record so that `doc`'s frames find their images in
+// `images` again (a document copied or moved away from its scan): `images` relative to
+// `document_folder`, or nullopt when that is the document's own folder. Every frame's colour and
+// depth image must be a file under `images`; the first that is not is an error naming the frame
+// and the path, and nothing is to be recorded.
+Result<std::optional<std::string>> relinked_image_root(const std::filesystem::path& document_folder,
+                                                       const std::filesystem::path& images, const model::Document& doc);
+
+// Reads frame images by their paths relative to the frame image folder of a document in
+// `folder` (the document's folder, or the root a relink recorded); the error names the frame's
+// file. `doc` must outlive the source.
 ops::FrameImageSource frame_image_source(const std::filesystem::path& folder, const model::Document& doc);
 
 // Ground-truth instance masks in `dir`, per frame position i, the first that exists of

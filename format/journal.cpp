@@ -15,6 +15,7 @@
 
 #include "format/atomic_file.hpp"
 #include "format/capnp_codec.hpp"
+#include "format/container.hpp"
 
 namespace sm::format {
 
@@ -32,16 +33,19 @@ Result<ops::Change> decode_record(std::span<const std::byte> payload) {
   if (raw == ZSTD_CONTENTSIZE_ERROR || raw == ZSTD_CONTENTSIZE_UNKNOWN || raw % 8 != 0 ||
       raw > payload.size() * std::uint64_t{1 << 14} + 4096)
     return Error(ErrorCode::corrupt_data, "record has an implausible size");
-  model::HugeVector<std::uint64_t> words(raw / 8);
+  std::vector<std::uint64_t, UninitializedAllocator<std::uint64_t>> words(raw / 8);
   const std::size_t got = ZSTD_decompress(words.data(), raw, payload.data(), payload.size());
   if (ZSTD_isError(got) || got != raw) return Error(ErrorCode::corrupt_data, "record does not decompress");
   try {
     kj::ArrayPtr<const capnp::word> view(reinterpret_cast<const capnp::word*>(words.data()), words.size());
     capnp::FlatArrayMessageReader reader(view, reader_options(view.size()));
     auto record = reader.getRoot<schema::JournalRecord>();
-    auto segmentations = decode_segmentations(record.getSegmentations());
+    // A record is charged as a file of its stored size (FMT-7); its segmentations' vertex counts
+    // are checked when its ops apply (OP-1.2).
+    DecodeBudget budget(payload.size());
+    auto segmentations = decode_segmentations(record.getSegmentations(), std::nullopt, budget);
     if (!segmentations) return segmentations.error();
-    return decode_change(record.getChange(), *segmentations);
+    return decode_change(record.getChange(), *segmentations, budget);
   } catch (const kj::Exception& e) {
     return Error(ErrorCode::corrupt_data, std::string("malformed record: ") + e.getDescription().cStr());
   }
@@ -90,15 +94,24 @@ Result<JournalContents> decode_journal(std::span<const std::byte> image) {
     empty.torn_reason = "journal header cut short";
     return empty;
   }
+  JournalContents out;
+  // FMT-45: a damaged header does not lock the document: its records frame and checksum
+  // themselves, so the intact ones are still read; the damage is reported for the writer to
+  // set the journal aside.
   if (image.size() < kHeaderSize || std::memcmp(image.data(), kMagic, 8) != 0)
-    return Error(ErrorCode::corrupt_data, "not a scenemark journal", "journal header at offset 0");
-  if (get_field<std::uint64_t>(image, 32) != XXH3_64bits(image.data(), 32))
-    return Error(ErrorCode::corrupt_data, "journal header checksum mismatch", "journal header at offset 0");
-  if (get_field<std::uint32_t>(image, 8) != kVersion)
+    out.header_problem = "journal header damaged at offset 0 (bad magic)";
+  else if (get_field<std::uint64_t>(image, 32) != XXH3_64bits(image.data(), 32))
+    out.header_problem = "journal header damaged at offset 0 (checksum mismatch)";
+  else if (get_field<std::uint32_t>(image, 8) != kVersion)
     return Error(ErrorCode::unsupported, "journal version " + std::to_string(get_field<std::uint32_t>(image, 8)),
                  "journal header at offset 8");
-  JournalContents out;
-  out.base_head = {get_field<std::uint64_t>(image, 16), get_field<std::uint64_t>(image, 24)};
+  else
+    out.base_head = {get_field<std::uint64_t>(image, 16), get_field<std::uint64_t>(image, 24)};
+  if (image.size() < kHeaderSize) {
+    out.torn_at = 0;
+    out.torn_reason = "journal header cut short";
+    return out;
+  }
   std::size_t at = kHeaderSize;
   auto torn = [&](std::string reason) {
     out.torn_at = at;
@@ -151,6 +164,8 @@ Result<JournalWriter> JournalWriter::open(const std::filesystem::path& document,
   const auto path = journal_path(document);
   auto contents = read_journal(document);
   if (!contents) return contents.error();
+  if (!contents->header_problem.empty())  // the store sets such a journal aside first (FMT-45)
+    return Error(ErrorCode::corrupt_data, contents->header_problem + ": not appending to it", path.string());
   const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_CLOEXEC, 0644);
   if (fd < 0) return Error(ErrorCode::io, "cannot open " + path.string() + ": " + std::strerror(errno));
   std::uint64_t size = contents->valid_bytes;

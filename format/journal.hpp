@@ -21,9 +21,11 @@ struct JournalContents {
   std::uint64_t valid_bytes = 0;          // where the valid prefix ends
   std::optional<std::uint64_t> torn_at;   // offset of the first bad record, if any
   std::string torn_reason;
+  std::string header_problem;             // non-empty: the header is damaged (FMT-45); records still read
 };
 
-// Parses a journal image. Only a damaged header is an error: damaged records end the prefix.
+// Parses a journal image. Damaged records end the prefix; a damaged header is reported in
+// `header_problem` and the records after it are still read (FMT-45). Only a newer version is an error.
 Result<JournalContents> decode_journal(std::span<const std::byte> image);
 // Reads the journal of `document`; an absent journal is empty contents.
 Result<JournalContents> read_journal(const std::filesystem::path& document);

@@ -47,4 +47,61 @@ std::shared_ptr<const std::vector<std::byte>> stored_mesh_section(const model::M
   return nullptr;
 }
 
+namespace {
+
+struct StoredSegmentations {
+  std::vector<const model::Segmentation*> keys;
+  std::vector<std::weak_ptr<const model::Segmentation>> items;  // good while each is alive at its key
+  std::shared_ptr<const std::vector<std::byte>> stored;
+  bool alive() const {
+    for (const auto& w : items)
+      if (w.expired()) return false;
+    return true;
+  }
+};
+
+struct StoredSegmentationSections {
+  std::mutex mutex;
+  std::vector<StoredSegmentations> entries;
+  void prune() {
+    std::erase_if(entries, [](const StoredSegmentations& e) { return !e.alive(); });
+  }
+};
+
+StoredSegmentationSections& stored_segmentation_sections() {
+  static StoredSegmentationSections sections;
+  return sections;
+}
+
+}  // namespace
+
+void remember_stored_segmentations(const std::vector<std::shared_ptr<const model::Segmentation>>& items,
+                                   std::span<const std::byte> stored) {
+  if (items.empty() || stored.empty()) return;  // an empty table costs nothing to encode
+  StoredSegmentations entry;
+  for (const auto& s : items) {
+    entry.keys.push_back(s.get());
+    entry.items.push_back(s);
+  }
+  entry.stored = std::make_shared<const std::vector<std::byte>>(stored.begin(), stored.end());
+  auto& sections = stored_segmentation_sections();
+  std::lock_guard lock(sections.mutex);
+  sections.prune();
+  sections.entries.push_back(std::move(entry));
+}
+
+std::shared_ptr<const std::vector<std::byte>> stored_segmentations_section(
+    const std::vector<std::shared_ptr<const model::Segmentation>>& items) {
+  auto& sections = stored_segmentation_sections();
+  std::lock_guard lock(sections.mutex);
+  sections.prune();
+  for (const auto& e : sections.entries) {
+    if (e.keys.size() != items.size()) continue;
+    bool same = true;
+    for (std::size_t i = 0; same && i < items.size(); ++i) same = e.keys[i] == items[i].get() && e.items[i].lock() == items[i];
+    if (same) return e.stored;
+  }
+  return nullptr;
+}
+
 }  // namespace sm::format

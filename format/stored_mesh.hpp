@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "model/mesh.hpp"
+#include "model/segmentation.hpp"
 
 namespace sm::format {
 
@@ -18,5 +19,14 @@ void remember_stored_mesh(const std::shared_ptr<const model::Mesh>& mesh, std::s
 
 // The stored section of `mesh` (this very object), if it was read from a file; else null.
 std::shared_ptr<const std::vector<std::byte>> stored_mesh_section(const model::Mesh& mesh);
+
+// FMT-23: the same for the segmentations section, the next largest (#V × 4 bytes each): kept
+// with the list of segmentations it decoded to, and written as it is while a save's table
+// holds exactly those segmentations (the very objects) in that order — every edit but a new
+// segmentation, so a CLI verb's fold (CLI-20) re-encodes only the small sections.
+void remember_stored_segmentations(const std::vector<std::shared_ptr<const model::Segmentation>>& items,
+                                   std::span<const std::byte> stored);
+std::shared_ptr<const std::vector<std::byte>> stored_segmentations_section(
+    const std::vector<std::shared_ptr<const model::Segmentation>>& items);
 
 }  // namespace sm::format

@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "model/ids.hpp"
@@ -42,6 +43,13 @@ struct Change {
 // Validates and applies the ops in order; if any op fails, the ops already applied are
 // reverted and the document is exactly as before. The error names the op's position.
 Status apply_change(model::Document& doc, const Change& change);
+
+// CHG-5: every text a change carries (author, title, gesture; names, notes, paths, keys and
+// values in its ops) is stored whole, so none may hold a NUL byte: such text is refused with an
+// error naming the field and the byte, never cut. `field` names it in the error.
+Status check_text(std::string_view text, std::string_view field);
+// CHG-5 for a change's own fields (author, title, gesture); its ops are checked by validate().
+Status check_change_text(std::string_view author, std::string_view title, std::string_view gesture);
 
 // The ops that undo `ops`, in reverse order.
 std::vector<Op> inverse_ops(const std::vector<Op>& ops);

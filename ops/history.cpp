@@ -25,12 +25,12 @@ Result<History> History::restored(model::Document base, std::vector<Change> chan
   History history(std::move(base), ids, checkpoint_interval);
   for (std::size_t i = 0; i < changes.size(); ++i) {
     const Change& c = changes[i];
-    if (c.id.is_nil() || history.known_ids_.contains(c.id))
+    if (c.id.is_nil() || history.index_of_.contains(c.id))
       return Error(ErrorCode::corrupt_data, "change id " + c.id.to_string() + " is nil or repeated", "change " + std::to_string(i));
     if (c.parent != history.head())
       return Error(ErrorCode::corrupt_data, "change " + c.id.to_string() + " does not follow the change before it",
                    "change " + std::to_string(i));
-    history.known_ids_.insert(c.id);
+    history.index_of_.emplace(c.id, i);
     history.changes_.push_back(std::move(changes[i]));
     history.track_undo_state(i);
   }
@@ -41,7 +41,7 @@ Result<History> History::restored(model::Document base, std::vector<Change> chan
 
 Result<const Change*> History::commit(Change change) {
   if (change.id.is_nil()) return Error(ErrorCode::invalid_argument, "change has a nil id");
-  if (known_ids_.contains(change.id))
+  if (index_of_.contains(change.id))
     return Error(ErrorCode::already_exists, "change " + change.id.to_string() + " is already in the history");
   if (change.parent != head())
     return Error(ErrorCode::conflict, "change " + change.id.to_string() + " follows " + change.parent.to_string() +
@@ -52,6 +52,7 @@ Result<const Change*> History::commit(Change change) {
 }
 
 Result<const Change*> History::edit(const ChangeMeta& meta, const std::function<Status(ChangeBuilder&)>& edit) {
+  SM_TRY(check_change_text(meta.author, meta.title, meta.gesture));  // CHG-5
   const Uuid id = ids_.next();
   ChangeBuilder builder(current_, id);
   Status status = edit(builder);
@@ -78,7 +79,7 @@ Change History::make_change(const ChangeMeta& meta, Uuid id, std::vector<Op> ops
 }
 
 void History::record(Change change) {
-  known_ids_.insert(change.id);
+  index_of_.emplace(change.id, changes_.size());
   changes_.push_back(std::move(change));
   track_undo_state(changes_.size() - 1);
   // A checkpoint is a document copy: take one only once the changes since the last one hold
@@ -125,8 +126,11 @@ std::string History::undo_title() const { return can_undo() ? changes_[undo_stac
 
 std::string History::redo_title() const {
   if (!can_redo()) return "";
-  const std::string& t = changes_[redo_stack_.back().front()].title;
-  return t.rfind("Undo ", 0) == 0 ? t.substr(5) : t;
+  const Change& undo_change = changes_[redo_stack_.back().front()];
+  // HIST-2: the title of the change that undo reverted (a redo redoes it), by id.
+  if (!undo_change.undoes.empty())
+    if (auto it = index_of_.find(undo_change.undoes.front()); it != index_of_.end()) return changes_[it->second].title;
+  return "Redo " + undo_change.title;
 }
 
 Result<const Change*> History::revert_step(const ChangeMeta& meta, std::vector<Step>& from) {

@@ -6,7 +6,7 @@
 #include <functional>
 #include <map>
 #include <optional>
-#include <unordered_set>
+#include <unordered_map>
 #include <vector>
 
 #include "ops/change.hpp"
@@ -48,7 +48,9 @@ class History {
 
   bool can_undo() const { return !undo_stack_.empty(); }
   bool can_redo() const { return !redo_stack_.empty(); }
-  // The title of what undo / redo would revert (empty when nothing).
+  // The title of what undo / redo would revert (empty when nothing): undo's is the title of the
+  // top step's first change; redo's is the title of the change the top redo step's undo change
+  // reverted, found by its id (HIST-2), never parsed out of the undo's own title.
   std::string undo_title() const;
   std::string redo_title() const;
   Result<const Change*> undo(const ChangeMeta& meta);
@@ -92,7 +94,7 @@ class History {
   std::vector<Change> changes_;
   std::vector<Step> undo_stack_;  // steps that undo would revert, newest last
   std::vector<Step> redo_stack_;  // undo steps that redo would revert, newest last
-  std::unordered_set<Uuid> known_ids_;
+  std::unordered_map<Uuid, std::size_t> index_of_;  // change id → its index
   std::map<std::size_t, model::Document> checkpoints_;  // version → state
   std::size_t checkpoint_interval_;  // at least this many changes between checkpoints
   std::size_t bytes_since_checkpoint_ = 0;

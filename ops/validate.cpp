@@ -3,6 +3,7 @@
 #include <string>
 #include <unordered_set>
 
+#include "ops/change.hpp"
 #include "ops/op.hpp"
 
 namespace sm::ops {
@@ -255,8 +256,35 @@ struct Validator {
 
 }  // namespace
 
+// CHG-5: the texts an op brings into the document, each named for the error. (Before-states
+// are the document's own text: a delete or an undo never fails on them.)
+struct TextChecker {
+  Status operator()(const ReplaceSegmentation& op) const {
+    for (const auto& r : op.after.regions) SM_TRY(check_text(r.annotation.note, "note of " + name_of(r.id)));
+    return {};
+  }
+  Status operator()(const CreateRegion& op) const { return check_text(op.region.annotation.note, "note"); }
+  Status operator()(const SetRegionNote& op) const { return check_text(op.after, "note"); }
+  Status operator()(const CreateLabel& op) const { return check_text(op.label.name, "label name"); }
+  Status operator()(const RenameLabel& op) const { return check_text(op.after, "label name"); }
+  Status operator()(const AddFrame& op) const {
+    SM_TRY(check_text(op.frame.color_image, "colour image path"));
+    return check_text(op.frame.depth_image, "depth image path");
+  }
+  Status operator()(const SetMetadata& op) const {
+    SM_TRY(check_text(op.key, "metadata key"));
+    if (op.after) SM_TRY(check_text(*op.after, "metadata value"));
+    return {};
+  }
+  template <typename Other>
+  Status operator()(const Other&) const {
+    return {};
+  }
+};
+
 Status validate(const model::Document& doc, const Op& op) {
-  Status status = std::visit(Validator{doc}, op);
+  Status status = std::visit(TextChecker{}, op);
+  if (status) status = std::visit(Validator{doc}, op);
   if (!status) status.error().within(std::string(op_name(op)));
   return status;
 }

@@ -41,6 +41,8 @@ sm_test_suite(sm_format_tests
   format/test_document_file.cpp
   format/test_crash.cpp
   format/test_journal.cpp
+  format/test_hostile_documents.cpp
+  support/crafted_documents.cpp
   format/test_trajectory.cpp
   # -- mesh interchange (PLY, OBJ) --
   format/test_mesh_io.cpp
@@ -54,7 +56,7 @@ sm_test_suite(sm_format_tests
   # -- image files (PNG, JPEG, PGM) --
   format/test_image_codec.cpp
 )
-target_link_libraries(sm_format_tests PRIVATE sm_format)
+target_link_libraries(sm_format_tests PRIVATE sm_format PkgConfig::ZSTD PkgConfig::XXHASH)
 add_executable(sm_crash_worker format/crash_worker.cpp)
 target_link_libraries(sm_crash_worker PRIVATE sm_test_support sm_format)
 sm_target_warnings(sm_crash_worker)
@@ -67,8 +69,9 @@ sm_test_suite(sm_search_tests
   ops/test_object_search.cpp
 )
 
-sm_test_suite(sm_cli_tests cli/test_cli.cpp cli/test_cli_interop.cpp cli/test_cli_reconstruct.cpp cli/test_cli_search.cpp)
-target_link_libraries(sm_cli_tests PRIVATE sm_format nlohmann_json::nlohmann_json)
+sm_test_suite(sm_cli_tests cli/test_cli.cpp cli/test_cli_interop.cpp cli/test_cli_reconstruct.cpp cli/test_cli_search.cpp
+              cli/test_cli_hostile.cpp support/crafted_documents.cpp)
+target_link_libraries(sm_cli_tests PRIVATE sm_format nlohmann_json::nlohmann_json PkgConfig::ZSTD PkgConfig::XXHASH)
 target_compile_definitions(sm_cli_tests PRIVATE SM_CLI_PATH="$<TARGET_FILE:scenemark>")
 add_dependencies(sm_cli_tests scenemark)
 

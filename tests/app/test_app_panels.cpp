@@ -328,3 +328,30 @@ TEST_CASE("APP-13: the 2D panel projects the frames in the background, a brush s
   }
   MESSAGE(moved << " of " << start.frames().size() << " frames changed by the alignment");
 }
+
+TEST_CASE("APP-14 FR2D-51: the 2D panel relinks a copied document's frames to their image folder, one change, as the CLI does") {
+  testing::TempDir dir;
+  const auto gen = dir.path() / "gen";
+  auto g = scenemark({"--quiet", "generate", "--seed", "2", "--vertices", "8000", "--frames", "2", "--width", "160",
+                      "--height", "120", "-o", gen.string()});
+  REQUIRE_MESSAGE(g.exit_code == 0, g.err);
+  std::filesystem::create_directories(dir.path() / "copy");
+  const auto doc = dir.path() / "copy" / "scene.smk";
+  std::filesystem::copy_file(gen / "ground_truth.smk", doc);
+  const std::size_t changes = open_store(doc).history().changes().size();
+  const auto path = dir.path() / "script.txt";
+  std::ofstream(path) << "expect-changes " + std::to_string(changes) + "\n"
+                         "tab frame\n"
+                         "relink-images " + (dir.path() / "copy").string() + "\n"  // lacks the images: a dialog
+                         "expect-error relink\n"
+                         "relink-images " + gen.string() + "\n"
+                         "expect-changes " + std::to_string(changes + 1) + "\n"
+                         "expect-undo Relink frame images to " + gen.string() + "\n"
+                         "quit\n";
+  run_app(doc, path);
+  const auto after = open_store(doc);
+  REQUIRE(after.history().changes().size() == changes + 1);
+  CHECK(after.history().current().metadata().at("image_root") == "../gen");
+  auto projected = scenemark({"--quiet", "project", doc.string(), "--align"});
+  CHECK_MESSAGE(projected.exit_code == 0, projected.err);
+}

@@ -7,6 +7,7 @@
 
 #include "format/atomic_file.hpp"
 #include "format/document_file.hpp"
+#include "format/document_store.hpp"
 #include "format/mesh_io.hpp"
 #include "tests/bench/bench_report.hpp"
 #include "tests/support/scenes.hpp"
@@ -74,6 +75,36 @@ int main(int argc, char** argv) {
   report.figure("save", save, "s");
   const double open = bench::median_seconds(runs, [&] { SM_ASSERT(format::load_document(smk).has_value(), "open"); });
   report.figure("open", open, "s", 0.25);
+
+  // CLI-20: a CLI verb folds its journal as it ends. On a document opened from its file (the
+  // mesh's stored bytes reused, FMT-22), one label change: its journal append (what the verb
+  // cost before the fold, the baseline) and the fold itself.
+  {
+    auto store = format::DocumentStore::open(smk, format::OpenMode::write);
+    SM_ASSERT(store.has_value(), "open for writing");
+    const auto ids = store->history().current().region_ids_sorted();
+    const auto label = store->history().current().labels().begin()->first;
+    int r = 0;
+    const double append = bench::median_seconds(runs, [&] {
+      const auto region = ids[static_cast<std::size_t>(r) * 7 % ids.size()];
+      const auto to = store->history().current().region(region)->annotation.label == label ? model::LabelId::none : label;
+      ++r;
+      SM_ASSERT(store->edit({"bench", 0, "Label", ""}, [&](ops::ChangeBuilder& b) { return b.set_region_label(region, to); })
+                    .has_value(),
+                "edit");
+    });
+    const double fold = bench::median_seconds(runs, [&] {
+      const auto region = ids[static_cast<std::size_t>(r) * 7 % ids.size()];
+      const auto to = store->history().current().region(region)->annotation.label == label ? model::LabelId::none : label;
+      ++r;
+      SM_ASSERT(store->edit({"bench", 0, "Label", ""}, [&](ops::ChangeBuilder& b) { return b.set_region_label(region, to); })
+                    .has_value(),
+                "edit");
+      SM_ASSERT(store->save().ok(), "fold");
+    });
+    report.figure("cli_edit_journal_append_baseline", append, "s");
+    report.figure("cli_edit_append_and_fold", fold, "s");
+  }
 
   SM_ASSERT(format::write_ply(ply, h.current().mesh()).ok(), "ply");
   const double import = bench::median_seconds(runs, [&] { SM_ASSERT(format::read_mesh(ply).has_value(), "import"); });

@@ -200,3 +200,42 @@ TEST_CASE("FMT-22: a mesh read from a file is saved again with the bytes its sec
   // same address would be encoded afresh.
   CHECK_FALSE(format::stored_mesh_section(*address));
 }
+
+TEST_CASE("FMT-23: the segmentations section is saved again with its stored bytes while the table holds the same segmentations") {
+  auto original = random_history(21, 6);
+  auto first = format::encode_document(original);
+  REQUIRE(first);
+  auto stored_of = [](std::span<const std::byte> image) {
+    auto sections = format::read_container(image);
+    REQUIRE(sections);
+    auto table = format::read_section_table(image);
+    REQUIRE(table);
+    const auto* e = table->find(format::SectionKind::segmentations);
+    REQUIRE(e);
+    const auto stored = image.subspan(e->offset, e->stored_size);
+    return std::vector<std::byte>(stored.begin(), stored.end());
+  };
+  auto loaded = format::decode_document(*first);
+  REQUIRE(loaded);
+  REQUIRE(loaded->edit(testing::meta("note"), [](ops::ChangeBuilder& b) { return b.set_metadata("k", "v"); }));
+  // Another level: a re-encoded section would differ; the stored one is written as it was.
+  auto second = format::encode_document(*loaded, {.compression_level = 19, .threads = 0});
+  REQUIRE(second);
+  CHECK(stored_of(*second) == stored_of(*first));
+  auto again = format::decode_document(*second);
+  REQUIRE(again);
+  check_same(*loaded, *again);
+
+  // A new segmentation changes the table: the section is encoded afresh and still reads back.
+  REQUIRE(loaded->edit(testing::meta("segment"), [&](ops::ChangeBuilder& b) -> Status {
+    auto seg = testing::block_segmentation(16, 16, 3);
+    std::vector<std::uint32_t> region_of(seg->supervertex_count(), 0);
+    return b.replace_segmentation(seg, region_of, {model::RegionAnnotation{}});
+  }));
+  auto third = format::encode_document(*loaded, {.compression_level = 19, .threads = 0});
+  REQUIRE(third);
+  CHECK(stored_of(*third) != stored_of(*first));
+  auto back = format::decode_document(*third);
+  REQUIRE_MESSAGE(back, back.error().what());
+  check_same(*loaded, *back);
+}

@@ -64,14 +64,18 @@ TEST_CASE("FMT-41: a journal cut at any offset keeps its whole records and repor
     for (std::size_t i = 0; i < cut->changes.size(); ++i) CHECK(cut->changes[i].id == j.ids[i]);
     if (cut->changes.size() < 5 && cut->valid_bytes != n) CHECK(cut->torn_at.has_value());
   }
-  // A header cut short holds no change; anything else is not a journal.
+  // A header cut short holds no change; anything else is a journal whose header is damaged
+  // (FMT-45): reported, and only the records that frame and checksum themselves are read.
   for (std::size_t n = 0; n < 40; ++n) {
     auto cut = format::decode_journal(std::as_bytes(std::span(full.data(), n)));
     REQUIRE(cut);
     CHECK(cut->changes.empty());
   }
   const std::string other = "not a journal at all, but longer than a journal header is";
-  CHECK_FALSE(format::decode_journal(std::as_bytes(std::span(other.data(), other.size()))));
+  auto not_one = format::decode_journal(std::as_bytes(std::span(other.data(), other.size())));
+  REQUIRE(not_one);
+  CHECK(not_one->header_problem.find("bad magic") != std::string::npos);
+  CHECK(not_one->changes.empty());
 }
 
 TEST_CASE("FMT-41: a damaged record ends the valid prefix") {
@@ -128,4 +132,59 @@ TEST_CASE("FMT-43: a second writer is refused while the first holds the document
   CHECK(second.error().code == ErrorCode::conflict);
   CHECK(second.error().message.find("being edited by another process") != std::string::npos);
   CHECK(format::DocumentStore::open(j.doc, format::OpenMode::read).has_value());
+}
+
+TEST_CASE("FMT-45: a journal with a damaged header still opens: its intact records are recovered and the damage reported") {
+  Journaled j(4);
+  std::string bytes = j.journal();
+  for (std::size_t at : {std::size_t{3}, std::size_t{20}, std::size_t{33}}) {
+    CAPTURE(at);
+    std::string damaged = bytes;
+    damaged[at] = static_cast<char>(damaged[at] ^ 0x10);
+    auto contents = format::decode_journal(std::as_bytes(std::span(damaged.data(), damaged.size())));
+    REQUIRE(contents);
+    CHECK(contents->header_problem.find("journal header damaged at offset 0") != std::string::npos);
+    CHECK(contents->changes.size() == 4);
+    CHECK_FALSE(contents->torn_at);
+  }
+  bytes[3] = 'X';
+  j.write_journal(bytes);
+  {
+    auto reader = format::DocumentStore::open(j.doc, format::OpenMode::read);
+    REQUIRE_MESSAGE(reader, testing::error_text(reader));
+    CHECK(reader->journal_report().replayed == 4);
+    CHECK(reader->journal_report().problem.find("bad magic") != std::string::npos);
+    CHECK(reader->history().head() == j.ids.back());
+    CHECK_FALSE(format::JournalWriter::open(j.doc, model::Uuid{}));  // never appended to
+  }
+  {
+    auto writer = format::DocumentStore::open(j.doc, format::OpenMode::write);
+    REQUIRE_MESSAGE(writer, testing::error_text(writer));
+    CHECK(writer->journal_report().set_aside == format::journal_path(j.doc).string() + ".damaged");
+    CHECK(writer->history().head() == j.ids.back());
+  }
+  auto saved = format::load_document(j.doc);  // the file itself now holds the recovered changes
+  REQUIRE(saved);
+  CHECK(saved->head() == j.ids.back());
+}
+
+TEST_CASE("FMT-41: a second damaged journal is set aside beside the first, never over it") {
+  Journaled j(2);
+  const std::string first = format::journal_path(j.doc).string() + ".damaged";
+  for (int round = 0; round < 2; ++round) {
+    {
+      auto store = format::DocumentStore::open(j.doc, format::OpenMode::write);
+      REQUIRE(store);
+      REQUIRE(store->edit(testing::meta("x"), [&](ops::ChangeBuilder& b) {
+        return b.set_metadata("round", std::to_string(round));
+      }));
+    }
+    const std::string journal = j.journal();
+    j.write_journal(journal.substr(0, journal.size() - 2));
+    auto store = format::DocumentStore::open(j.doc, format::OpenMode::write);
+    REQUIRE(store);
+    CHECK(store->journal_report().set_aside == (round == 0 ? first : first + ".1"));
+  }
+  CHECK(std::filesystem::exists(first));
+  CHECK(std::filesystem::exists(first + ".1"));
 }

@@ -91,3 +91,45 @@ TEST_CASE("painting a mask records only the tiles the stroke touched") {
   CHECK(h.current().mask(f)->at(40, 40) == r);
   CHECK(h.current().mask(f)->at(41, 40) != r);
 }
+
+TEST_CASE("CHG-5: text with a NUL byte is refused, naming the field and the byte, and nothing is recorded") {
+  auto h = testing::ops_fixture();
+  const std::string nul("ta\0ble", 6);
+  const RegionId a = h.current().region_ids_sorted()[0];
+  const auto before = h.current().content_hash();
+  const std::vector<std::pair<std::string, std::function<Status(ChangeBuilder&)>>> edits = {
+      {"label name",
+       [&](ChangeBuilder& b) -> Status {
+         auto id = b.create_label(nul, {1, 2, 3});
+         if (!id) return id.error();
+         return {};
+       }},
+      {"note", [&](ChangeBuilder& b) { return b.set_region_note(a, nul); }},
+      {"metadata key", [&](ChangeBuilder& b) { return b.set_metadata(nul, "v"); }},
+      {"metadata value", [&](ChangeBuilder& b) { return b.set_metadata("k", nul); }},
+  };
+  for (const auto& [field, edit] : edits) {
+    CAPTURE(field);
+    auto r = h.edit(testing::meta("t"), edit);
+    REQUIRE_FALSE(r);
+    CHECK(r.error().code == ErrorCode::invalid_argument);
+    CHECK(r.error().what().find(field + " \"ta\\0…\" holds a NUL byte at byte 2") != std::string::npos);
+    CHECK(r.error().what().find("CHG-5") != std::string::npos);
+  }
+  for (const char* part : {"author", "title", "gesture"}) {
+    CAPTURE(part);
+    ChangeMeta meta = testing::meta("t");
+    (std::string(part) == "author" ? meta.author : std::string(part) == "title" ? meta.title : meta.gesture) = nul;
+    auto r = h.edit(meta, [](ChangeBuilder& b) { return b.set_metadata("k", "v"); });
+    REQUIRE_FALSE(r);
+    CHECK(r.error().what().find(std::string(part) + " \"ta") != std::string::npos);
+    Change c;
+    c.id = UuidGenerator(99).next();
+    c.parent = h.head();
+    c.author = meta.author, c.title = meta.title, c.gesture = meta.gesture;
+    c.ops.push_back(SetMetadata{"k", std::nullopt, "v"});
+    CHECK_FALSE(h.commit(c));  // a recorded change (op log, journal, merge) too
+  }
+  CHECK(h.current().content_hash() == before);
+  CHECK(check_text(std::string("no nul here"), "x"));
+}

@@ -99,9 +99,56 @@ TEST_CASE("HIST-5: a committed change must follow the head") {
   CHECK(r.error().code == ErrorCode::conflict);
   c.parent = h.head();
   CHECK(h.commit(c));
+  // The same id again is refused, naming it; so is a nil id.
+  c.parent = h.head();
+  auto again = h.commit(c);
+  REQUIRE_FALSE(again);
+  CHECK(again.error().code == ErrorCode::already_exists);
+  CHECK(again.error().what().find(c.id.to_string()) != std::string::npos);
+  c.id = Uuid{};
+  auto nil = h.commit(c);
+  REQUIRE_FALSE(nil);
+  CHECK(nil.error().code == ErrorCode::invalid_argument);
 }
 
-TEST_CASE("HIST-6: state_at seeks through checkpoints to the same state replay gives") {
+TEST_CASE("HIST-2: redo's title is made from data: the undone change's title, whatever the undo was called") {
+  auto h = testing::ops_fixture();
+  REQUIRE(note(h, "Undo the damage"));  // a title that happens to start with "Undo "
+  REQUIRE(note(h, "b"));
+  REQUIRE(h.undo(testing::meta("oops")));  // an undo given its own title
+  CHECK(h.redo_title() == "b");
+  auto redone = h.redo(testing::meta(""));
+  REQUIRE(redone);
+  CHECK((*redone)->title == "b");
+  REQUIRE(h.undo(testing::meta("")));
+  REQUIRE(h.undo(testing::meta("")));
+  CHECK(h.changes().back().title == "Undo Undo the damage");
+  CHECK(h.redo_title() == "Undo the damage");
+  // Redo of a redo's undo: still the original change's name.
+  REQUIRE(h.redo(testing::meta("")));
+  REQUIRE(h.undo(testing::meta("")));
+  CHECK(h.redo_title() == "Undo the damage");
+}
+
+TEST_CASE("HIST-6: a checkpoint waits for N changes and for the changes to outweigh the copy") {
+  // Interval 4; each change is a few bytes, the document's own state far more: no checkpoint
+  // after 4 changes, one only once the changes' bytes reach the copy's.
+  History h(testing::segmented_grid(16, 16, 2, 2).current(), UuidGenerator(3), 4);
+  const std::size_t state = h.current().mutable_state_bytes();
+  std::size_t changes_bytes = 0;
+  int i = 0;
+  for (; h.checkpoint_count() == 0 && i < 10000; ++i) {
+    REQUIRE(h.edit(testing::meta("n"), [&](ChangeBuilder& b) -> Status { return b.set_metadata("i", std::to_string(i)); }));
+    changes_bytes += ops::memory_bytes(h.changes().back());
+    if (h.checkpoint_count() == 0) CHECK((i + 1 < 4 || changes_bytes < state));
+  }
+  CHECK(h.checkpoint_count() == 1);
+  CHECK(i >= 4);
+  CHECK(changes_bytes >= state);
+  CHECK(History::kDefaultCheckpointInterval == 64);
+}
+
+TEST_CASE("HIST-6 HIST-9: state_at seeks through checkpoints to the same state replay gives") {
   History h(testing::segmented_grid(8, 8, 2, 2).current(), UuidGenerator(3), 4);
   std::vector<std::uint64_t> hashes{h.current().content_hash()};
   for (int i = 0; i < 30; ++i) {
@@ -122,7 +169,7 @@ TEST_CASE("HIST-6: state_at seeks through checkpoints to the same state replay g
   CHECK(r->content_hash() == h.current().content_hash());
 }
 
-TEST_CASE("HIST-7: a history replayed from its changes has the same state and undo stacks") {
+TEST_CASE("HIST-7 HIST-10: a history replayed from its changes has the same state and undo stacks") {
   auto h = testing::ops_fixture();
   REQUIRE(note(h, "a"));
   REQUIRE(note(h, "s1", "g"));
@@ -137,7 +184,7 @@ TEST_CASE("HIST-7: a history replayed from its changes has the same state and un
   CHECK(first_note(*copy) == "s2");
 }
 
-TEST_CASE("HIST-7: replaying a change list with a broken change names it") {
+TEST_CASE("HIST-10: replaying a change list with a broken change names it") {
   auto h = testing::ops_fixture();
   REQUIRE(note(h, "a"));
   auto changes = h.changes();

@@ -9,6 +9,7 @@ namespace sm::testing {
 struct CommandResult {
   int exit_code = -1;
   std::string out, err;
+  long peak_rss_kib = 0;  // the process's peak resident set (getrusage of the child)
 };
 
 // Runs `program` with `args` (no shell: arguments are passed as they are).
