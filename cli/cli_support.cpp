@@ -25,7 +25,11 @@ int exit_code_for(const Error& error) {
 }
 
 int report(const Error& error) {
-  std::fprintf(stderr, "scenemark: error: %s\n", error.what().c_str());
+  // A message may quote text with a NUL byte in it (CHG-5 refuses such text and says so): shown
+  // as \0, so the terminal does not stop at it.
+  std::string text = error.what();
+  for (std::size_t at = 0; (at = text.find('\0', at)) != std::string::npos; at += 2) text.replace(at, 1, "\\0");
+  std::fprintf(stderr, "scenemark: error: %s\n", text.c_str());
   return exit_code_for(error);
 }
 

@@ -332,7 +332,7 @@ TEST_CASE("APP-13: the 2D panel projects the frames in the background, a brush s
 TEST_CASE("APP-14 FR2D-51: the 2D panel relinks a copied document's frames to their image folder, one change, as the CLI does") {
   testing::TempDir dir;
   const auto gen = dir.path() / "gen";
-  auto g = scenemark({"--quiet", "generate", "--seed", "2", "--vertices", "8000", "--frames", "2", "--width", "160",
+  auto g = scenemark({"--quiet", "generate", "--seed", "2", "--vertices", "12000", "--frames", "2", "--width", "160",
                       "--height", "120", "-o", gen.string()});
   REQUIRE_MESSAGE(g.exit_code == 0, g.err);
   std::filesystem::create_directories(dir.path() / "copy");

@@ -94,12 +94,12 @@ TEST_CASE("CLI-4: a damaged document exits 4 naming the section, and is left as 
   CHECK_FALSE(std::filesystem::exists(format::journal_path(s.doc)));
 }
 
-TEST_CASE("CLI-5: undo and redo are journaled, save folds the journal, verify stays green") {
+TEST_CASE("CLI-5 CLI-20: undo and redo are folded into the file as they end, save folds a journal left behind, verify stays green") {
   Scene s;
   auto undo = scenemark({"undo", s.doc});
   REQUIRE(undo.exit_code == 0);
   CHECK(undo.out.find("Undo Import room.ply") != std::string::npos);
-  CHECK(std::filesystem::exists(format::journal_path(s.doc)));
+  CHECK_FALSE(std::filesystem::exists(format::journal_path(s.doc)));
   auto again = scenemark({"undo", s.doc});
   CHECK(again.exit_code == 4);
   CHECK(again.err.find("nothing to undo") != std::string::npos);

@@ -110,7 +110,7 @@ TEST_CASE("CHG-5: apply with \\u0000 in a name, note, key, value, title or autho
 TEST_CASE("CHG-5: a ScanNet aggregation label with \\u0000 is refused at import, no document is made") {
   testing::TempDir dir;
   const fs::path gen = dir.path() / "gen";
-  REQUIRE(scenemark({"--quiet", "generate", "--seed", "8", "--vertices", "3000", "--frames", "0", "-o", gen.string()})
+  REQUIRE(scenemark({"--quiet", "generate", "--seed", "8", "--vertices", "12000", "--frames", "0", "-o", gen.string()})
               .exit_code == 0);
   const std::string scan = (dir.path() / "scan").string();
   REQUIRE(scenemark({"--quiet", "export", "scannet", (gen / "ground_truth.smk").string(), "-o", scan}).exit_code == 0);
@@ -210,7 +210,7 @@ TEST_CASE("FMT-47: temporaries of killed saves are removed by the next writer an
 TEST_CASE("FR2D-51: frames relink points a copied document's frames at their images again, as one change") {
   testing::TempDir dir;
   const fs::path gen = dir.path() / "gen";
-  REQUIRE(scenemark({"--quiet", "generate", "--seed", "4", "--vertices", "6000", "--frames", "2", "--width", "64",
+  REQUIRE(scenemark({"--quiet", "generate", "--seed", "4", "--vertices", "12000", "--frames", "2", "--width", "64",
                      "--height", "48", "-o", gen.string()})
               .exit_code == 0);
   fs::create_directories(dir.path() / "elsewhere");
@@ -280,7 +280,7 @@ TEST_CASE("FMT-5 FMT-6 FMT-7: crafted files of a few KB are refused by verify wi
     CHECK(fs::file_size(file) < 256 * 1024);
     auto r = scenemark({"verify", file});
     CHECK(r.exit_code == 4);
-    CHECK_MESSAGE(has(r.err, expected), r.err);
+    CHECK_MESSAGE(has(r.out + r.err, expected), (r.out + r.err));
     CHECK_MESSAGE(r.peak_rss_kib < 160 * 1024, r.peak_rss_kib);
   }
 }

@@ -230,7 +230,8 @@ TEST_CASE("FMT-23: the segmentations section is saved again with its stored byte
   REQUIRE(loaded->edit(testing::meta("segment"), [&](ops::ChangeBuilder& b) -> Status {
     auto seg = testing::block_segmentation(16, 16, 3);
     std::vector<std::uint32_t> region_of(seg->supervertex_count(), 0);
-    return b.replace_segmentation(seg, region_of, {model::RegionAnnotation{}});
+    const std::vector<model::RegionAnnotation> one_region(1);
+    return b.replace_segmentation(seg, region_of, one_region);
   }));
   auto third = format::encode_document(*loaded, {.compression_level = 19, .threads = 0});
   REQUIRE(third);
