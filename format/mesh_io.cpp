@@ -362,7 +362,7 @@ Status check_ascii_ply_extent(const PlyHeader& header, const PlyMeshLayout& layo
   return {};
 }
 
-// FMT-54: OpenMesh reads the material library an OBJ names to its end, whatever it is: the
+// FMT-55: OpenMesh reads the material library an OBJ names to its end, whatever it is: the
 // library must be a regular file of at most 1 MiB (material files are a few KB), or absent
 // (OpenMesh then only warns). Named the way OpenMesh finds it: the rest of the line, appended to
 // the OBJ's folder.

@@ -285,7 +285,7 @@ TEST_CASE("FMT-5 FMT-6 FMT-7: crafted files of a few KB are refused by verify wi
   }
 }
 
-TEST_CASE("FMT-54: an OBJ whose mtllib names /dev/zero is refused at once, not read to the end") {
+TEST_CASE("FMT-55: an OBJ whose mtllib names /dev/zero is refused at once, not read to the end") {
   Scene s;
   // OpenMesh appends the library's name to the OBJ's folder: a link there stands for /dev/zero.
   s.write("dev_link.obj", "mtllib dev_zero\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
