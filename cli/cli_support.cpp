@@ -12,7 +12,11 @@ namespace sm::cli {
 int exit_code_for(const Error& error) { return int(ops::exit_code_for(error.code)); }
 
 int report(const Error& error) {
-  std::fprintf(stderr, "scenemark: error: %s\n", error.what().c_str());
+  // A message may quote text with a NUL byte in it (CHG-5 refuses such text and says so): shown
+  // as \0, so the terminal does not stop at it.
+  std::string text = error.what();
+  for (std::size_t at = 0; (at = text.find('\0', at)) != std::string::npos; at += 2) text.replace(at, 1, "\\0");
+  std::fprintf(stderr, "scenemark: error: %s\n", text.c_str());
   return exit_code_for(error);
 }
 
@@ -36,8 +40,27 @@ void Progress::done(const std::string& detail) {
   std::fprintf(stderr, "%s: done in %.2f s%s%s\n", what_.c_str(), seconds, detail.empty() ? "" : ", ", detail.c_str());
 }
 
+void warn_about(const format::DocumentStore& store) {
+  for (const auto& line : store.journal_report().notices()) std::fprintf(stderr, "scenemark: warning: %s\n", line.c_str());
+}
+
+Result<format::DocumentStore> open_document(const std::string& document, format::OpenMode mode) {
+  auto store = format::DocumentStore::open(document, mode);
+  if (store) warn_about(*store);
+  return store;
+}
+
+VerbResult finish_edit(format::DocumentStore& store, const std::optional<Error>& failure) {
+  Status folded = format::finish_command(store);
+  if (failure) {
+    if (!folded) std::fprintf(stderr, "scenemark: error: %s\n", folded.error().what().c_str());
+    return report(*failure);
+  }
+  return folded ? ok : report(folded.error());
+}
+
 VerbResult record_change(const std::string& document, const GlobalOptions& options, const ops::EditCommand& command) {
-  auto store = format::DocumentStore::open(document, format::OpenMode::write);
+  auto store = open_document(document, format::OpenMode::write);
   if (!store) return report(store.error());
   auto done = format::run_command(*store, change_meta(options, command.title), command);
   if (!done) return report(done.error());
@@ -47,8 +70,7 @@ VerbResult record_change(const std::string& document, const GlobalOptions& optio
   }
   std::printf("%s (change %zu: %zu ops)\n", done->said.c_str(), store->history().changes().size() - 1,
               done->change->ops.size());
-  Status folded = format::finish_command(*store);
-  return folded ? ok : report(folded.error());
+  return finish_edit(*store);
 }
 
 VerbResult record_change(const std::string& document, const GlobalOptions& options, const std::string& title,
@@ -62,6 +84,7 @@ VerbResult create_document(const std::string& output, bool force, const GlobalOp
   Progress writing(options, "writing " + output);
   auto store = format::create_document(output, std::move(mesh), change_meta(options, title), edit, force);
   if (!store) return report(store.error());
+  warn_about(*store);
   writing.done();
   return ok;
 }

@@ -22,12 +22,12 @@ Verb add_apply(CLI::App& app, const GlobalOptions& options) {
   return {cmd, [args, &options]() -> VerbResult {
             auto changes = format::read_oplog_file(args->changes);
             if (!changes) return report(changes.error());
-            auto store = format::DocumentStore::open(args->document, format::OpenMode::write);
+            auto store = open_document(args->document, format::OpenMode::write);
             if (!store) return report(store.error());
+            // What was committed before a failure is folded into the file all the same (CLI-20).
             auto applied = format::apply_oplog(*store, std::move(*changes), change_meta(options, ""), args->changes);
-            if (!applied) return report(applied.error());
-            Status folded = format::finish_command(*store);
-            if (!folded) return report(folded.error());
+            if (!applied) return finish_edit(*store, applied.error());
+            if (int folded = finish_edit(*store); folded != ok) return folded;
             std::printf("applied %zu change%s\n", *applied, *applied == 1 ? "" : "s");
             return ok;
           }};

@@ -49,7 +49,7 @@ Verb add_regions(CLI::App& app, const GlobalOptions&) {
   cmd->add_flag("--ids", args->ids, "Only the ids, comma-separated on one line (for --template, --region, --object)");
   args->stroke.add_to(*cmd);
   return {cmd, [args]() -> VerbResult {
-            auto store = format::DocumentStore::open(args->document, format::OpenMode::read);
+            auto store = open_document(args->document, format::OpenMode::read);
             if (!store) return report(store.error());
             const auto& doc = store->history().current();
             auto rows = ops::region_rows(doc, args->members);

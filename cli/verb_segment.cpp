@@ -31,9 +31,9 @@ struct OceArgs {
 constexpr const char* kCountUnlabelledHelp =
     "Count the truth's unlabelled regions as objects (default: they are void, their vertices ignored)";
 VerbResult run_effort(const OceArgs& args) {
-  auto doc = format::DocumentStore::open(args.document, format::OpenMode::read);
+  auto doc = open_document(args.document, format::OpenMode::read);
   if (!doc) return report(doc.error());
-  auto truth = format::DocumentStore::open(args.truth, format::OpenMode::read);
+  auto truth = open_document(args.truth, format::OpenMode::read);
   if (!truth) return report(truth.error());
   auto r = ops::simulate_annotation(doc->history().current(), truth->history().current(), args.unlabelled());
   if (!r) return report(r.error());
@@ -94,7 +94,7 @@ Verb add_segment(CLI::App& app, const GlobalOptions& options) {
                                           args->gamma, args->no_regions, args->discard_labels};
             auto request = ops::segment_request(flags);
             if (!request) return report(request.error());
-            auto store = format::DocumentStore::open(args->document, format::OpenMode::write);
+            auto store = open_document(args->document, format::OpenMode::write);
             if (!store) return report(store.error());
             Progress segmenting(options, "segmenting " + args->document + " (" + request->describe() + ")");
             ops::SegmentReport result;
@@ -111,8 +111,7 @@ Verb add_segment(CLI::App& app, const GlobalOptions& options) {
             segmenting.done(detail);
             std::printf("%zu supervertices, %zu regions\n", result.supervertices, result.regions);
             print_carried_labels(result.labels, request->keep_labels);
-            Status folded = format::finish_command(*store);
-            return folded ? ok : report(folded.error());
+            return finish_edit(*store);
           }};
 }
 
@@ -146,9 +145,9 @@ Verb add_eval(CLI::App& app, const GlobalOptions& options) {
             if (effort->parsed()) return run_effort(*effort_args);
             if (search->parsed()) return (*run_search)();
             if (oce2d.command->parsed()) return oce2d.run();
-            auto doc = format::DocumentStore::open(args->document, format::OpenMode::read);
+            auto doc = open_document(args->document, format::OpenMode::read);
             if (!doc) return report(doc.error());
-            auto truth = format::DocumentStore::open(args->truth, format::OpenMode::read);
+            auto truth = open_document(args->truth, format::OpenMode::read);
             if (!truth) return report(truth.error());
             ops::OceRequest request;
             request.level = args->level == "supervertex" ? ops::Level::supervertex : ops::Level::region;

@@ -97,6 +97,8 @@ Status refuse_warnings(const std::vector<std::string>& warnings, bool strict) {
   return {};
 }
 
-Status finish_command(DocumentStore& store) { return store.save_if_journal_large(); }
+// CLI-20: a command that returns to the shell leaves a whole file (the journal folded in), so a
+// copy or backup of the document holds its edits.
+Status finish_command(DocumentStore& store) { return store.journaled_changes() > 0 ? store.save() : Status{}; }
 
 }  // namespace sm::format

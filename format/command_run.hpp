@@ -51,7 +51,8 @@ ops::EditCommand project_command(const std::filesystem::path& document, ops::Pro
 // An importer's warnings with --strict: an error that stops before anything is written.
 Status refuse_warnings(const std::vector<std::string>& warnings, bool strict);
 
-// What every editing command does as it ends (FMT-44: folds a large journal into the file).
+// What every editing command does as it ends: folds the journal into the file (CLI-20), so the
+// document is a whole file when the command returns.
 Status finish_command(DocumentStore& store);
 
 }  // namespace sm::format
