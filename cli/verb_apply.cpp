@@ -1,9 +1,9 @@
 // scenemark apply DOC CHANGES.jsonl: commit changes from a text op log, all or none.
 #include <cstdio>
-#include <fstream>
 
 #include "cli/cli_support.hpp"
 #include "format/document_store.hpp"
+#include "format/input_file.hpp"
 #include "format/oplog.hpp"
 #include "ops/uuid_generator.hpp"
 
@@ -22,9 +22,9 @@ Verb add_apply(CLI::App& app, const GlobalOptions& options) {
   cmd->add_option("document", args->document, "Document (.smk)")->required();
   cmd->add_option("changes", args->changes, "Op log, one JSON change per line")->required();
   return {cmd, [args, &options]() -> VerbResult {
-            std::ifstream in(args->changes);
-            if (!in) return report(Error(ErrorCode::io, "cannot open " + args->changes));
-            auto changes = format::read_oplog(in);
+            auto in = format::InputStream::open(args->changes);
+            if (!in) return report(in.error());
+            auto changes = format::read_oplog(**in);
             if (!changes) return report(changes.error().within(args->changes));
             auto store = format::DocumentStore::open(args->document, format::OpenMode::write);
             if (!store) return report(store.error());

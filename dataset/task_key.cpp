@@ -1,11 +1,14 @@
 #include "dataset/task_key.hpp"
 
+#include <unistd.h>
 #include <xxhash.h>
 
 #include <algorithm>
 #include <cstdio>
-#include <fstream>
+#include <cerrno>
 #include <vector>
+
+#include "format/input_file.hpp"
 
 namespace sm::dataset {
 
@@ -64,16 +67,19 @@ Result<std::string> current_task_key(const format::DatasetPlan& plan, std::size_
 }
 
 Result<std::string> file_digest(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return Error(ErrorCode::io, "cannot open", path.string());
+  auto file = format::InputFile::open(path);
+  if (!file) return file.error();
   XXH64_state_t* state = XXH64_createState();
   XXH64_reset(state, 0);
   std::vector<char> buffer(1 << 20);
-  while (in) {
-    in.read(buffer.data(), static_cast<std::streamsize>(buffer.size()));
-    XXH64_update(state, buffer.data(), static_cast<std::size_t>(in.gcount()));
+  bool failed = false;
+  for (;;) {
+    const ssize_t got = ::read(file->fd(), buffer.data(), buffer.size());
+    if (got < 0 && errno == EINTR) continue;
+    if (got < 0) failed = true;
+    if (got <= 0) break;
+    XXH64_update(state, buffer.data(), static_cast<std::size_t>(got));
   }
-  const bool failed = in.bad();
   const std::uint64_t digest = XXH64_digest(state);
   XXH64_freeState(state);
   if (failed) return Error(ErrorCode::io, "cannot read", path.string());

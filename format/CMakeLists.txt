@@ -7,6 +7,7 @@ capnp_generate_cpp(SM_CAPNP_SOURCES SM_CAPNP_HEADERS ${PROJECT_SOURCE_DIR}/spec/
 
 add_library(sm_format STATIC
   atomic_file.cpp
+  input_file.cpp
   buffered_writer.cpp
   ${SM_CAPNP_SOURCES}
   # -- native document file and journal --
@@ -43,6 +44,7 @@ add_library(sm_format STATIC
   nyu40_classes.cpp
   scannet_export.cpp
   scannet_import.cpp
+  scannet_kept.cpp
   scene_import.cpp
   scenenn_interop.cpp
   staged_folder.cpp

@@ -1,5 +1,7 @@
 #include "format/atomic_file.hpp"
 
+#include "format/input_file.hpp"
+
 #include <fcntl.h>
 #include <unistd.h>
 
@@ -73,28 +75,12 @@ Status write_atomically(const std::filesystem::path& target, const std::function
 }
 
 Result<std::string> read_file(const std::filesystem::path& path, std::size_t max_bytes) {
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0) return os_error("cannot open", path);
-  std::string data;
-  const off_t size = ::lseek(fd, 0, SEEK_END);
-  if (size < 0 || static_cast<std::size_t>(size) > max_bytes) {
-    ::close(fd);
+  auto file = InputFile::open(path);
+  if (!file) return file.error();
+  if (file->size() > max_bytes)
     return Error(ErrorCode::unsupported, path.string() + " is larger than " + std::to_string(max_bytes) + " bytes");
-  }
-  ::lseek(fd, 0, SEEK_SET);
-  data.resize(static_cast<std::size_t>(size));
-  std::size_t done = 0;
-  while (done < data.size()) {
-    const ssize_t n = ::read(fd, data.data() + done, data.size() - done);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) {
-      const Error e = os_error("cannot read", path);
-      ::close(fd);
-      return e;
-    }
-    done += static_cast<std::size_t>(n);
-  }
-  ::close(fd);
+  std::string data(file->size(), '\0');
+  SM_TRY(file->read_into(data.data(), data.size()));
   return data;
 }
 

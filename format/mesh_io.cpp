@@ -10,7 +10,9 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
-#include <fstream>
+#include <istream>
+#include <span>
+#include <streambuf>
 #include <limits>
 #include <mutex>
 #include <optional>
@@ -19,6 +21,7 @@
 
 #include "format/atomic_file.hpp"
 #include "format/buffered_writer.hpp"
+#include "format/input_file.hpp"
 #include "format/ply_binary.hpp"
 
 namespace sm::format {
@@ -195,12 +198,16 @@ struct Expectation {
   std::optional<std::uint64_t> faces;  // exactly this many (OBJ: OpenMesh drops faces that repeat a vertex)
 };
 
-Result<model::MeshData> read_with_openmesh(const std::filesystem::path& path, const char* extension,
+// A read-only stream over bytes already in memory.
+class MemoryBuffer : public std::streambuf {
+ public:
+  explicit MemoryBuffer(std::span<char> bytes) { setg(bytes.data(), bytes.data(), bytes.data() + bytes.size()); }
+};
+
+Result<model::MeshData> read_with_openmesh(std::istream& in, const std::filesystem::path& path, const char* extension,
                                            const Expectation& expected) {
   std::lock_guard lock(openmesh_mutex());
   QuietOpenMesh quiet;
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return Error(ErrorCode::io, "cannot open " + path.string() + ": " + std::strerror(errno));
 
   MeshDataImporter importer(expected.vertices);
   // Counts the guards checked against the file's size.
@@ -283,8 +290,9 @@ bool is_number(std::string_view t, PlyType type) {
   if (type == PlyType::float32 || type == PlyType::float64) {
     double v = 0;
     const auto [end, ec] = std::from_chars(first, last, v);
-    return ec == std::errc() && end == last && std::isfinite(v) &&
-           (type == PlyType::float64 || std::abs(v) <= std::numeric_limits<float>::max());
+    // Doubles too: OpenMesh reads every coordinate into a 32-bit float, and a stream extraction
+    // beyond its range fails (FMT-52).
+    return ec == std::errc() && end == last && std::isfinite(v) && std::abs(v) <= std::numeric_limits<float>::max();
   }
   std::int64_t v = 0;
   const auto [end, ec] = std::from_chars(first, last, v);
@@ -297,6 +305,17 @@ bool is_number(std::string_view t, PlyType type) {
     case PlyType::int32: return v >= INT32_MIN && v <= INT32_MAX;
     default: return v >= 0 && v <= UINT32_MAX;
   }
+}
+
+// Why a token is_number refused: a finite number beyond a float's range is named as such.
+std::string number_problem(std::string_view t, const PlyProperty& property) {
+  const bool floating = property.type == PlyType::float32 || property.type == PlyType::float64;
+  double v = 0;
+  const char* const first = t.data() + (t.size() > 1 && t[0] == '+');
+  const auto [end, ec] = std::from_chars(first, t.data() + t.size(), v);
+  if (floating && ec == std::errc() && end == t.data() + t.size() && std::isfinite(v))
+    return "beyond ±3.4e38, the range of the 32-bit floats a mesh is kept in";
+  return "not a finite " + property.type_name;
 }
 
 // Walks an ASCII body token by token and checks that it holds every row and list the header
@@ -332,9 +351,9 @@ Status check_ascii_ply_extent(const PlyHeader& header, const PlyMeshLayout& layo
         if (!e.properties[k].is_list()) {
           if (!is_number(t, e.properties[k].type))
             return corrupt(path, "element '" + e.name + "' row " + std::to_string(row) + ": property '" +
-                                     e.properties[k].name + "' is '" + std::string(t) + "', not a finite " +
-                                     e.properties[k].type_name + " (byte offset " + std::to_string(t.data() - begin) +
-                                     ")");
+                                     e.properties[k].name + "' is '" + std::string(t) + "', " +
+                                     number_problem(t, e.properties[k]) + " (byte offset " +
+                                     std::to_string(t.data() - begin) + ")");
           continue;
         }
         std::uint64_t n = 0;
@@ -413,6 +432,18 @@ Result<std::uint64_t> check_obj(std::span<const std::byte> file, const std::file
   return vertices;
 }
 
+// Turns every `mtllib` line into a comment, in place.
+void blank_material_libraries(std::string& text) {
+  for (std::size_t pos = 0; pos < text.size();) {
+    std::size_t start = pos;
+    while (start < text.size() && (text[start] == ' ' || text[start] == '\t')) ++start;
+    if (text.compare(start, 6, "mtllib") == 0 && (start + 6 == text.size() || is_space(text[start + 6])))
+      text[start] = '#';
+    const std::size_t newline = text.find('\n', pos);
+    pos = newline == std::string::npos ? text.size() : newline + 1;
+  }
+}
+
 }  // namespace
 
 Result<model::MeshData> read_ply(const std::filesystem::path& path) {
@@ -435,19 +466,25 @@ Result<model::MeshData> read_ply(const std::filesystem::path& path) {
   }  // the buffer is freed before OpenMesh reads the file again through its stream
   const Expectation expected{true, header.elements[layout.vertex_element].count,
                              layout.face_element ? header.elements[*layout.face_element].count : 0};
-  return read_with_openmesh(path, "ply", expected);
+  auto in = InputStream::open(path);
+  if (!in) return in.error();
+  return read_with_openmesh(**in, path, "ply", expected);
 }
 
 Result<model::MeshData> read_obj(const std::filesystem::path& path) {
-  std::uint64_t vertices = 0;
-  {
-    auto file = load_file(path);
-    if (!file) return file.error();
-    auto counted = check_obj(file->bytes(), path);
-    if (!counted) return counted.error();
-    vertices = *counted;
-  }
-  return read_with_openmesh(path, "obj", Expectation{false, vertices, std::nullopt});
+  auto file = read_file(path);
+  if (!file) return file.error();
+  if (const std::size_t nul = file->find('\0'); nul != std::string::npos)
+    return corrupt(path, "byte " + std::to_string(nul) + " is NUL: the file is binary, not an OBJ (a text format)");
+  auto counted = check_obj(std::as_bytes(std::span(*file)), path);
+  if (!counted) return counted.error();
+  if (*counted == 0) return corrupt(path, "the file holds no vertex line ('v x y z'): it is empty or not an OBJ");
+  // OpenMesh would open a `mtllib` file itself, by a path the OBJ chooses (a FIFO, /dev/zero):
+  // materials carry nothing scenemark imports (FMT-71), so those lines become comments.
+  blank_material_libraries(*file);
+  MemoryBuffer buffer(std::span(*file));
+  std::istream in(&buffer);
+  return read_with_openmesh(in, path, "obj", Expectation{false, *counted, std::nullopt});
 }
 
 Result<model::MeshData> read_mesh(const std::filesystem::path& path) {

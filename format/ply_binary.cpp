@@ -1,9 +1,5 @@
 #include "format/ply_binary.hpp"
 
-#include <fcntl.h>
-#include <sys/stat.h>
-#include <unistd.h>
-
 #include <algorithm>
 #include <cstdio>
 #include <array>
@@ -15,6 +11,7 @@
 #include <limits>
 
 #include "format/buffered_writer.hpp"
+#include "format/input_file.hpp"
 
 namespace sm::format {
 
@@ -450,27 +447,11 @@ std::optional<std::size_t> PlyHeader::find(std::string_view element) const {
 }
 
 Result<FileBytes> load_file(const std::filesystem::path& path) {
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0) return Error(ErrorCode::io, "cannot open " + path.string() + ": " + std::strerror(errno));
-  struct stat st {};
-  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
-    ::close(fd);
-    return Error(ErrorCode::io, "cannot read " + path.string() + ": not a regular file");
-  }
+  auto input = InputFile::open(path);
+  if (!input) return input.error();
   FileBytes file;
-  file.storage_.resize(static_cast<std::size_t>(st.st_size));
-  std::size_t done = 0;
-  while (done < file.storage_.size()) {
-    const ssize_t got = ::read(fd, file.storage_.data() + done, file.storage_.size() - done);
-    if (got < 0 && errno == EINTR) continue;
-    if (got <= 0) {
-      const std::string why = got < 0 ? std::strerror(errno) : "the file shrank while it was read";
-      ::close(fd);
-      return Error(ErrorCode::io, "cannot read " + path.string() + ": " + why);
-    }
-    done += static_cast<std::size_t>(got);
-  }
-  ::close(fd);
+  file.storage_.resize(input->size());
+  SM_TRY(input->read_into(reinterpret_cast<char*>(file.storage_.data()), file.storage_.size()));
   return file;
 }
 
