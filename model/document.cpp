@@ -56,6 +56,7 @@ Result<Document> Document::assemble(DocumentParts parts) {
       return Error(ErrorCode::already_exists, label_name(id) + " appears twice", "INV-7");
   }
   doc.frames_ = std::move(parts.frames);
+  doc.rebuild_frame_index();
   for (auto& [frame, mask] : parts.masks)
     if (!doc.masks_.emplace(frame, std::move(mask)).second)
       return Error(ErrorCode::already_exists, "two masks for " + frame_name(frame), "INV-10");
@@ -116,9 +117,15 @@ const Label* Document::label_by_name(std::string_view name) const {
 }
 
 std::optional<std::size_t> Document::frame_position(FrameId id) const {
-  for (std::size_t i = 0; i < frames_.size(); ++i)
-    if (frames_[i].id == id) return i;
-  return std::nullopt;
+  const auto it = frame_position_.find(id);
+  if (it == frame_position_.end()) return std::nullopt;
+  return it->second;
+}
+
+void Document::rebuild_frame_index() {
+  frame_position_.clear();
+  frame_position_.reserve(frames_.size());
+  for (std::size_t i = 0; i < frames_.size(); ++i) frame_position_.emplace(frames_[i].id, i);
 }
 
 const Frame* Document::frame(FrameId id) const {
@@ -182,9 +189,9 @@ Status Document::check_invariants() const {
                                                 " outside 0 … 40", "INV-7");
   }
 
-  std::set<FrameId> frame_ids;
-  for (const auto& f : frames_) {
-    if (f.id == FrameId::none || !frame_ids.insert(f.id).second)
+  for (std::size_t i = 0; i < frames_.size(); ++i) {
+    const Frame& f = frames_[i];
+    if (f.id == FrameId::none || frame_position(f.id) != i)
       return Error(ErrorCode::corrupt_data, frame_name(f.id) + " is 0 or appears twice", "INV-9");
     if (!is_valid(f.intrinsics) || !std::isfinite(f.timestamp))
       return Error(ErrorCode::corrupt_data, frame_name(f.id) + " has invalid intrinsics", "INV-9");

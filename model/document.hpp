@@ -97,6 +97,7 @@ class Document {
  private:
   friend class DocumentEditor;
   void rebuild_region_index();
+  void rebuild_frame_index();
 
   std::shared_ptr<const Mesh> mesh_;
   std::shared_ptr<const Segmentation> segmentation_;
@@ -105,6 +106,9 @@ class Document {
   std::unordered_map<RegionId, RegionEntry> regions_;
   std::map<LabelId, Label> labels_;
   std::vector<Frame> frames_;
+  // Each frame's position in frames_, so that finding a frame by id (every AddFrame's check, every
+  // mask) is O(1) and a million frames load and replay in linear time (INV-9).
+  std::unordered_map<FrameId, std::size_t> frame_position_;
   std::map<FrameId, Mask> masks_;
   std::map<std::string, std::string> metadata_;
 };

@@ -55,11 +55,17 @@ void DocumentEditor::erase_label(LabelId id) { doc_.labels_.erase(id); }
 void DocumentEditor::insert_frame(std::size_t position, const Frame& frame) {
   SM_ASSERT(position <= doc_.frames_.size(), "frame position " + std::to_string(position));
   doc_.frames_.insert(doc_.frames_.begin() + static_cast<std::ptrdiff_t>(position), frame);
+  // Appending (adding frames, redoing) keeps every other position; an insert inside shifts them.
+  if (position + 1 == doc_.frames_.size()) doc_.frame_position_.insert_or_assign(frame.id, position);
+  else doc_.rebuild_frame_index();
 }
 
 void DocumentEditor::erase_frame(std::size_t position) {
   SM_ASSERT(position < doc_.frames_.size(), "frame position " + std::to_string(position));
+  const FrameId id = doc_.frames_[position].id;
   doc_.frames_.erase(doc_.frames_.begin() + static_cast<std::ptrdiff_t>(position));
+  if (position == doc_.frames_.size()) doc_.frame_position_.erase(id);
+  else doc_.rebuild_frame_index();
 }
 
 void DocumentEditor::set_mask(FrameId frame, const std::optional<Mask>& mask) {

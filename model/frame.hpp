@@ -7,6 +7,8 @@
 
 #include <cmath>
 #include <cstdint>
+#include <filesystem>
+#include <optional>
 #include <string>
 
 #include "model/ids.hpp"
@@ -35,6 +37,20 @@ inline bool is_rigid(const Eigen::Matrix4d& m) {
 inline bool is_valid(const Intrinsics& k) {
   return k.fx > 0 && k.fy > 0 && std::isfinite(k.fx) && std::isfinite(k.fy) && std::isfinite(k.cx) &&
          std::isfinite(k.cy) && k.width > 0 && k.height > 0 && k.width <= kMaxImageSide && k.height <= kMaxImageSide;
+}
+
+// A frame's image path names a file inside the folder it is read from (the document's, or the
+// image root the user gives; IO-56): relative, and not leading out of that folder once "a/../b"
+// is read as "b". Empty means no image. Returns what is wrong with `path`, or nothing.
+inline std::optional<std::string> image_path_problem(const std::string& path) {
+  if (path.empty()) return std::nullopt;
+  const std::filesystem::path p(path);
+  if (p.is_absolute() || p.has_root_name() || p.has_root_directory())
+    return "the image path '" + path + "' is absolute; frame images are named relative to the document's folder";
+  const std::filesystem::path normal = p.lexically_normal();
+  if (normal.empty() || *normal.begin() == ".." || normal == ".")
+    return "the image path '" + path + "' leads out of the document's folder";
+  return std::nullopt;
 }
 
 struct Frame {

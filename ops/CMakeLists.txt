@@ -23,6 +23,7 @@ add_library(sm_ops STATIC
   region_table.cpp
   render.cpp
   scannet_categories.cpp
+  scannet_label_map.cpp
   segment.cpp
   stroke.cpp
   summary.cpp

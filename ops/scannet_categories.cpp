@@ -1,19 +1,10 @@
 #include "ops/scannet_categories.hpp"
 
+#include <algorithm>
+
 namespace sm::ops {
 
 namespace {
-
-// Rows of scannetv2-labels.combined.tsv (id, raw_category, nyu40id) for the generator's categories.
-constexpr ScannetCategory kCategories[] = {
-    {"book", 22, 23},      {"books", 22, 23},      {"bookshelf", 18, 10},     {"box", 26, 29},
-    {"cabinet", 7, 3},     {"ceiling", 41, 22},    {"chair", 2, 5},           {"coffee table", 24, 7},
-    {"cup", 130, 40},      {"desk", 9, 14},        {"door", 5, 8},            {"floor", 3, 2},
-    {"keyboard", 46, 40},  {"lamp", 28, 35},       {"monitor", 19, 40},       {"office chair", 10, 5},
-    {"picture", 15, 11},   {"pillow", 13, 18},     {"plant", 40, 40},         {"sofa", 1313, 6},
-    {"table", 4, 7},       {"trash can", 56, 39},  {"wall", 1, 1},            {"whiteboard", 52, 30},
-    {"window", 16, 9},
-};
 
 constexpr std::array<std::uint8_t, 3> kPalette[41] = {
     {0, 0, 0},       {174, 199, 232}, {152, 223, 138}, {31, 119, 180},  {255, 187, 120}, {188, 189, 34},
@@ -28,9 +19,11 @@ constexpr std::array<std::uint8_t, 3> kPalette[41] = {
 }  // namespace
 
 std::optional<ScannetCategory> scannet_category(std::string_view raw_category) {
-  for (const auto& c : kCategories)
-    if (c.raw_category == raw_category) return c;
-  return std::nullopt;
+  const ScannetCategory* const end = kScannetV2LabelMap + kScannetV2LabelMapSize;
+  const ScannetCategory* it = std::lower_bound(kScannetV2LabelMap, end, raw_category,
+                                               [](const ScannetCategory& c, std::string_view key) { return c.raw_category < key; });
+  if (it == end || it->raw_category != raw_category) return std::nullopt;
+  return *it;
 }
 
 std::array<std::uint8_t, 3> nyu40_color(int nyu40_id) {

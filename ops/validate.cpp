@@ -43,6 +43,8 @@ Status check_frame_fields(const model::Frame& f, const char* rule) {
     return fail(ErrorCode::invalid_argument, name_of(f.id) + " has a timestamp that is not finite", rule);
   if (!model::is_rigid(f.camera_to_world))
     return fail(ErrorCode::invalid_argument, name_of(f.id) + " has a camera pose that is not a rigid transform", rule);
+  for (const std::string* image : {&f.color_image, &f.depth_image})
+    if (auto problem = model::image_path_problem(*image)) return fail(ErrorCode::invalid_argument, name_of(f.id) + ": " + *problem, rule);
   return {};
 }
 
