@@ -16,6 +16,7 @@ option(SM_BUILD_TESTS "Build the doctest suite" ON)
 option(SM_BUILD_BENCH "Build the benchmark programs under tests/bench" ON)
 option(SM_BUILD_APP "Build the desktop app scenemark-app (wxWidgets 3.2, OpenGL 3.3)" ON)
 option(SM_BUILD_FUZZERS "Build the libFuzzer targets under tests/fuzz (Clang only; instruments our libraries)" OFF)
+option(SM_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer (CI's second build, scripts/sanitize.sh)" OFF)
 
 # Fuzzing (scripts/fuzz.sh): libFuzzer coverage, ASan and UBSan on our libraries, so that the
 # fuzz targets see into model, ops and format. UBSan findings abort, as ASan's do.
@@ -28,6 +29,17 @@ if(SM_BUILD_FUZZERS)
   endif()
   set(SM_SANITIZE_COMPILE_OPTIONS -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
                                   -fno-omit-frame-pointer)
+endif()
+
+# The suite under ASan + UBSan (scripts/sanitize.sh, .ci/run): every target, dependencies' headers
+# included; any UBSan finding aborts the test that met it, as ASan's do.
+if(SM_SANITIZE)
+  if(SM_BUILD_FUZZERS)
+    message(FATAL_ERROR "SM_SANITIZE and SM_BUILD_FUZZERS are two builds: the fuzzers instrument themselves")
+  endif()
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+  add_compile_definitions(SM_SANITIZED=1)
 endif()
 
 include(cmake/toolchain_speedups.cmake)

@@ -150,7 +150,8 @@ void FramePanel::load() {
   if (f.color_image.empty()) {
     problem_ = "this frame has no colour image";
   } else {
-    auto rgb = format::read_image(session_.folder() / f.color_image);
+    auto file = format::frame_image_file(session_.folder(), f.color_image);
+    auto rgb = file ? format::read_image(*file) : Result<algo::RgbImage>(file.error());
     if (!rgb) problem_ = rgb.error().what();
     else rgb_ = std::move(*rgb);
   }

@@ -4,6 +4,7 @@ add_executable(scenemark
   interop_support.cpp
   main.cpp
   stroke_options.cpp
+  terminal_text.cpp
   verb_apply.cpp
   verb_dataset.cpp
   verb_diff.cpp

@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <cstdlib>
 
+#include "cli/terminal_text.hpp"
 #include "format/document_store.hpp"
 #include "format/scene_import.hpp"
 
@@ -25,7 +26,7 @@ int exit_code_for(const Error& error) {
 }
 
 int report(const Error& error) {
-  std::fprintf(stderr, "scenemark: error: %s\n", error.what().c_str());
+  std::fprintf(stderr, "scenemark: error: %s\n", terminal_lines(error.what()).c_str());
   return exit_code_for(error);
 }
 
@@ -72,11 +73,11 @@ VerbResult record_change(const std::string& document, const GlobalOptions& optio
     return {};
   });
   if (unchanged) {
-    std::printf("%s: already so, nothing recorded\n", said.c_str());
+    std::printf("%s: already so, nothing recorded\n", terminal_text(said).c_str());
     return ok;
   }
   if (!done) return report(done.error());
-  std::printf("%s (change %zu: %zu ops)\n", said.c_str(), store->history().changes().size() - 1, (*done)->ops.size());
+  std::printf("%s (change %zu: %zu ops)\n", terminal_text(said).c_str(), store->history().changes().size() - 1, (*done)->ops.size());
   Status folded = store->save_if_journal_large();
   return folded ? ok : report(folded.error());
 }

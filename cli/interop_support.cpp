@@ -1,12 +1,13 @@
 #include <cstdio>
 
 #include "cli/interop_verbs.hpp"
+#include "cli/terminal_text.hpp"
 #include "format/camera_poses.hpp"
 
 namespace sm::cli {
 
 int report_warnings(const std::vector<std::string>& warnings, bool strict) {
-  for (const auto& w : warnings) std::fprintf(stderr, "scenemark: warning: %s\n", w.c_str());
+  for (const auto& w : warnings) std::fprintf(stderr, "scenemark: warning: %s\n", terminal_lines(w).c_str());
   if (strict && !warnings.empty())
     return report(Error(ErrorCode::invalid_argument, std::to_string(warnings.size()) +
                                                          " warnings, and --strict makes them errors; nothing was written"));
@@ -18,6 +19,17 @@ Result<std::optional<format::LabelTable>> read_optional_label_table(const std::s
   auto table = format::read_label_table(path);
   if (!table) return table.error();
   return std::optional<format::LabelTable>(std::move(*table));
+}
+
+void add_image_root_option(CLI::App& cmd, std::string& image_root) {
+  cmd.add_option("--image-root", image_root,
+                 "Folder the frames' image paths are relative to (default: the document's folder); images stay inside it");
+}
+
+std::filesystem::path image_root(const std::string& image_root_option, const std::string& document) {
+  const std::filesystem::path root =
+      image_root_option.empty() ? std::filesystem::absolute(document).parent_path() : std::filesystem::absolute(image_root_option);
+  return root.lexically_normal();
 }
 
 void add_intrinsics_options(CLI::App& cmd, IntrinsicsArgs& args) {

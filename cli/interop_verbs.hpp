@@ -3,6 +3,7 @@
 // `export scannet|scenenn`, `frames add`. Import and export register their subcommands under
 // the `import` and `export` verbs.
 
+#include <filesystem>
 #include <optional>
 #include <string>
 #include <vector>
@@ -37,5 +38,10 @@ struct IntrinsicsArgs {
 };
 void add_intrinsics_options(CLI::App& cmd, IntrinsicsArgs& args);
 Result<model::Intrinsics> read_intrinsics(const IntrinsicsArgs& args);
+
+// --image-root DIR: the folder frames' image paths are relative to (IO-56); by default the
+// document's folder.
+void add_image_root_option(CLI::App& cmd, std::string& image_root);
+std::filesystem::path image_root(const std::string& image_root_option, const std::string& document);
 
 }  // namespace sm::cli

@@ -4,6 +4,7 @@
 #include <ctime>
 
 #include "cli/cli_support.hpp"
+#include "cli/terminal_text.hpp"
 #include "cli/stroke_options.hpp"
 #include "format/document_store.hpp"
 #include "format/report_json.hpp"
@@ -30,14 +31,14 @@ void print_diff(const ops::DocumentDiff& d, bool verbose) {
                 d.only_b.size());
   else
     std::printf("no shared history: regions matched by vertex overlap, labels by name\n");
-  for (const auto& c : d.only_a) std::printf("  A  %5zu  %-12s %s\n", c.index, c.author.c_str(), c.title.c_str());
-  for (const auto& c : d.only_b) std::printf("  B  %5zu  %-12s %s\n", c.index, c.author.c_str(), c.title.c_str());
+  for (const auto& c : d.only_a) std::printf("  A  %5zu  %-12s %s\n", c.index, terminal_text(c.author).c_str(), terminal_text(c.title).c_str());
+  for (const auto& c : d.only_b) std::printf("  B  %5zu  %-12s %s\n", c.index, terminal_text(c.author).c_str(), terminal_text(c.title).c_str());
   if (!d.same_segmentation) std::printf("segmentation differs (moves are counted in vertices)\n");
   for (const auto id : d.removed) std::printf("region removed   %s\n", region_hex(id).c_str());
   for (const auto id : d.added) std::printf("region added     %s\n", region_hex(id).c_str());
   for (const auto& r : d.relabelled)
-    std::printf("relabelled       %s: %s -> %s%s%s\n", region_hex(r.a).c_str(), r.label_a.empty() ? "-" : r.label_a.c_str(),
-                r.label_b.empty() ? "-" : r.label_b.c_str(), r.note_a == r.note_b ? "" : ", note changed",
+    std::printf("relabelled       %s: %s -> %s%s%s\n", region_hex(r.a).c_str(), r.label_a.empty() ? "-" : terminal_text(r.label_a).c_str(),
+                r.label_b.empty() ? "-" : terminal_text(r.label_b).c_str(), r.note_a == r.note_b ? "" : ", note changed",
                 r.a == r.b ? "" : (" (B: " + region_hex(r.b) + ")").c_str());
   for (const auto& m : d.moved) {
     std::printf("moved            %zu supervertices (%llu vertices) %s -> %s\n", m.supervertices.size(),
@@ -49,12 +50,12 @@ void print_diff(const ops::DocumentDiff& d, bool verbose) {
     }
   }
   for (const auto& l : d.labels)
-    std::printf("label %-10s %s%s%s\n", l.what.c_str(), l.name_a.c_str(), l.name_a.empty() || l.name_b.empty() ? "" : " -> ",
-                l.name_b == l.name_a ? "" : l.name_b.c_str());
+    std::printf("label %-10s %s%s%s\n", l.what.c_str(), terminal_text(l.name_a).c_str(),
+                l.name_a.empty() || l.name_b.empty() ? "" : " -> ", l.name_b == l.name_a ? "" : terminal_text(l.name_b).c_str());
   for (const auto& f : d.frames_removed) std::printf("frame removed    %s\n", f.c_str());
   for (const auto& f : d.frames_added) std::printf("frame added      %s\n", f.c_str());
   for (const auto& [f, n] : d.mask_tiles_changed) std::printf("mask of %s: %zu tiles differ\n", f.c_str(), n);
-  for (const auto& k : d.metadata_changed) std::printf("metadata         %s\n", k.c_str());
+  for (const auto& k : d.metadata_changed) std::printf("metadata         %s\n", terminal_text(k).c_str());
 }
 
 }  // namespace
@@ -102,7 +103,7 @@ Verb add_blame(CLI::App& app, const GlobalOptions&) {
             }
             for (const auto& l : lines)
               std::printf("%-24s %5zu %.8s  %-14s %s%s\n", l.entity.c_str(), l.change_index, l.change_id.c_str(),
-                          l.author.c_str(), l.title.c_str(), l.via_merge ? "  (via merge)" : "");
+                          terminal_text(l.author).c_str(), terminal_text(l.title).c_str(), l.via_merge ? "  (via merge)" : "");
             return ok;
           }};
 }

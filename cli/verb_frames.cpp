@@ -1,5 +1,6 @@
 // scenemark frames add DOC --trajectory FILE --format redwood|tum|scannet|plain [intrinsics]:
 // camera frames from a trajectory, recorded as one change (spec/interop.md, IO-50 …).
+#include <charconv>
 #include <cstdio>
 
 #include "cli/interop_verbs.hpp"
@@ -16,7 +17,10 @@ struct FramesArgs {
   bool strict = false;
 };
 
-// "color/{:06}.png" with frame 42 → "color/000042.png"; "{}" without padding.
+constexpr int kMaxPatternWidth = 31;  // IO-55: wider than any frame number needs, and what snprintf's buffer holds
+
+// "color/{:06}.png" with frame 42 → "color/000042.png"; "{}" without padding. Nothing when the
+// pattern is not one (no `{}`, a width that is not a number of at most kMaxPatternWidth digits).
 std::optional<std::string> expand(const std::string& pattern, std::size_t index) {
   if (pattern.empty()) return std::string();
   const auto open = pattern.find('{');
@@ -26,9 +30,10 @@ std::optional<std::string> expand(const std::string& pattern, std::size_t index)
   int width = 0;
   if (!spec.empty()) {
     if (spec.size() < 2 || spec[0] != ':' || spec.find_first_not_of("0123456789", 1) != std::string::npos) return std::nullopt;
-    width = std::stoi(spec.substr(1));
+    const auto [end, ec] = std::from_chars(spec.data() + 1, spec.data() + spec.size(), width);
+    if (ec != std::errc() || end != spec.data() + spec.size() || width > kMaxPatternWidth) return std::nullopt;
   }
-  char digits[32];
+  char digits[kMaxPatternWidth + 1];
   std::snprintf(digits, sizeof digits, "%0*zu", width, index);
   return pattern.substr(0, open) + digits + pattern.substr(close + 1);
 }
@@ -49,10 +54,13 @@ Verb add_frames(CLI::App& app, const GlobalOptions& options) {
   add->add_option("--depth", args->depth, "Depth image path per frame: 'depth/{}.png' ({} is the frame number)");
   add->add_flag("--strict", args->strict, "Treat every warning (a skipped frame) as an error");
   return {cmd, [args, &options]() -> VerbResult {
-            for (const auto* pattern : {&args->color, &args->depth})
-              if (!expand(*pattern, 0)) {
-                std::fprintf(stderr, "scenemark: error: the image pattern '%s' needs one {} or {:0N}\n", pattern->c_str());
+            for (const auto& [option, pattern] : {std::pair{"--color", &args->color}, std::pair{"--depth", &args->depth}})
+              if (const auto first = expand(*pattern, 0); !first) {
+                std::fprintf(stderr, "scenemark: error: %s '%s': an image pattern needs one {} or {:0N} with N at most %d\n",
+                             option, pattern->c_str(), kMaxPatternWidth);
                 return usage;
+              } else if (auto problem = model::image_path_problem(*first)) {
+                return report(Error(ErrorCode::invalid_argument, *problem + " (IO-56)", option));
               }
             auto intrinsics = read_intrinsics(args->intrinsics);
             if (!intrinsics) return report(intrinsics.error());

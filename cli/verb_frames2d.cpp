@@ -54,7 +54,7 @@ Result<std::vector<std::size_t>> parse_frames(const std::string& text) {
 }
 
 struct ProjectionArgs {
-  std::string frames;
+  std::string frames, image_root;
   bool depth_test = false, filter = false;
   bool no_local_shape = false, no_continuity = false, no_smoothness = false, no_edge_gate = false;
   algo::ContourAlignmentOptions alignment;
@@ -62,6 +62,7 @@ struct ProjectionArgs {
 
 void add_projection_options(CLI::App& cmd, ProjectionArgs& a, bool terms) {
   cmd.add_option("--frames", a.frames, "Frames by position: '0,5,10-20' (default: all)");
+  add_image_root_option(cmd, a.image_root);
   cmd.add_flag("--depth-test", a.depth_test, "Drop pixels the sensor depth disagrees with (0.2 m + 1 % of depth)");
   cmd.add_flag("--filter", a.filter, "ScanNet's 5×5 agreement filter on the projection");
   if (terms) {
@@ -102,9 +103,6 @@ ops::FrameProgress frame_progress(const GlobalOptions& options) {
   };
 }
 
-std::filesystem::path folder_of(const std::string& document) {
-  return std::filesystem::absolute(document).lexically_normal().parent_path();
-}
 
 }  // namespace
 
@@ -123,7 +121,7 @@ Verb add_project(CLI::App& app, const GlobalOptions& options) {
             Progress projecting(options, "projecting " + *document + " (" + request->describe() + ")");
             ops::ProjectReport result;
             const VerbResult code = record_change(*document, options, title, [&](ops::ChangeBuilder& b) -> Result<std::string> {
-              auto r = ops::project_masks(b, *request, format::frame_image_source(folder_of(*document), b.document()),
+              auto r = ops::project_masks(b, *request, format::frame_image_source(image_root(args->image_root, *document), b.document()),
                                           frame_progress(options));
               if (!r) return r.error();
               result = *r;
@@ -141,7 +139,7 @@ Verb add_project(CLI::App& app, const GlobalOptions& options) {
 
 namespace {
 struct MaskArgs {
-  std::string document, object, polygon, brush, output, color_by = "region";
+  std::string document, object, polygon, brush, output, color_by = "region", image_root;
   std::size_t frame = 0;
   int radius = 5;
   bool erase = false;
@@ -169,6 +167,7 @@ Verb add_mask(CLI::App& app, const GlobalOptions& options) {
   overlay->add_option("--color-by", args->color_by, "region | label")->check(CLI::IsMember({"region", "label"}));
   overlay->add_option("--opacity", args->opacity, "Opacity of the tint, 0 … 1 (default 0.5)");
   overlay->add_option("-o,--output", args->output, "Image to write (.png)")->required();
+  add_image_root_option(*overlay, args->image_root);
   return {cmd, [args, paint, &options]() -> VerbResult {
             if (paint->parsed()) {
               ops::MaskEdit edit;
@@ -204,7 +203,10 @@ Verb add_mask(CLI::App& app, const GlobalOptions& options) {
             request.opacity = args->opacity;
             algo::RgbImage color;
             if (args->frame < doc.frames().size() && !doc.frames()[args->frame].color_image.empty()) {
-              auto read = format::read_image(folder_of(args->document) / doc.frames()[args->frame].color_image);
+              auto file = format::frame_image_file(image_root(args->image_root, args->document),
+                                                   doc.frames()[args->frame].color_image);
+              if (!file) return report(file.error().within("frame " + std::to_string(args->frame)));
+              auto read = format::read_image(*file);
               if (!read) return report(read.error().within("frame " + std::to_string(args->frame)));
               color = std::move(*read);
             }
@@ -280,7 +282,7 @@ Verb add_eval_oce2d(CLI::App& eval, const GlobalOptions& options) {
             r.alignment = request->alignment;
             r.boundary_tolerance = args->boundary_tolerance;
             Progress evaluating(options, "evaluating 2D segmentation of " + args->document);
-            auto rows = ops::evaluate_oce_2d(doc, r, format::frame_image_source(folder_of(args->document), doc),
+            auto rows = ops::evaluate_oce_2d(doc, r, format::frame_image_source(image_root(args->projection.image_root, args->document), doc),
                                              format::truth_mask_source(args->truth), frame_progress(options));
             if (!rows) return report(rows.error());
             evaluating.done();

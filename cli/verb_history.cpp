@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "cli/cli_support.hpp"
+#include "cli/terminal_text.hpp"
 #include "format/document_store.hpp"
 #include "format/oplog.hpp"
 #include "format/report_json.hpp"
@@ -34,7 +35,7 @@ VerbResult step(const std::string& path, const GlobalOptions& options, bool undo
   if (!store) return report(store.error());
   auto done = undo ? store->undo(change_meta(options, "")) : store->redo(change_meta(options, ""));
   if (!done) return report(done.error());
-  std::printf("%s\n", (*done)->title.c_str());
+  std::printf("%s\n", terminal_text((*done)->title).c_str());
   Status folded = store->save_if_journal_large();
   return folded ? ok : report(folded.error());
 }
@@ -67,7 +68,8 @@ Verb add_log(CLI::App& app, const GlobalOptions&) {
               std::size_t ops = 0;
               for (const auto& [name, n] : c.ops) ops += n;
               std::printf("%5zu  %.8s  %s  %-12s %s%s  (%zu op%s)\n", c.index, c.id.c_str(), format_time(c.time_ms).c_str(),
-                          c.author.c_str(), c.title.c_str(), c.gesture.empty() ? "" : (" [" + c.gesture + "]").c_str(), ops,
+                          terminal_text(c.author).c_str(), terminal_text(c.title).c_str(),
+                          c.gesture.empty() ? "" : (" [" + terminal_text(c.gesture) + "]").c_str(), ops,
                           ops == 1 ? "" : "s");
             }
             return ok;

@@ -3,6 +3,7 @@
 #include <filesystem>
 
 #include "cli/cli_support.hpp"
+#include "cli/terminal_text.hpp"
 #include "format/document_store.hpp"
 #include "format/report_json.hpp"
 #include "ops/summary.hpp"
@@ -22,7 +23,7 @@ void print_text(const ops::DocumentSummary& s, const format::FileState& f) {
   std::printf("hierarchy     %zu supervertices, %zu regions (%zu labelled)\n", s.supervertices, s.regions,
               s.labelled_regions);
   std::printf("labels        %zu", s.labels.size());
-  for (std::size_t i = 0; i < s.labels.size(); ++i) std::printf("%s%s", i ? ", " : ": ", s.labels[i].c_str());
+  for (std::size_t i = 0; i < s.labels.size(); ++i) std::printf("%s%s", i ? ", " : ": ", terminal_text(s.labels[i]).c_str());
   std::printf("\nframes        %zu (%zu with masks)\n", s.frames, s.masks);
   std::printf("history       %zu changes; undo: %s; redo: %s\n", s.changes,
               s.undo_title.empty() ? "-" : s.undo_title.c_str(), s.redo_title.empty() ? "-" : s.redo_title.c_str());

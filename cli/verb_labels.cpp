@@ -3,6 +3,7 @@
 #include <cstdio>
 
 #include "cli/cli_support.hpp"
+#include "cli/terminal_text.hpp"
 #include "format/document_store.hpp"
 #include "format/label_specs.hpp"
 #include "format/label_table.hpp"
@@ -72,7 +73,7 @@ Verb add_labels(CLI::App& app, const GlobalOptions& options) {
               for (const auto& [id, label] : doc.labels())
                 std::printf("%s  #%02x%02x%02x  nyu40 %-3s scannet %-5s %s\n", model::id_to_hex(raw(id)).c_str(), label.color[0],
                             label.color[1], label.color[2], label.nyu40_id ? std::to_string(*label.nyu40_id).c_str() : "-",
-                            label.scannet_id ? std::to_string(*label.scannet_id).c_str() : "-", label.name.c_str());
+                            label.scannet_id ? std::to_string(*label.scannet_id).c_str() : "-", terminal_text(label.name).c_str());
               return ok;
             }
             if (create->parsed())

@@ -24,6 +24,7 @@ struct ReconstructArgs {
   std::string calibration, depth_intrinsics, color_to_depth, mesh;
   IntrinsicsArgs intrinsics;
   ops::ReconstructOptions options;
+  std::string image_root;
   bool force = false, strict = false;
 };
 
@@ -58,6 +59,7 @@ Verb add_reconstruct(CLI::App& app, const GlobalOptions& options) {
                 "Refine the colour cameras' poses for photometric consistency (Zhou & Koltun 2014) before colouring");
   cmd->add_option("-o,--output", args->output, "Document to create (.smk)")->required();
   cmd->add_flag("-f,--force", args->force, "Replace the document if it exists");
+  add_image_root_option(*cmd, args->image_root);
   cmd->add_flag("--strict", args->strict, "Treat every warning (a skipped frame) as an error");
   return {cmd, [args, &options, depth_scale]() -> VerbResult {
             const bool depth_scale_given = depth_scale->count() > 0;
@@ -104,9 +106,15 @@ Verb add_reconstruct(CLI::App& app, const GlobalOptions& options) {
             if (!args->force && fs::exists(args->output, ec))
               return report(Error(ErrorCode::already_exists, args->output + " exists (use --force to replace it)"));
 
-            // Image paths relative to the document's folder: the two can move together.
+            // Image paths relative to the document's folder (or --image-root): the two can move
+            // together, and the images stay inside it (IO-56).
             const auto frames = format::reconstruct_frames(*paths, {*intrinsics, depth_intrinsics, color_to_depth},
-                                                           fs::absolute(args->output).lexically_normal().parent_path());
+                                                           image_root(args->image_root, args->output));
+            for (const auto& f : frames)
+              for (const std::string* image : {&f.frame.color_image, &f.frame.depth_image})
+                if (auto problem = model::image_path_problem(*image))
+                  return report(Error(ErrorCode::invalid_argument,
+                                      *problem + ": write the document inside the frames' folder, or give --image-root (IO-56)"));
             const auto load = [&](std::size_t i) { return format::read_rgbd_images((*paths)[i].color, (*paths)[i].depth); };
             const char* last_stage = "";
             const auto progress = [&](const char* stage, std::size_t done, std::size_t total) {

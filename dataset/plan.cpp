@@ -113,10 +113,11 @@ Result<format::DatasetPlan> read_plan(const fs::path& work) {
     return Error(ErrorCode::not_found, "no plan.json (make one with: scenemark dataset plan DIR --layout … -o WORK)", work.string());
   auto plan = format::read_dataset_plan(plan_path(work));
   if (!plan) return plan.error();
-  for (const auto& stage : plan->stages) {
-    const Stage* known = find_stage(stage.name);
-    if (!known) return Error(ErrorCode::unsupported, "stage '" + stage.name + "' is unknown to this scenemark", plan_path(work).string());
-  }
+  // A plan.json is a file a hand may edit: what `plan` checked is checked again (DS-34).
+  const std::string where = plan_path(work).string();
+  if (!parse_layout(plan->layout))
+    return Error(ErrorCode::corrupt_data, "unknown layout '" + plan->layout + "' (scannet, scenenn or generated)", where + ": layout");
+  SM_TRY(check_stages(plan->stages, where));
   return plan;
 }
 

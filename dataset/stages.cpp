@@ -92,7 +92,7 @@ Status run_import(TaskContext& c, const StageParameters& p) {
       return format::record_annotation(b, std::move(scene->annotation));
     });
     if (!recorded) return recorded.error();
-  } else {
+  } else if (c.plan.layout == "scenenn") {
     auto scene = format::read_scenenn_scene(source, nullptr);
     if (!scene) return scene.error();
     add_warnings(c, scene->warnings);
@@ -101,6 +101,8 @@ Status run_import(TaskContext& c, const StageParameters& p) {
       return format::record_annotation(b, std::move(scene->annotation));
     });
     if (!recorded) return recorded.error();
+  } else {
+    return stage_error("import", "unknown layout '" + c.plan.layout + "'");  // read_plan refuses it first (DS-34)
   }
   count_document(c);
   return {};
@@ -391,6 +393,49 @@ std::string known_stages() {
   return join(names);
 }
 
+// Every stage once, in the registry's order, the first one making the document and no other.
+Status check_stage_order(const std::vector<std::size_t>& chosen, const std::string& where) {
+  const auto& registry = stage_registry();
+  for (std::size_t k = 0; k < chosen.size(); ++k) {
+    const std::string& name = registry[chosen[k]].name;
+    if (std::find(chosen.begin(), chosen.begin() + static_cast<std::ptrdiff_t>(k), chosen[k]) != chosen.begin() + static_cast<std::ptrdiff_t>(k))
+      return Error(ErrorCode::invalid_argument, "stage '" + name + "' is listed twice", where);
+    if (k > 0 && chosen[k] < chosen[k - 1])
+      return Error(ErrorCode::invalid_argument,
+                   "stage '" + name + "' comes after '" + registry[chosen[k - 1]].name + "'; stages run in the order " +
+                       known_stages(), where);
+  }
+  if (chosen.empty() || !registry[chosen.front()].creates_document)
+    return Error(ErrorCode::invalid_argument, "the first stage must make the document (import or reconstruct)", where);
+  for (std::size_t k = 1; k < chosen.size(); ++k)
+    if (registry[chosen[k]].creates_document)
+      return Error(ErrorCode::invalid_argument, "stage '" + registry[chosen[k]].name + "' would replace the document '" +
+                                                    registry[chosen.front()].name + "' made: one of them", where);
+  return {};
+}
+
+Error unknown_parameter(const Stage& stage, const std::string& name, const std::string& where) {
+  std::vector<std::string> names;
+  for (const auto& q : stage.parameters) names.push_back(q.name);
+  return Error(ErrorCode::invalid_argument,
+               "stage '" + stage.name + "' has no parameter '" + name + "' (it has: " + (names.empty() ? "none" : join(names)) + ")",
+               where);
+}
+
+// Each value one of the parameter's choices (when it has some), then the stage's own check.
+Status check_parameters(const Stage& stage, const StageParameters& values, const std::string& where) {
+  for (const auto& parameter : stage.parameters) {
+    const auto value = values.find(parameter.name);
+    if (value == values.end()) continue;  // plan_stages fills every default; check_stages reports a missing one
+    if (!parameter.choices.empty() &&
+        std::find(parameter.choices.begin(), parameter.choices.end(), value->second) == parameter.choices.end())
+      return Error(ErrorCode::invalid_argument, parameter.name + "=" + value->second + ": must be one of: " + join(parameter.choices),
+                   where + ": stage " + stage.name);
+  }
+  if (stage.check) SM_TRY(stage.check(values));
+  return {};
+}
+
 }  // namespace
 
 const std::vector<Stage>& stage_registry() {
@@ -412,21 +457,9 @@ Result<std::vector<format::DatasetStage>> plan_stages(const std::string& list, c
     const Stage* stage = find_stage(name);
     if (!stage)
       return Error(ErrorCode::invalid_argument, "unknown stage '" + name + "' (stages: " + known_stages() + ")", "--stages");
-    const std::size_t at = static_cast<std::size_t>(stage - registry.data());
-    if (std::find(chosen.begin(), chosen.end(), at) != chosen.end())
-      return Error(ErrorCode::invalid_argument, "stage '" + name + "' is listed twice", "--stages");
-    if (!chosen.empty() && at < chosen.back())
-      return Error(ErrorCode::invalid_argument,
-                   "stage '" + name + "' comes after '" + registry[chosen.back()].name + "'; stages run in the order " +
-                       known_stages(), "--stages");
-    chosen.push_back(at);
+    chosen.push_back(static_cast<std::size_t>(stage - registry.data()));
   }
-  if (chosen.empty() || !registry[chosen.front()].creates_document)
-    return Error(ErrorCode::invalid_argument, "the first stage must make the document (import or reconstruct)", "--stages");
-  for (std::size_t k = 1; k < chosen.size(); ++k)
-    if (registry[chosen[k]].creates_document)
-      return Error(ErrorCode::invalid_argument, "stage '" + registry[chosen[k]].name + "' would replace the document '" +
-                                                    registry[chosen.front()].name + "' made: one of them", "--stages");
+  SM_TRY(check_stage_order(chosen, "--stages"));
   const std::size_t render = static_cast<std::size_t>(find_stage("render") - registry.data());
   if (chosen.back() != render) chosen.push_back(render);  // the contact sheet shows every scene (DS-6)
 
@@ -446,25 +479,44 @@ Result<std::vector<format::DatasetStage>> plan_stages(const std::string& list, c
     if (it == stages.end())
       return Error(ErrorCode::invalid_argument, "stage '" + stage_name + "' is not in the plan's stages", "--param " + setting);
     const Stage& stage = *find_stage(stage_name);
-    auto parameter = std::find_if(stage.parameters.begin(), stage.parameters.end(), [&](const auto& q) { return q.name == name; });
-    if (parameter == stage.parameters.end()) {
-      std::vector<std::string> names;
-      for (const auto& q : stage.parameters) names.push_back(q.name);
-      return Error(ErrorCode::invalid_argument,
-                   "stage '" + stage_name + "' has no parameter '" + name + "' (it has: " + (names.empty() ? "none" : join(names)) + ")",
-                   "--param " + setting);
-    }
-    if (!parameter->choices.empty() && std::find(parameter->choices.begin(), parameter->choices.end(), value) == parameter->choices.end())
-      return Error(ErrorCode::invalid_argument, name + " must be one of: " + join(parameter->choices), "--param " + setting);
+    if (!stage.parameter(name)) return unknown_parameter(stage, name, "--param " + setting);
     it->parameters[name] = value;
   }
-  for (auto& s : stages) {
-    if (s.name == "export" && s.parameters["format"].empty())
-      s.parameters["format"] = layout == "scenenn" ? "scenenn" : "scannet";
-    const Stage& stage = *find_stage(s.name);
-    if (stage.check) SM_TRY(stage.check(s.parameters));
-  }
+  for (auto& s : stages)
+    if (s.name == "export" && s.parameters["format"].empty()) s.parameters["format"] = layout == "scenenn" ? "scenenn" : "scannet";
+  for (const auto& s : stages) SM_TRY(check_parameters(*find_stage(s.name), s.parameters, "--param"));
   return stages;
+}
+
+Status check_stages(const std::vector<format::DatasetStage>& stages, const std::string& where) {
+  const auto& registry = stage_registry();
+  std::vector<std::size_t> chosen;
+  for (const auto& s : stages) {
+    const Stage* stage = find_stage(s.name);
+    if (!stage)
+      return Error(ErrorCode::unsupported, "stage '" + s.name + "' is unknown to this scenemark (stages: " + known_stages() + ")", where);
+    chosen.push_back(static_cast<std::size_t>(stage - registry.data()));
+  }
+  SM_TRY(check_stage_order(chosen, where));
+  if (registry[chosen.back()].name != "render")
+    return Error(ErrorCode::invalid_argument, "the last stage is '" + registry[chosen.back()].name +
+                                                  "', not render: the contact sheet needs every scene's thumbnail (DS-6)", where);
+  for (const auto& s : stages) {
+    const Stage& stage = *find_stage(s.name);
+    for (const auto& parameter : stage.parameters)
+      if (!s.parameters.contains(parameter.name))
+        return Error(ErrorCode::invalid_argument, "stage '" + s.name + "' lacks its parameter '" + parameter.name + "'", where);
+    for (const auto& [name, value] : s.parameters)
+      if (!stage.parameter(name)) return unknown_parameter(stage, name, where);
+    SM_TRY(check_parameters(stage, s.parameters, where));
+  }
+  return {};
+}
+
+const StageParameter* Stage::parameter(std::string_view parameter_name) const {
+  for (const auto& q : parameters)
+    if (q.name == parameter_name) return &q;
+  return nullptr;
 }
 
 }  // namespace sm::dataset

@@ -52,6 +52,8 @@ struct Stage {
   // Checks the values once, at plan time (after defaults are filled in).
   std::function<Status(const StageParameters&)> check;
   std::function<Status(TaskContext&, const StageParameters&)> run;
+
+  const StageParameter* parameter(std::string_view parameter_name) const;
 };
 
 // The document's counts (vertices, regions, frames, masks, …) into the task's result.
@@ -67,5 +69,10 @@ const Stage* find_stage(std::string_view name);
 // sheet shows it (DS-6). Export's format defaults to the layout's own.
 Result<std::vector<format::DatasetStage>> plan_stages(const std::string& list, const std::vector<std::string>& settings,
                                                       const std::string& layout);
+
+// The checks plan_stages makes, on stages read back from a plan.json a hand may have edited
+// (DS-34): known stages in order, the first making the document, render last, every parameter of
+// each stage present and no other, each value valid. `where` names the file in errors.
+Status check_stages(const std::vector<format::DatasetStage>& stages, const std::string& where);
 
 }  // namespace sm::dataset

@@ -24,9 +24,13 @@ Error bad_line(const std::filesystem::path& path, std::size_t line, const std::s
 // The numbers of a line; "inf", "-inf" and "nan" read as such (ScanNet writes -inf poses).
 std::optional<std::vector<double>> numbers(std::string_view line) {
   std::vector<double> out;
-  std::istringstream in{std::string(line)};
-  std::string token;
-  while (in >> token) {
+  const auto space = [](char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\f' || c == '\v'; };
+  for (std::size_t i = 0; i < line.size();) {  // tokens split at white space, without a stream per line
+    while (i < line.size() && space(line[i])) ++i;
+    const std::size_t start = i;
+    while (i < line.size() && !space(line[i])) ++i;
+    if (i == start) break;
+    const std::string_view token = line.substr(start, i - start);
     double v = 0;
     const auto [end, ec] = std::from_chars(token.data(), token.data() + token.size(), v);
     if (ec != std::errc() || end != token.data() + token.size()) {

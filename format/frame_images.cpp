@@ -5,17 +5,27 @@
 
 namespace sm::format {
 
-ops::FrameImageSource frame_image_source(const std::filesystem::path& folder, const model::Document& doc) {
-  return [folder, &doc](std::size_t position, bool color, bool depth) -> Result<ops::FrameImages> {
+Result<std::filesystem::path> frame_image_file(const std::filesystem::path& root, const std::string& image) {
+  if (auto problem = model::image_path_problem(image))
+    return Error(ErrorCode::invalid_argument, *problem + " (IO-56)", root.string());
+  return root / std::filesystem::path(image).lexically_normal();
+}
+
+ops::FrameImageSource frame_image_source(const std::filesystem::path& root, const model::Document& doc) {
+  return [root, &doc](std::size_t position, bool color, bool depth) -> Result<ops::FrameImages> {
     const model::Frame& f = doc.frames().at(position);
     ops::FrameImages out;
     if (color) {
-      auto rgb = read_image(folder / f.color_image);
+      auto file = frame_image_file(root, f.color_image);
+      if (!file) return file.error().within("colour image " + f.color_image);
+      auto rgb = read_image(*file);
       if (!rgb) return rgb.error().within("colour image " + f.color_image);
       out.color = std::move(*rgb);
     }
     if (depth) {
-      auto d = read_png16(folder / f.depth_image);
+      auto file = frame_image_file(root, f.depth_image);
+      if (!file) return file.error().within("depth image " + f.depth_image);
+      auto d = read_png16(*file);
       if (!d) return d.error().within("depth image " + f.depth_image);
       out.depth_width = d->width;
       out.depth_height = d->height;

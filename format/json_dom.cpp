@@ -69,7 +69,9 @@ class CapturingDomBuilder {
     return close();
   }
   bool key(json::string_t& k) {
-    if (stack_.back()->contains(k)) {
+    // The captured array never enters the DOM, so its repeat is told by having been captured.
+    const bool captured_before = stack_.size() == 1 && out_.captured_present && !capture_key_.empty() && k == capture_key_;
+    if (captured_before || stack_.back()->contains(k)) {
       if (limits_.reject_duplicate_keys) {
         error = where() + "duplicate field \"" + k + "\"";
         return false;

@@ -24,22 +24,6 @@ LabelClasses label_classes(const model::Label& label, const LabelTable* table) {
   return c;
 }
 
-std::map<model::RegionId, std::int64_t> export_object_ids(const model::Document& doc) {
-  std::map<model::RegionId, std::int64_t> out;
-  if (!doc.is_segmented()) return out;
-  const auto& seg = *doc.segmentation();
-  std::vector<std::pair<model::VertexIndex, model::RegionId>> labelled;
-  for (const auto& [id, entry] : doc.regions()) {
-    if (entry.annotation.label == model::LabelId::none || entry.supervertices.empty()) continue;
-    auto first = std::numeric_limits<model::VertexIndex>::max();
-    for (const auto s : entry.supervertices) first = std::min(first, seg.vertices_of(s).front());
-    labelled.emplace_back(first, id);
-  }
-  std::sort(labelled.begin(), labelled.end());
-  for (std::size_t i = 0; i < labelled.size(); ++i) out[labelled[i].second] = static_cast<std::int64_t>(i);
-  return out;
-}
-
 Result<std::size_t> write_scannet_masks(const std::filesystem::path& out, const model::Document& doc,
                                         const std::map<model::RegionId, std::int64_t>& object_of,
                                         const LabelTable* table, WarningList& warnings) {

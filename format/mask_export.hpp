@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "format/label_table.hpp"
+#include "format/scannet_kept.hpp"  // export_object_ids: the objects an export numbers
 #include "format/warning_list.hpp"
 #include "model/document.hpp"
 
@@ -21,10 +22,6 @@ struct LabelClasses {
   std::optional<int> nyu40, scannet;
 };
 LabelClasses label_classes(const model::Label& label, const LabelTable* table);
-
-// The objects of an export: labelled regions with supervertices, ordered by their smallest
-// vertex (ids are not stable across imports, vertices are), numbered 0 … n−1 (IO-22).
-std::map<model::RegionId, std::int64_t> export_object_ids(const model::Document& doc);
 
 // label/ and instance/ images of every frame with a mask into `out` (which exists). Returns the
 // number of frames written.

@@ -10,6 +10,7 @@
 #include "format/mesh_io.hpp"
 #include "format/scannet_files.hpp"
 #include "format/scannet_interop.hpp"
+#include "format/scannet_kept.hpp"
 #include "format/scannet_names.hpp"
 #include "format/staged_folder.hpp"
 #include "format/warning_list.hpp"
@@ -59,20 +60,26 @@ Result<ScannetExportReport> write_scannet_scene(const std::filesystem::path& dir
   for (std::size_t v = 0; v < nv; ++v) seg_indices[v] = ids[sv_of[v]];
   report.segments = ids.size();
 
-  // One segGroup per labelled region, ordered by the region's smallest vertex (ids are not
-  // stable across imports, vertices are), numbered 0 … n-1 in id and objectId (IO-22).
-  const auto object_of = export_object_ids(doc);
-  std::vector<model::RegionId> labelled(object_of.size());
-  for (const auto& [region, object] : object_of) labelled[static_cast<std::size_t>(object)] = region;
+  // One segGroup per labelled region, in objectId order: a group whose vertices are an imported
+  // one's keeps its id and objectId, new ones are numbered on in the order of their smallest
+  // vertex (ids are not stable across imports, vertices are; IO-8, IO-22).
+  const auto objects = export_objects(doc);
+  std::map<model::RegionId, std::int64_t> object_of;
+  std::vector<std::pair<ExportObject, model::RegionId>> labelled;
+  for (const auto& [region, object] : objects) {
+    object_of[region] = object.object_id;
+    labelled.emplace_back(object, region);
+  }
+  std::sort(labelled.begin(), labelled.end(), [](const auto& a, const auto& b) { return a.first.object_id < b.first.object_id; });
   ScannetAggregation aggregation;
   aggregation.scene_id = report.scene;
   aggregation.app_id = kept && !meta(kScannetAppIdKey).empty() ? meta(kScannetAppIdKey) : "scenemark";
   aggregation.segments_file = report.scene + kSegsSuffix;
-  for (std::size_t i = 0; i < labelled.size(); ++i) {
-    const auto& entry = *doc.region(labelled[i]);
+  for (const auto& [numbers, region] : labelled) {
+    const auto& entry = *doc.region(region);
     ScannetSegGroup group;
-    group.id = static_cast<std::int64_t>(i);
-    group.object_id = static_cast<std::int64_t>(i);
+    group.id = numbers.group_id;
+    group.object_id = numbers.object_id;
     group.label = doc.label(entry.annotation.label)->name;
     for (const auto s : entry.supervertices) group.segments.push_back(ids[s]);
     std::sort(group.segments.begin(), group.segments.end());
@@ -93,6 +100,8 @@ Result<ScannetExportReport> write_scannet_scene(const std::filesystem::path& dir
                                               (mode == LabelsPlyIds::nyu40 ? "NYU40 class" : "ScanNet label id") +
                                               "; its vertices get 0 in labels.ply (pass --tsv with a table that has it)");
   }
+  // Colours: the imported labels.ply's for the label values it had (IO-27), else the palette's.
+  const auto file_palette = decode_palette(meta(kScannetLabelsPlyPaletteKey));
   std::vector<std::uint32_t> vertex_labels(nv, 0);
   std::vector<model::Rgb8> colors(nv);
   {
@@ -103,7 +112,8 @@ Result<ScannetExportReport> write_scannet_scene(const std::filesystem::path& dir
       const ExportClasses c = l == model::LabelId::none ? ExportClasses{0, 0} : classes[l];
       value_of_sv[s] = static_cast<std::uint32_t>((mode == LabelsPlyIds::nyu40 ? c.nyu40 : c.scannet).value_or(0));
       const auto rgb = ops::nyu40_color(c.nyu40.value_or(0));
-      color_of_sv[s] = {rgb[0], rgb[1], rgb[2]};
+      const auto from_file = file_palette.find(value_of_sv[s]);
+      color_of_sv[s] = from_file != file_palette.end() ? from_file->second : model::Rgb8{rgb[0], rgb[1], rgb[2]};
     }
     for (std::size_t v = 0; v < nv; ++v) {
       vertex_labels[v] = value_of_sv[sv_of[v]];

@@ -8,6 +8,7 @@
 #include "format/mesh_io.hpp"
 #include "format/scannet_files.hpp"
 #include "format/scannet_interop.hpp"
+#include "format/scannet_kept.hpp"
 #include "format/scannet_names.hpp"
 #include "format/warning_list.hpp"
 #include "ops/scannet_categories.hpp"
@@ -116,7 +117,7 @@ class LabelResolver {
 };
 
 // How ScanNet numbered its objects: 0-based (Aggregation.h) or 1-based (the web tool's newer
-// rows); only reported, as export numbers groups afresh (IO-8).
+// rows); only reported: export keeps each group's numbers (IO-8).
 void check_object_ids(const ScannetAggregation& aggregation, const std::filesystem::path& path, WarningList& warnings) {
   std::vector<std::int64_t> ids;
   for (const auto& g : aggregation.groups)
@@ -130,7 +131,7 @@ void check_object_ids(const ScannetAggregation& aggregation, const std::filesyst
   if (!distinct) warnings.add("objectId", where + "some groups share an objectId");
   else if (ids.front() == 1)
     warnings.add("objectId", where + "counts from 1 (as the ScanNet web tool writes newer annotations), not from 0; "
-                                     "read as 1-based, and export writes 0-based objectIds");
+                                     "read as 1-based, and export keeps them");
   else if (ids.front() != 0)
     warnings.add("objectId", where + "starts at " + std::to_string(ids.front()) + ", neither 0 nor 1");
 }
@@ -188,10 +189,14 @@ Result<Grouping> group_segments(const ScannetAggregation& aggregation, const Den
 // Compares labels.ply with what the aggregation says, under both conventions seen in real files
 // (NYU40 ids as documented, the label map's id column as in scene0000_00), and keeps the one
 // that matches for export (IO-10).
-Result<std::optional<LabelsPlyIds>> cross_check_labels_ply(const std::filesystem::path& path,
-                                                            const ImportedAnnotation& a,
-                                                            std::span<const std::optional<std::size_t>> label_of_sv,
-                                                            WarningList& warnings) {
+struct LabelsPlyCheck {
+  std::optional<LabelsPlyIds> ids;  // the convention that agrees, if one does
+  std::string palette;              // the file's colour per label value (IO-27), encoded
+};
+
+Result<LabelsPlyCheck> cross_check_labels_ply(const std::filesystem::path& path, const ImportedAnnotation& a,
+                                              std::span<const std::optional<std::size_t>> label_of_sv,
+                                              WarningList& warnings) {
   auto labels = read_ply_vertex_labels(path);
   if (!labels) return labels.error();
   const std::size_t nv = a.supervertex_of_vertex.size();
@@ -199,8 +204,12 @@ Result<std::optional<LabelsPlyIds>> cross_check_labels_ply(const std::filesystem
   if (labels->size() != nv) {
     warnings.add("labels.ply", file + ": has " + std::to_string(labels->size()) + " vertices, the mesh " +
                                    std::to_string(nv) + "; not cross-checked");
-    return std::optional<LabelsPlyIds>();
+    return LabelsPlyCheck{};
   }
+  LabelsPlyCheck out;
+  auto mesh = read_ply(path);
+  if (!mesh) return mesh.error();
+  if (mesh->colors.size() == nv) out.palette = encode_palette(*labels, mesh->colors);
   struct Tally {
     std::size_t mismatches = 0, compared = 0;
     std::optional<std::size_t> first;
@@ -219,11 +228,15 @@ Result<std::optional<LabelsPlyIds>> cross_check_labels_ply(const std::filesystem
     tally(nyu40, expect_nyu40);
     tally(scannet, expect_scannet);
   }
-  if (nyu40.mismatches == 0) return std::optional(LabelsPlyIds::nyu40);
+  if (nyu40.mismatches == 0) {
+    out.ids = LabelsPlyIds::nyu40;
+    return out;
+  }
   if (scannet.mismatches == 0) {
     warnings.add("labels.ply", file + ": vertex labels are the label map's ids (its id column), not NYU40 ids; all " +
                                    std::to_string(scannet.compared) + " agree with the aggregation; export writes the same");
-    return std::optional(LabelsPlyIds::scannet_id);
+    out.ids = LabelsPlyIds::scannet_id;
+    return out;
   }
   const bool nyu = nyu40.mismatches <= scannet.mismatches;
   const Tally& best = nyu ? nyu40 : scannet;
@@ -234,7 +247,8 @@ Result<std::optional<LabelsPlyIds>> cross_check_labels_ply(const std::filesystem
                                  " (first: vertex " + std::to_string(v) + " has " + std::to_string((*labels)[v]) +
                                  ", the aggregation says " + (l ? in_quotes(a.labels[*l].name) : std::string("unlabelled")) +
                                  "); the aggregation is used");
-  return std::optional(nyu ? LabelsPlyIds::nyu40 : LabelsPlyIds::scannet_id);
+  out.ids = nyu ? LabelsPlyIds::nyu40 : LabelsPlyIds::scannet_id;
+  return out;
 }
 
 // Frames from ScanNet's SensReader export: pose/<n>.txt with the colour camera of <scene>.txt,
@@ -349,6 +363,10 @@ Result<ScannetImport> read_scannet_scene(const std::filesystem::path& dir, const
   check_scene_id(segs->scene_id, files->scene, files->segs, warnings);
   DenseSegments dense = densify(segs->seg_indices);
   segs->seg_indices = {};
+  // Each segment's vertex-set hash, so that export knows a group again by its vertices (IO-8).
+  std::vector<std::uint64_t> segment_hash(dense.ids.size(), 0);
+  for (std::size_t v = 0; v < nv; ++v) segment_hash[dense.supervertex_of_vertex[v]] += vertex_hash(static_cast<std::uint32_t>(v));
+  std::vector<KeptObject> kept_objects;
 
   ScannetImport out;
   out.mesh = *mesh;
@@ -395,7 +413,13 @@ Result<ScannetImport> read_scannet_scene(const std::filesystem::path& dir, const
         label_of_sv[s] = region.label;
         grouped[s] = true;
       }
-      region_of_object.emplace(group.object_id.value_or(static_cast<std::int64_t>(g)), static_cast<std::uint32_t>(a.regions.size()));
+      const std::int64_t object_id = group.object_id.value_or(static_cast<std::int64_t>(g));
+      region_of_object.emplace(object_id, static_cast<std::uint32_t>(a.regions.size()));
+      if (region.label) {  // export numbers labelled regions only
+        KeptObject kept{0, group.id, object_id};
+        for (const auto s : members[g]) kept.vertices += segment_hash[s];
+        kept_objects.push_back(kept);
+      }
       region.supervertices = std::move(members[g]);
       a.regions.push_back(std::move(region));
     }
@@ -411,10 +435,12 @@ Result<ScannetImport> read_scannet_scene(const std::filesystem::path& dir, const
 
   a.supervertex_of_vertex = std::move(dense.supervertex_of_vertex);
   std::optional<LabelsPlyIds> labels_ply;
+  std::string labels_ply_palette;
   if (files->labels_ply) {
     auto checked = cross_check_labels_ply(*files->labels_ply, a, label_of_sv, warnings);
     if (!checked) return checked.error();
-    labels_ply = *checked;
+    labels_ply = checked->ids;
+    labels_ply_palette = std::move(checked->palette);
   }
 
   a.metadata.emplace_back("source", "ScanNet " + files->scene);
@@ -422,6 +448,8 @@ Result<ScannetImport> read_scannet_scene(const std::filesystem::path& dir, const
   if (!segs->params_json.empty()) a.metadata.emplace_back(kScannetParamsKey, segs->params_json);
   if (!app_id.empty()) a.metadata.emplace_back(kScannetAppIdKey, app_id);
   if (labels_ply) a.metadata.emplace_back(kScannetLabelsPlyKey, to_string(*labels_ply));
+  if (!kept_objects.empty()) a.metadata.emplace_back(kScannetObjectsKey, encode_kept_objects(kept_objects));
+  if (!labels_ply_palette.empty()) a.metadata.emplace_back(kScannetLabelsPlyPaletteKey, std::move(labels_ply_palette));
   a.source_ids_key = kScannetSegmentIdsKey;
   a.source_ids = std::move(dense.ids);
   out.warnings = warnings.take();

@@ -117,22 +117,38 @@ Result<ScenennXml> parse_scenenn_xml(std::string_view text, const std::string& s
     root = doc.document_element();
     out.warnings.push_back(source + ": the root element is <" + std::string(root.name()) + ">, not <annotation>; its <label> children are read");
   }
-  std::map<std::uint32_t, std::size_t> seen;
+  struct Seen {
+    std::size_t first_line, entry;  // where the id was first, its entry in out.objects now
+  };
+  std::map<std::uint32_t, Seen> seen;
+  std::vector<bool> replaced;                 // per entry: a later element with its id replaced it
+  // Labels come in document order, so the line count goes on from the previous label's instead
+  // of counting from the start for each (linear in the file, IO-40).
+  std::size_t line = 1;
+  std::ptrdiff_t counted = 0;
   for (pugi::xml_node label = root.child("label"); label; label = label.next_sibling("label")) {
-    const std::size_t line = line_at(text, label.offset_debug());
+    const std::ptrdiff_t offset = std::clamp<std::ptrdiff_t>(label.offset_debug(), counted, static_cast<std::ptrdiff_t>(text.size()));
+    line += static_cast<std::size_t>(std::count(text.begin() + counted, text.begin() + offset, '\n'));
+    counted = offset;
     const std::string where = source + ": line " + std::to_string(line);
     const std::string id_text = label.attribute("id").value();
     std::uint32_t id = 0;
     const auto [end, ec] = std::from_chars(id_text.data(), id_text.data() + id_text.size(), id);
     if (id_text.empty() || ec != std::errc() || end != id_text.data() + id_text.size())
       return Error(ErrorCode::corrupt_data, "the <label> element's id " + in_quotes(id_text) + " is not an unsigned integer", where);
-    if (const auto [first, fresh] = seen.emplace(id, line); !fresh) {
-      out.warnings.push_back(where + ": <label id=\"" + id_text + "\"> repeats the id of line " + std::to_string(first->second) +
-                             "; the later element is used");
-      std::erase_if(out.objects, [&](const ScenennObject& o) { return o.id == id; });
+    if (const auto [first, fresh] = seen.emplace(id, Seen{line, out.objects.size()}); !fresh) {
+      out.warnings.push_back(where + ": <label id=\"" + id_text + "\"> repeats the id of line " +
+                             std::to_string(first->second.first_line) + "; the later element is used");
+      replaced[first->second.entry] = true;
+      first->second.entry = out.objects.size();
     }
     out.objects.push_back({id, label.attribute("nyu_class").value(), label.attribute("text").value(), line});
+    replaced.push_back(false);
   }
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < out.objects.size(); ++i)
+    if (!replaced[i]) out.objects[kept++] = std::move(out.objects[i]);
+  out.objects.resize(kept);
   return out;
 }
 

@@ -1,15 +1,19 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer targets (tests/fuzz) with Clang, ASan and UBSan in ./build-fuzz, writes
-# their seed corpora, and runs each target for SECONDS (default 30). Fails on any crash, sanitizer
-# report, leak, timeout or allocation over 1 GiB, printing the reproducer.
+# their generated seed corpora, and runs each target for SECONDS (default: $FUZZ_SECONDS, else 30)
+# over the generated corpus and the committed one (tests/fuzz/corpus/<target>: hand-made
+# real-style and hostile files, one per finding it guards). Fails on any crash, sanitizer report,
+# leak, timeout or allocation over 1 GiB, printing the reproducer. A long local run:
+# `scripts/fuzz.sh 3600` (new inputs libFuzzer finds go to build-fuzz/corpus, not the committed
+# folders; copy a small, telling one there by hand when it guards a fix).
 #
 #   scripts/fuzz.sh [SECONDS]
 #   rerun a finding:  build-fuzz/tests/fuzz/<target> <reproducer>
 set -euo pipefail
 cd "$(dirname "$0")/.."
-seconds="${1:-30}"
+seconds="${1:-${FUZZ_SECONDS:-30}}"
 build=build-fuzz
-targets=(fuzz_document fuzz_journal fuzz_oplog fuzz_ply fuzz_interop)
+targets=(fuzz_document fuzz_journal fuzz_oplog fuzz_ply fuzz_interop fuzz_inputs)
 
 start=$SECONDS
 CC=clang CXX=clang++ cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release \
@@ -35,9 +39,13 @@ run_target() {
     fuzz_oplog) args+=(-dict=tests/fuzz/oplog.dict) ;;
     fuzz_ply) args+=(-dict=tests/fuzz/ply.dict) ;;
     fuzz_interop) args+=(-dict=tests/fuzz/interop.dict) ;;
+    fuzz_inputs) args+=(-dict=tests/fuzz/inputs.dict) ;;
   esac
   local rc=0
-  "$build/tests/fuzz/$target" "${args[@]}" "$corpus/$target" >"$log" 2>&1 || rc=$?
+  # The first folder takes what libFuzzer finds; the committed one only seeds.
+  local seeds=()
+  [ -d "tests/fuzz/corpus/$target" ] && seeds=("tests/fuzz/corpus/$target")
+  "$build/tests/fuzz/$target" "${args[@]}" "$corpus/$target" "${seeds[@]}" >"$log" 2>&1 || rc=$?
   echo "$rc" >"$build/logs/$target.rc"
 }
 

@@ -53,6 +53,8 @@ sm_test_suite(sm_format_tests
   format/test_scenenn_interop.cpp
   # -- image files (PNG, JPEG, PGM) --
   format/test_image_codec.cpp
+  # -- hostile input files: FIFOs, OBJ without vertices, out-of-range doubles (issue 23) --
+  format/test_hostile_inputs.cpp
 )
 target_link_libraries(sm_format_tests PRIVATE sm_format)
 add_executable(sm_crash_worker format/crash_worker.cpp)
@@ -67,7 +69,8 @@ sm_test_suite(sm_search_tests
   ops/test_object_search.cpp
 )
 
-sm_test_suite(sm_cli_tests cli/test_cli.cpp cli/test_cli_interop.cpp cli/test_cli_reconstruct.cpp cli/test_cli_search.cpp)
+sm_test_suite(sm_cli_tests cli/test_cli.cpp cli/test_cli_interop.cpp cli/test_cli_reconstruct.cpp cli/test_cli_search.cpp
+  cli/test_cli_hardening.cpp)
 target_link_libraries(sm_cli_tests PRIVATE sm_format nlohmann_json::nlohmann_json)
 target_compile_definitions(sm_cli_tests PRIVATE SM_CLI_PATH="$<TARGET_FILE:scenemark>")
 add_dependencies(sm_cli_tests scenemark)

@@ -65,3 +65,6 @@ endif()
 add_executable(frames_bench frames_bench.cpp)
 target_link_libraries(frames_bench PRIVATE sm_format)
 sm_target_warnings(frames_bench)
+add_executable(reader_scaling_bench reader_scaling_bench.cpp)  # issue 23 item 9: readers linear in their input
+target_link_libraries(reader_scaling_bench PRIVATE sm_format sm_test_support)
+sm_target_warnings(reader_scaling_bench)

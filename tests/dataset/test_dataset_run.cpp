@@ -365,3 +365,38 @@ TEST_CASE("DS-16 a runner with threads execs run-task for each task, and complet
     CHECK(result.context.at("pid") != std::to_string(::getpid()));  // each in a process of its own
   }
 }
+
+TEST_CASE("DS-34 a hand-edited plan.json is checked as `plan` checks: bad values, missing parameters, an unknown layout") {
+  GeneratedDataset data(1);
+  REQUIRE(data.plan().exit_code == 0);
+  const fs::path file = data.work / "plan.json";
+  auto original = format::read_file(file);
+  REQUIRE(original);
+  const auto edited = [&](const std::string& from, const std::string& to) {
+    std::string text = *original;
+    const auto at = text.find(from);
+    REQUIRE_MESSAGE(at != std::string::npos, from);
+    text.replace(at, from.size(), to);
+    std::ofstream(file, std::ios::trunc) << text;
+    return testing::scenemark({"dataset", "run-task", data.work.string(), "--task", "0"});
+  };
+  auto width = edited("\"width\": \"320\"", "\"width\": \"wide\"");
+  CHECK(width.exit_code == 4);
+  CHECK_MESSAGE(width.err.find("width=wide is not a number") != std::string::npos, width.err);
+  auto choice = edited("\"view\": \"iso\"", "\"view\": \"sideways\"");
+  CHECK(choice.exit_code == 4);
+  CHECK_MESSAGE(choice.err.find("view=sideways: must be one of: iso, top") != std::string::npos, choice.err);
+  auto missing = edited("\"gamma\": \"0.5\",", "");
+  CHECK(missing.exit_code == 4);
+  CHECK_MESSAGE(missing.err.find("stage 'segment' lacks its parameter 'gamma'") != std::string::npos, missing.err);
+  auto extra = edited("\"gamma\": \"0.5\",", "\"gamma\": \"0.5\", \"colour\": \"red\",");
+  CHECK(extra.exit_code == 4);
+  CHECK(extra.err.find("has no parameter 'colour'") != std::string::npos);
+  auto layout = edited("\"layout\": \"generated\"", "\"layout\": \"sceneNN\"");
+  CHECK(layout.exit_code == 4);
+  CHECK_MESSAGE(layout.err.find("unknown layout 'sceneNN'") != std::string::npos, layout.err);
+  // The plan as written still runs.
+  std::ofstream(file, std::ios::trunc) << *original;
+  auto fine = testing::scenemark({"--quiet", "dataset", "run-task", data.work.string(), "--task", "0"});
+  CHECK_MESSAGE(fine.exit_code == 0, fine.err);
+}

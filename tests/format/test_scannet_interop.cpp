@@ -3,6 +3,7 @@
 #include <doctest/doctest.h>
 
 #include <algorithm>
+#include <array>
 #include <fstream>
 #include <set>
 
@@ -14,7 +15,9 @@
 #include "format/mesh_io.hpp"
 #include "format/scannet_files.hpp"
 #include "format/scannet_interop.hpp"
+#include "format/scannet_kept.hpp"
 #include "ops/generate.hpp"
+#include "ops/scannet_categories.hpp"
 #include "tests/support/document_shape.hpp"
 #include "tests/support/result_text.hpp"
 #include "tests/support/scenes.hpp"
@@ -183,18 +186,125 @@ TEST_CASE("IO-7: params may be strings or numbers, both import, are reported and
   }
 }
 
-TEST_CASE("IO-8: a 1-based objectId is reported, and export numbers objects from 0") {
-  HandmadeScan scan(group_json(1, "chair", "[0]", 1) + "," + group_json(2, "table", "[4]", 2));
+TEST_CASE("IO-8 IO-22: export keeps each unchanged group's id and objectId (1-based ones too); new groups count on") {
+  // Rows of the grid: segments 0, 4, 8, 12. Numbers as a real file may have them: 1-based
+  // objectIds, ids that differ from them.
+  HandmadeScan scan(group_json(7, "chair", "[0]", 1) + "," + group_json(3, "table", "[4,8]", 2));
   auto imported = scan.import();
   REQUIRE(imported);
   CHECK_MESSAGE(any_contains(imported->warnings, "aggregation.json: segGroups[].objectId", "counts from 1"), joined(imported->warnings));
+  CHECK_MESSAGE(any_contains(imported->warnings, "export keeps them"), joined(imported->warnings));
+  model::Document doc = document_of(std::move(*imported));
+  const auto groups_of = [](const model::Document& d, const std::filesystem::path& out) {
+    auto written = format::write_scannet_scene(out, d, {});
+    REQUIRE_MESSAGE(written, testing::error_text(written));
+    auto aggregation = format::read_scannet_aggregation(out / "scene0001_00.aggregation.json");
+    REQUIRE(aggregation);
+    return aggregation->groups;
+  };
   testing::TempDir out;
-  REQUIRE(format::write_scannet_scene(out.path() / "x", document_of(std::move(*imported)), {}));
-  auto aggregation = format::read_scannet_aggregation(out.path() / "x" / "scene0001_00.aggregation.json");
-  REQUIRE(aggregation);
-  REQUIRE(aggregation->groups.size() == 2);
-  CHECK(aggregation->groups[0].object_id == 0);
-  CHECK(aggregation->groups[1].object_id == 1);
+  auto groups = groups_of(doc, out.path() / "same");
+  REQUIRE(groups.size() == 2);
+  CHECK(groups[0].label == "chair");
+  CHECK(groups[0].id == 7);
+  CHECK(groups[0].object_id == 1);
+  CHECK(groups[1].label == "table");
+  CHECK(groups[1].id == 3);
+  CHECK(groups[1].object_id == 2);
+
+  // Relabel the table, and make a new object of the last row: the table keeps its numbers, the
+  // new one counts on from the largest kept ones.
+  ops::History h(doc);
+  REQUIRE(h.edit(testing::meta("edit"), [&](ops::ChangeBuilder& b) -> Status {
+    const model::RegionId table = b.document().region_of(1), last = b.document().region_of(3);
+    auto desk = b.create_label("desk", {1, 2, 3}, 14, 9);
+    if (!desk) return desk.error();
+    SM_TRY(b.set_region_label(table, *desk));
+    return b.set_region_label(last, *desk);
+  }));
+  groups = groups_of(h.current(), out.path() / "edited");
+  REQUIRE(groups.size() == 3);
+  CHECK(groups[0].object_id == 1);
+  CHECK(groups[1].label == "desk");
+  CHECK(groups[1].id == 3);
+  CHECK(groups[1].object_id == 2);
+  CHECK(groups[2].label == "desk");
+  CHECK(groups[2].id == 8);
+  CHECK(groups[2].object_id == 3);
+  CHECK(groups[2].segments == std::vector<std::int64_t>{12});
+
+  // A group whose vertices changed is a new group: moving the chair's row into the table changes
+  // both, so both get fresh numbers after the largest kept one (here: none is kept).
+  ops::History merged(doc);
+  REQUIRE(merged.edit(testing::meta("merge"), [&](ops::ChangeBuilder& b) -> Status {
+    const std::array<model::SupervertexIndex, 1> chair_row{0};
+    return b.assign(chair_row, b.document().region_of(1));
+  }));
+  groups = groups_of(merged.current(), out.path() / "merged");
+  REQUIRE(groups.size() == 1);
+  CHECK(groups[0].id == 0);
+  CHECK(groups[0].object_id == 0);
+}
+
+TEST_CASE("IO-8 IO-24: the 2D instance images export with the kept objectIds, so an existing dataset's PNGs still match") {
+  HandmadeScan scan(group_json(5, "chair", "[0,4]", 5) + "," + group_json(9, "table", "[8,12]", 9));
+  auto imported = scan.import();
+  REQUIRE(imported);
+  ops::History h(document_of(std::move(*imported)));
+  const model::Frame frame = [] {
+    model::Frame f;
+    f.intrinsics = {10, 10, 2, 2, 4, 4};
+    return f;
+  }();
+  REQUIRE(h.edit(testing::meta("mask"), [&](ops::ChangeBuilder& b) -> Status {
+    auto id = b.add_frame(frame);
+    if (!id) return id.error();
+    return b.set_mask(*id, model::Mask::filled(4, 4, b.document().region_of(2)));  // the table
+  }));
+  testing::TempDir out;
+  REQUIRE(format::write_scannet_scene(out.path() / "x", h.current(), {}));
+  auto instance = format::read_png8(out.path() / "x" / "instance" / "0.png");
+  REQUIRE(instance);
+  CHECK(instance->pixels.front() == 10);  // objectId 9 + 1, as the scan's own instance PNGs hold
+}
+
+TEST_CASE("IO-27: labels.ply's own colours come back on export while the labels are unchanged") {
+  HandmadeScan scan(group_json(0, "chair", "[0]", 0) + "," + group_json(1, "table", "[4]", 1));
+  // labels.ply with NYU40 ids (chair 5, table 7, 0 elsewhere) in colours that are not the palette's.
+  std::vector<std::uint32_t> labels(16, 0);
+  std::vector<model::Rgb8> colors(16, model::Rgb8{9, 9, 9});
+  for (int v = 0; v < 4; ++v) {
+    labels[static_cast<std::size_t>(v)] = 5;
+    colors[static_cast<std::size_t>(v)] = {250, 1, 2};
+    labels[static_cast<std::size_t>(v + 4)] = 7;
+    colors[static_cast<std::size_t>(v + 4)] = {3, 250, 4};
+  }
+  REQUIRE(format::write_labelled_ply(scan.folder / "scene0001_00_vh_clean_2.labels.ply", *testing::grid_mesh(4, 4), colors, labels));
+  auto imported = scan.import();
+  REQUIRE_MESSAGE(imported, testing::error_text(imported));
+  const auto doc = document_of(std::move(*imported));
+  CHECK(doc.metadata().at(format::kScannetLabelsPlyPaletteKey) == "0:090909 5:fa0102 7:03fa04");
+  testing::TempDir out;
+  REQUIRE(format::write_scannet_scene(out.path() / "x", doc, {}));
+  auto mesh = format::read_mesh(out.path() / "x" / "scene0001_00_vh_clean_2.labels.ply");
+  REQUIRE(mesh);
+  REQUIRE(mesh->colors.size() == 16);
+  CHECK(mesh->colors[0] == model::Rgb8{250, 1, 2});
+  CHECK(mesh->colors[5] == model::Rgb8{3, 250, 4});
+  CHECK(mesh->colors[15] == model::Rgb8{9, 9, 9});
+  // A value the file never drew gets the NYU40 palette's colour.
+  ops::History h(doc);
+  REQUIRE(h.edit(testing::meta("label"), [&](ops::ChangeBuilder& b) -> Status {
+    auto sofa = b.create_label("sofa", {1, 1, 1}, 6, 1313);
+    if (!sofa) return sofa.error();
+    return b.set_region_label(b.document().region_of(3), *sofa);
+  }));
+  REQUIRE(format::write_scannet_scene(out.path() / "y", h.current(), {}));
+  auto relabelled = format::read_mesh(out.path() / "y" / "scene0001_00_vh_clean_2.labels.ply");
+  REQUIRE(relabelled);
+  const auto sofa_color = ops::nyu40_color(6);
+  CHECK(relabelled->colors[15] == model::Rgb8{sofa_color[0], sofa_color[1], sofa_color[2]});
+  CHECK(relabelled->colors[0] == model::Rgb8{250, 1, 2});
 }
 
 TEST_CASE("IO-4: a repeated segGroup (scene0217_00) becomes one region, and the repeat is reported by position") {

@@ -13,6 +13,7 @@ sm_fuzz_target(fuzz_journal PkgConfig::ZSTD PkgConfig::XXHASH)  # its mutator re
 sm_fuzz_target(fuzz_oplog)
 sm_fuzz_target(fuzz_ply)
 sm_fuzz_target(fuzz_interop)
+sm_fuzz_target(fuzz_inputs)  # OBJ, trajectories, intrinsics, dataset plans: the other named inputs
 
 # Writes the seed corpora: sm_fuzz_make_corpus <dir> → <dir>/<target>/.
 add_executable(sm_fuzz_make_corpus make_corpus.cpp)
@@ -20,4 +21,4 @@ target_link_libraries(sm_fuzz_make_corpus PRIVATE sm_format sm_test_support)
 target_compile_options(sm_fuzz_make_corpus PRIVATE ${SM_SANITIZE_COMPILE_OPTIONS})
 sm_target_warnings(sm_fuzz_make_corpus)
 
-add_custom_target(sm_fuzzers DEPENDS fuzz_document fuzz_journal fuzz_oplog fuzz_ply fuzz_interop sm_fuzz_make_corpus)
+add_custom_target(sm_fuzzers DEPENDS fuzz_document fuzz_journal fuzz_oplog fuzz_ply fuzz_interop fuzz_inputs sm_fuzz_make_corpus)

@@ -1,0 +1,1 @@
+<?xml version="1.0"?><root><label id="-1"/><label id="4294967296"/></root>
