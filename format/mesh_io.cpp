@@ -198,10 +198,24 @@ struct Expectation {
   std::optional<std::uint64_t> faces;  // exactly this many (OBJ: OpenMesh drops faces that repeat a vertex)
 };
 
-// A read-only stream over bytes already in memory.
+// A read-only stream over bytes already in memory. OpenMesh's OBJ reader reads the stream twice
+// (it seeks back to the start), so seeking is supported.
 class MemoryBuffer : public std::streambuf {
  public:
   explicit MemoryBuffer(std::span<char> bytes) { setg(bytes.data(), bytes.data(), bytes.data() + bytes.size()); }
+
+ protected:
+  pos_type seekoff(off_type off, std::ios_base::seekdir dir, std::ios_base::openmode which) override {
+    if (!(which & std::ios_base::in)) return pos_type(off_type(-1));
+    const off_type base = dir == std::ios_base::beg ? 0 : dir == std::ios_base::cur ? gptr() - eback() : egptr() - eback();
+    const off_type to = base + off;
+    if (to < 0 || to > egptr() - eback()) return pos_type(off_type(-1));
+    setg(eback(), eback() + to, egptr());
+    return pos_type(to);
+  }
+  pos_type seekpos(pos_type pos, std::ios_base::openmode which) override {
+    return seekoff(off_type(pos), std::ios_base::beg, which);
+  }
 };
 
 Result<model::MeshData> read_with_openmesh(std::istream& in, const std::filesystem::path& path, const char* extension,
@@ -482,7 +496,7 @@ Result<model::MeshData> read_obj(const std::filesystem::path& path) {
   // OpenMesh would open a `mtllib` file itself, by a path the OBJ chooses (a FIFO, /dev/zero):
   // materials carry nothing scenemark imports (FMT-71), so those lines become comments.
   blank_material_libraries(*file);
-  MemoryBuffer buffer(std::span(*file));
+  MemoryBuffer buffer{std::span<char>(file->data(), file->size())};
   std::istream in(&buffer);
   return read_with_openmesh(in, path, "obj", Expectation{false, *counted, std::nullopt});
 }

@@ -147,7 +147,10 @@ Result<ScenennXml> parse_scenenn_xml(std::string_view text, const std::string& s
   }
   std::size_t kept = 0;
   for (std::size_t i = 0; i < out.objects.size(); ++i)
-    if (!replaced[i]) out.objects[kept++] = std::move(out.objects[i]);
+    if (!replaced[i]) {
+      if (kept != i) out.objects[kept] = std::move(out.objects[i]);  // never a self-move: it may empty the strings
+      ++kept;
+    }
   out.objects.resize(kept);
   return out;
 }
