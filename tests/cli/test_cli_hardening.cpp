@@ -174,12 +174,14 @@ TEST_CASE("IO-6 the real scene0000_00 imports with its classes without --tsv (sk
   testing::TempDir tmp;
   auto r = scenemark({"import", "scannet", dir.string(), "-o", (tmp.path() / "real.smk").string()});
   REQUIRE_MESSAGE(r.exit_code == 0, r.err);
-  // Only the label that is in neither ScanNet map is unknown (IO-6).
+  // Unknown are only 'dishrack', in neither ScanNet map, and 'trashcan', which the v2 map spells
+  // 'trash can' (IO-6); before, every label but the generator's 25 was.
   std::size_t unknown = 0;
   for (auto at = r.err.find("not in the built-in table"); at != std::string::npos; at = r.err.find("not in the built-in table", at + 1))
     ++unknown;
-  CHECK(unknown == 1);
+  CHECK(unknown == 2);
   CHECK(has(r.err, "'dishrack' is not in the built-in table"));
+  CHECK(has(r.err, "'trashcan' is not in the built-in table"));
   auto store = format::DocumentStore::open(tmp.path() / "real.smk", format::OpenMode::read);
   REQUIRE(store);
   const auto* couch = store->history().current().label_by_name("couch");
