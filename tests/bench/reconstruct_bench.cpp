@@ -42,7 +42,7 @@ int main(int argc, char** argv) {
   }
 #endif
   const bool quick = bench::quick_mode(argc, argv);
-  bool baseline_wanted = true;
+  [[maybe_unused]] bool baseline_wanted = true;  // read only when Open3D is there (SM_HAVE_OPEN3D)
   for (int i = 1; i < argc; ++i)
     if (std::strcmp(argv[i], "--no-baseline") == 0) baseline_wanted = false;
   bench::Report report("reconstruct");
