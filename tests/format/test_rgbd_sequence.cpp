@@ -8,6 +8,7 @@
 
 #include "algorithms/rasterize.hpp"
 #include "format/camera_poses.hpp"
+#include "format/rgbd_frames.hpp"
 #include "format/rgbd_sequence.hpp"
 #include "ops/reconstruct.hpp"
 #include "tests/support/shared_data.hpp"
@@ -42,8 +43,11 @@ void check_real_sequence(const fs::path& dir, const fs::path& trajectory_file, f
     ops::ReconstructFrame f;
     f.frame.intrinsics = intrinsics;
     f.frame.camera_to_world = p.pose.camera_to_world;
-    f.color_source = f.frame.color_image = p.color.string();
-    f.depth_source = f.frame.depth_image = p.depth.string();
+    // Image paths relative to the sequence's folder, as reconstruct records them (IO-56).
+    f.frame.color_image = format::path_relative_to(p.color, dir);
+    f.frame.depth_image = format::path_relative_to(p.depth, dir);
+    f.color_source = p.color.string();
+    f.depth_source = p.depth.string();
     frames.push_back(f);
   }
   ops::ReconstructOptions options;
