@@ -4,7 +4,7 @@
 // log(t_large / t_small) / log(n_large / n_small): 1 is linear, 2 quadratic (target ≤ 1.2, slack
 // for cache effects and the shared machine). The baseline of each row is reading the same bytes
 // with read_file in the same run, so the figures show the work a reader adds per byte.
-//   scenenn_xml_<n>_s          parse_scenenn_xml of n <label> elements (before: 16k 4.5 s, 200k > 60 s)
+//   scenenn_xml_<n>_s          parse_scenenn_xml of n <label> elements, 16k and 200k (before: 4.5 s, > 60 s)
 //   trajectory_tum_<n>_s       read_trajectory of a TUM file of n poses (before: 1M > 60 s)
 //   frames_add_<n>_s           one change adding n frames through ChangeBuilder (`frames add`)
 //   open_journaled_<n>_s       DocumentStore::open with that change in the journal (`info` before a save)
@@ -74,7 +74,7 @@ int main(int argc, char** argv) {
 
   // SceneNN XML.
   {
-    const std::size_t small = 2000, large = quick ? 16000 : 200000;
+    const std::size_t small = quick ? 2000 : 16000, large = quick ? 16000 : 200000;  // the sizes (16k: 4.5 s before)
     double t_small = 0;
     for (const std::size_t n : {small, large}) {
       const fs::path file = dir.path() / ("labels_" + std::to_string(n) + ".xml");
