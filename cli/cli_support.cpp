@@ -2,6 +2,7 @@
 
 #include <cstdio>
 
+#include "cli/terminal_text.hpp"
 #include "format/command_run.hpp"
 #include "format/document_store.hpp"
 #include "ops/author.hpp"
@@ -12,11 +13,7 @@ namespace sm::cli {
 int exit_code_for(const Error& error) { return int(ops::exit_code_for(error.code)); }
 
 int report(const Error& error) {
-  // A message may quote text with a NUL byte in it (CHG-5 refuses such text and says so): shown
-  // as \0, so the terminal does not stop at it.
-  std::string text = error.what();
-  for (std::size_t at = 0; (at = text.find('\0', at)) != std::string::npos; at += 2) text.replace(at, 1, "\\0");
-  std::fprintf(stderr, "scenemark: error: %s\n", text.c_str());
+  std::fprintf(stderr, "scenemark: error: %s\n", terminal_lines(error.what()).c_str());
   return exit_code_for(error);
 }
 
@@ -65,10 +62,10 @@ VerbResult record_change(const std::string& document, const GlobalOptions& optio
   auto done = format::run_command(*store, change_meta(options, command.title), command);
   if (!done) return report(done.error());
   if (!done->change) {
-    std::printf("%s: already so, nothing recorded\n", done->said.c_str());
+    std::printf("%s: already so, nothing recorded\n", terminal_text(done->said).c_str());
     return ok;
   }
-  std::printf("%s (change %zu: %zu ops)\n", done->said.c_str(), store->history().changes().size() - 1,
+  std::printf("%s (change %zu: %zu ops)\n", terminal_text(done->said).c_str(), store->history().changes().size() - 1,
               done->change->ops.size());
   return finish_edit(*store);
 }

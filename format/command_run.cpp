@@ -5,6 +5,7 @@
 #include <fstream>
 
 #include "format/frame_images.hpp"
+#include "format/input_file.hpp"
 #include "format/oplog.hpp"
 #include "ops/author.hpp"
 #include "ops/uuid_generator.hpp"
@@ -39,9 +40,9 @@ Result<CommandOutcome> run_command(DocumentStore& store, ops::ChangeMeta meta, c
 }
 
 Result<std::vector<ops::Change>> read_oplog_file(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) return Error(ErrorCode::io, "cannot open " + path);
-  auto changes = read_oplog(in);
+  auto in = InputStream::open(path);  // FMT-70: a regular file, never a FIFO
+  if (!in) return in.error();
+  auto changes = read_oplog(**in);
   if (!changes) return changes.error().within(path);
   return changes;
 }
@@ -76,11 +77,11 @@ std::filesystem::path document_folder(const std::filesystem::path& document) {
   return std::filesystem::absolute(document).lexically_normal().parent_path();
 }
 
-ops::EditCommand project_command(const std::filesystem::path& document, ops::ProjectRequest request,
+ops::EditCommand project_command(const std::filesystem::path& image_folder, ops::ProjectRequest request,
                                  ops::FrameProgress progress, ops::ProjectReport& report,
                                  const std::atomic<bool>* cancel) {
   std::string title = ops::project_title(request);
-  return {std::move(title), [folder = document_folder(document), request = std::move(request), progress = std::move(progress),
+  return {std::move(title), [folder = image_folder, request = std::move(request), progress = std::move(progress),
                              &report, cancel](ops::ChangeBuilder& b) -> Result<std::string> {
             auto r = ops::project_masks(b, request, frame_image_source(folder, b.document()), progress, cancel);
             if (!r) return r.error();

@@ -41,10 +41,11 @@ Result<std::size_t> apply_oplog(DocumentStore& store, std::vector<ops::Change> c
 
 // The folder a document's frame image paths are relative to.
 std::filesystem::path document_folder(const std::filesystem::path& document);
-// The `project` command (paper §8) on the document stored at `document`, its frames' images read
-// from beside it; `report` hears what it did and must outlive the command.
+// The `project` command (paper §8), its frames' images read under `image_folder` (the document's
+// folder, or the --image-root the user gave; a relink's root applies under it, FR2D-51); `report`
+// hears what it did and must outlive the command.
 // Raising `cancel` stops it after the frames under way, and nothing is recorded.
-ops::EditCommand project_command(const std::filesystem::path& document, ops::ProjectRequest request,
+ops::EditCommand project_command(const std::filesystem::path& image_folder, ops::ProjectRequest request,
                                  ops::FrameProgress progress, ops::ProjectReport& report,
                                  const std::atomic<bool>* cancel = nullptr);
 

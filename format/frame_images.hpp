@@ -28,9 +28,16 @@ std::filesystem::path frame_image_folder(const std::filesystem::path& document_f
 Result<std::optional<std::string>> relinked_image_root(const std::filesystem::path& document_folder,
                                                        const std::filesystem::path& images, const model::Document& doc);
 
-// Reads frame images by their paths relative to the frame image folder of a document in
-// `folder` (the document's folder, or the root a relink recorded); the error names the frame's
-// file. `doc` must outlive the source.
+// The file a frame's image path names under `root` (the document's folder, or the image root the
+// user gave): an error naming the path when it is absolute or leads out of `root` (IO-56), which
+// a document written by an older version or by hand may hold. Symbolic links inside `root` are
+// followed as they are (a dataset task links its input's color/ and depth/ in, DS-23).
+Result<std::filesystem::path> frame_image_file(const std::filesystem::path& root, const std::string& image);
+
+// Reads frame images by their paths relative to the frame image folder of a document in `folder`
+// (`folder` itself, which may be an --image-root the user gave, or the root a relink recorded
+// under it), each through frame_image_file; the error names the frame's file. `doc` must outlive
+// the source.
 ops::FrameImageSource frame_image_source(const std::filesystem::path& folder, const model::Document& doc);
 
 // Ground-truth instance masks in `dir`, per frame position i, the first that exists of

@@ -162,7 +162,7 @@ py::dict project(const Path& document, std::optional<std::vector<std::size_t>> f
   auto store = open_store(document, format::OpenMode::write);
   ops::ProjectReport report;
   const auto command = format::project_command(
-      document, request, [&](std::size_t done, std::size_t total) { progress("projecting", done, total); }, report,
+      format::document_folder(document), request, [&](std::size_t done, std::size_t total) { progress("projecting", done, total); }, report,
       &progress.cancel());
   const auto outcome = released(progress, [&]() -> Result<format::CommandOutcome> {
     auto done = format::run_command(*store, format::change_meta(author.value_or(""), ""), command);

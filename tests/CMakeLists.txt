@@ -58,6 +58,8 @@ sm_test_suite(sm_format_tests
   # -- image files (PNG, JPEG, PGM) --
   format/test_image_codec.cpp
   format/test_truth_masks.cpp
+  # -- hostile input files: FIFOs, OBJ without vertices, out-of-range doubles (issue 23) --
+  format/test_hostile_inputs.cpp
 )
 target_link_libraries(sm_format_tests PRIVATE sm_format PkgConfig::ZSTD PkgConfig::XXHASH)
 add_executable(sm_crash_worker format/crash_worker.cpp)
@@ -73,7 +75,7 @@ sm_test_suite(sm_search_tests
 )
 
 sm_test_suite(sm_cli_tests cli/test_cli.cpp cli/test_cli_interop.cpp cli/test_cli_reconstruct.cpp cli/test_cli_search.cpp
-  cli/test_cli_behaviour.cpp cli/test_cli_hostile.cpp support/crafted_documents.cpp)
+  cli/test_cli_behaviour.cpp cli/test_cli_hostile.cpp support/crafted_documents.cpp cli/test_cli_hardening.cpp)
 target_link_libraries(sm_cli_tests PRIVATE sm_format nlohmann_json::nlohmann_json PkgConfig::ZSTD PkgConfig::XXHASH)
 target_compile_definitions(sm_cli_tests PRIVATE SM_CLI_PATH="$<TARGET_FILE:scenemark>")
 add_dependencies(sm_cli_tests scenemark)
