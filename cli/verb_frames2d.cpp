@@ -330,7 +330,7 @@ Verb add_eval_align(CLI::App& eval, const GlobalOptions& options) {
             r.projection = *request;
             r.fresh = args->fresh;
             Progress evaluating(options, "measuring the alignment of " + args->document);
-            auto frames = ops::evaluate_alignment(doc, r, format::frame_image_source(folder_of(args->document), doc), frame_progress(options));
+            auto frames = ops::evaluate_alignment(doc, r, format::frame_image_source(image_root(args->projection.image_root, args->document), doc), frame_progress(options));
             if (!frames) return report(frames.error());
             evaluating.done();
             if (args->json) {
