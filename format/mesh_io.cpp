@@ -395,29 +395,6 @@ Status check_ascii_ply_extent(const PlyHeader& header, const PlyMeshLayout& layo
   return {};
 }
 
-// FMT-55: OpenMesh reads the material library an OBJ names to its end, whatever it is: the
-// library must be a regular file of at most 1 MiB (material files are a few KB), or absent
-// (OpenMesh then only warns). Named the way OpenMesh finds it: the rest of the line, appended to
-// the OBJ's folder.
-constexpr std::uintmax_t kMaxMaterialLibrary = std::uintmax_t{1} << 20;
-
-Status check_material_library(std::string_view line, const std::filesystem::path& path, const std::string& where) {
-  std::string_view name = line.substr(line.find("mtllib") + 6);
-  while (!name.empty() && is_space(name.front())) name.remove_prefix(1);
-  while (!name.empty() && (is_space(name.back()) || name.back() == '\r')) name.remove_suffix(1);
-  const std::string folder = path.parent_path().string();
-  const std::filesystem::path library = folder.empty() ? std::string(name) : folder + "/" + std::string(name);
-  std::error_code ec;
-  const auto status = std::filesystem::status(library, ec);
-  if (ec || status.type() == std::filesystem::file_type::not_found) return {};
-  if (status.type() != std::filesystem::file_type::regular)
-    return corrupt(path, where + "the material library " + library.string() + " is not a regular file");
-  const auto size = std::filesystem::file_size(library, ec);
-  if (ec || size > kMaxMaterialLibrary)
-    return corrupt(path, where + "the material library " + library.string() + " is larger than 1 MiB");
-  return {};
-}
-
 // OpenMesh's OBJ reader asserts (aborts) on a face corner without a vertex index, reads stale
 // indices after a malformed one, and silently drops a vertex line it cannot parse, shifting
 // every later index. So every `v` and `f` line is checked here first, the way OpenMesh
@@ -441,7 +418,6 @@ Result<std::uint64_t> check_obj(std::span<const std::byte> file, const std::file
     }
     if (tokens.empty() || tokens[0][0] == '#') continue;
     const std::string where = "line " + std::to_string(line_number) + ": ";
-    if (tokens[0] == "mtllib") SM_TRY(check_material_library(line, path, where));
     if (tokens[0] == "v") {
       if (tokens.size() < 4 || !is_number(tokens[1], PlyType::float32) || !is_number(tokens[2], PlyType::float32) ||
           !is_number(tokens[3], PlyType::float32))

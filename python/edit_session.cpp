@@ -125,7 +125,7 @@ void register_edit_session(py::module_& m) {
 
 Every method is one command of the CLI and records one change, journaled before it returns, so
 a crash loses nothing. Leaving the `with` block (or close()) ends the session as a CLI command
-ends: the journal is folded into the file when it has grown large (FMT-44), and the writer's
+ends: the journal is folded into the file, a whole file again (CLI-20), and the writer's
 lock is released. The read-only API of Document shows the state as it moves on; the per-vertex
 label array is vertex_labels here, label being the command.)");
   session.def_property_readonly("author", &EditSession::author)

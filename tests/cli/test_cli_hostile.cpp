@@ -285,19 +285,13 @@ TEST_CASE("FMT-5 FMT-6 FMT-7: crafted files of a few KB are refused by verify wi
   }
 }
 
-TEST_CASE("FMT-55: an OBJ whose mtllib names /dev/zero is refused at once, not read to the end") {
+TEST_CASE("FMT-55, FMT-71: an OBJ whose mtllib names /dev/zero (through a link) imports at once, the library never read") {
   Scene s;
   // OpenMesh appends the library's name to the OBJ's folder: a link there stands for /dev/zero.
   s.write("dev_link.obj", "mtllib dev_zero\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
   fs::create_symlink("/dev/zero", s.path("dev_zero"));
   auto linked = scenemark({"--quiet", "import", s.path("dev_link.obj"), "-o", s.path("link.smk")});
-  CHECK(linked.exit_code == 4);
-  CHECK_MESSAGE(has(linked.err, "is not a regular file"), linked.err);
+  CHECK_MESSAGE(linked.exit_code == 0, linked.err);
   CHECK(linked.peak_rss_kib < 160 * 1024);
-  CHECK_FALSE(fs::exists(s.path("link.smk")));
-  s.write("big.mtl", std::string((1 << 20) + 1, '#'));
-  s.write("big.obj", "mtllib big.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
-  auto big = scenemark({"--quiet", "import", s.path("big.obj"), "-o", s.path("big.smk")});
-  CHECK(big.exit_code == 4);
-  CHECK_MESSAGE(has(big.err, "larger than 1 MiB"), big.err);
+  CHECK(fs::exists(s.path("link.smk")));
 }

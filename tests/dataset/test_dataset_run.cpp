@@ -386,10 +386,10 @@ TEST_CASE("DS-36 a hand-edited plan.json is checked as `plan` checks: bad values
   auto choice = edited("\"view\": \"iso\"", "\"view\": \"sideways\"");
   CHECK(choice.exit_code == 4);
   CHECK_MESSAGE(choice.err.find("view=sideways: must be one of: iso, top") != std::string::npos, choice.err);
-  auto missing = edited("\"gamma\": \"0.5\",", "");
+  auto missing = edited("\"gamma\": \"\",", "");
   CHECK(missing.exit_code == 4);
   CHECK_MESSAGE(missing.err.find("stage 'segment' lacks its parameter 'gamma'") != std::string::npos, missing.err);
-  auto extra = edited("\"gamma\": \"0.5\",", "\"gamma\": \"0.5\", \"colour\": \"red\",");
+  auto extra = edited("\"gamma\": \"\",", "\"gamma\": \"\", \"colour\": \"red\",");
   CHECK(extra.exit_code == 4);
   CHECK(extra.err.find("has no parameter 'colour'") != std::string::npos);
   auto layout = edited("\"layout\": \"generated\"", "\"layout\": \"sceneNN\"");

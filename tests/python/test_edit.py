@@ -110,10 +110,11 @@ def test_edits_are_journaled_as_they_happen_and_the_cli_sees_them(cli, segmented
             scenemark.edit(path)
         assert r.stderr.strip() == f"scenemark: error: {e.value}" and e.value.exit_code == 5
         assert doc.labels[-1].name == "lamp" or "lamp" in [l.name for l in doc.labels]
-    # Leaving is the end of a command: the same file state as after the CLI's own edit.
+    # Leaving is the end of a command: the same file state as after the CLI's own edit, the
+    # journal folded into a whole file (spec/cli.md CLI-20).
     cli.run("labels", "create", path, "sofa")
     info = cli.json("info", path, "--json")
-    assert info["history"]["changes"] == before + 2 and info["journal"]["changes"] == 2
+    assert info["history"]["changes"] == before + 2 and info["journal"]["changes"] == 0
 
 
 def test_nothing_changed_records_nothing(segmented, tmp_path):
