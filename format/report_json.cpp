@@ -187,7 +187,7 @@ std::string to_json(const ops::SearchReport& search) {
     json regions = json::array();
     for (const auto r : p.regions) regions.push_back(model::id_to_hex(raw(r)));
     proposals.push_back({{"regions", regions}, {"supervertices", p.supervertices}, {"cost", p.cost}, {"error", std::isfinite(p.error) ? json(p.error) : json(nullptr)},
-                         {"overlap", p.overlap}, {"color_distance", p.color_distance}, {"vertices", p.vertices},
+                         {"overlap", p.overlap}, {"color_distance", p.color_distance}, {"score", p.score}, {"vertices", p.vertices},
                          {"bounds", bounds_json(p.bounds)}});
   }
   return json{{"template_points", search.template_points}, {"windows", search.windows},

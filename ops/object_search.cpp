@@ -131,6 +131,7 @@ Proposal proposal_of(const model::Document& doc, const RegionSamples& samples, c
   p.error = object.error;
   p.overlap = object.overlap;
   p.color_distance = object.color_distance;
+  p.score = object.score;
   p.bounds = object.bounds;
   return p;
 }

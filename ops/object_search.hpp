@@ -64,6 +64,7 @@ struct Proposal {
   std::vector<model::SupervertexIndex> supervertices;
   double cost = 0, error = 0;     // C, E
   double overlap = 0, color_distance = 0;  // the verification's (SRC-47)
+  double score = 0;                        // proposals are listed lowest first (SRC-46)
   Eigen::AlignedBox3f bounds;     // of its samples
   std::uint64_t vertices = 0;
 };

@@ -20,7 +20,7 @@ namespace {
 
 // SRC-43: the F (with E) the generated rooms' chair templates from the truth must reach; each
 // room is measured in spec/search.md's table.
-constexpr double kGeneratedFloor = 0.6;
+constexpr double kGeneratedFloor = 0.7;
 
 using testing::instance_templates;
 using testing::most_repeated_model;
