@@ -257,7 +257,7 @@ TEST_CASE("SRC-46 proposals are shown best score first") {
 
 TEST_CASE("SRC-48 accepting a proposal with supervertices extracts them from their region and merges") {
   testing::ScannedRoom s = scanned_room(3, 30'000);
-  const model::Document& doc = s.doc.current();
+  const model::Document doc = s.doc.current();  // a copy: the edit below replaces the current state
   // The largest region: some of its supervertices and one other region make a proposal.
   const auto ids = doc.region_ids_sorted();
   const model::RegionId big = *std::max_element(ids.begin(), ids.end(), [&](auto a, auto b) {
@@ -273,6 +273,7 @@ TEST_CASE("SRC-48 accepting a proposal with supervertices extracts them from the
   const std::uint64_t expected = doc.region(other)->vertex_count + doc.segmentation()->size_of(svs[0]) +
                                  doc.segmentation()->size_of(svs[1]);
   const std::uint64_t big_before = doc.region(big)->vertex_count;
+  const std::uint64_t other_before = doc.region(other)->vertex_count;
   std::vector<model::RegionId> objects;
   auto accepted = s.doc.edit(meta("Accept"), [&](ops::ChangeBuilder& b) -> Status {
     auto label = b.create_label("thing", {1, 2, 3});
@@ -287,7 +288,7 @@ TEST_CASE("SRC-48 accepting a proposal with supervertices extracts them from the
   const model::Document& after = s.doc.current();
   CHECK(after.region(objects[0])->vertex_count == expected);
   CHECK(after.region_of(p.supervertices[0]) == objects[0]);
-  CHECK(after.region(big)->vertex_count == big_before - expected + doc.region(other)->vertex_count);
+  CHECK(after.region(big)->vertex_count == big_before - (expected - other_before));
   CHECK(after.check_invariants().ok());
 
   // A supervertex in two proposals is refused.
