@@ -16,7 +16,11 @@
 namespace sm::cli {
 
 void SearchOptions::add_to(CLI::App& cmd) {
-  cmd.add_option("--samples", sampling.count, "Surface samples of the scene (default 20000)")->check(CLI::Range(100, 1000000));
+  cmd.add_option("--samples", sampling.count, "Surface samples of the scene, at least (default 20000)")
+      ->check(CLI::Range(100, 1000000));
+  cmd.add_option("--template-samples", sampling.template_points,
+                 "Sample the scene densely enough for the template to get about this many samples (default 150; 0: off)")
+      ->check(CLI::Range(0, 100000));
   cmd.add_option("--sample-seed", sampling.seed, "Seed of the surface sampling");
   cmd.add_option("--shape-threshold", search.shape_threshold, "τs: a match needs C below it (default 0.7)")
       ->check(CLI::PositiveNumber);
