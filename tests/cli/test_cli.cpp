@@ -12,6 +12,7 @@
 #include "format/image_io.hpp"
 #include "format/mesh_io.hpp"
 #include "format/oplog.hpp"
+#include "tests/cli/grid_scene.hpp"
 #include "tests/support/run_command.hpp"
 #include "tests/support/scenes.hpp"
 #include "tests/support/temp_dir.hpp"
@@ -21,22 +22,8 @@ using testing::run_command;
 
 namespace {
 
-testing::CommandResult scenemark(const std::vector<std::string>& args) { return run_command(SM_CLI_PATH, args); }
-
-struct Scene {
-  testing::TempDir dir;
-  std::string mesh = (dir.path() / "room.ply").string();
-  std::string doc = (dir.path() / "room.smk").string();
-  Scene() {
-    REQUIRE(format::write_ply(mesh, *testing::grid_mesh(20, 20)).ok());
-    auto r = scenemark({"--quiet", "import", mesh, "-o", doc});
-    REQUIRE_MESSAGE(r.exit_code == 0, r.err);
-  }
-  std::string bytes(const std::string& path) const {
-    auto data = format::read_file(path);
-    return data ? *data : std::string();
-  }
-};
+using testing::scenemark;
+using Scene = testing::GridScene;
 
 }  // namespace
 

@@ -12,6 +12,7 @@
 #include "format/mesh_io.hpp"
 #include "format/oplog.hpp"
 #include "tests/support/crafted_documents.hpp"
+#include "tests/cli/grid_scene.hpp"
 #include "tests/support/run_command.hpp"
 #include "tests/support/scenes.hpp"
 #include "tests/support/temp_dir.hpp"
@@ -21,24 +22,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-testing::CommandResult scenemark(const std::vector<std::string>& args) { return testing::run_command(SM_CLI_PATH, args); }
-
-struct Scene {
-  testing::TempDir dir;
-  std::string mesh = (dir.path() / "room.ply").string();
-  std::string doc = (dir.path() / "room.smk").string();
-  Scene() {
-    REQUIRE(format::write_ply(mesh, *testing::grid_mesh(20, 20)).ok());
-    auto r = scenemark({"--quiet", "import", mesh, "-o", doc});
-    REQUIRE_MESSAGE(r.exit_code == 0, r.err);
-  }
-  std::string path(const std::string& name) const { return (dir.path() / name).string(); }
-  std::string bytes(const std::string& p) const {
-    auto data = format::read_file(p);
-    return data ? *data : std::string();
-  }
-  void write(const std::string& name, const std::string& text) const { std::ofstream(path(name), std::ios::binary) << text; }
-};
+using testing::scenemark;
+using Scene = testing::GridScene;
 
 bool has(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
 
