@@ -35,6 +35,7 @@ add_library(sm_algorithms STATIC
   rigid_alignment.cpp
   shape_context.cpp
   shape_match.cpp
+  shape_verification.cpp
   surface_samples.cpp
   # -- 2D segmentation of the frames (spec/frames2d.md) --
   project_labels.cpp

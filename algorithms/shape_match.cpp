@@ -50,6 +50,12 @@ ShapeMatch match_shapes(const DescribedShape& shape_template, const DescribedSha
 
 double alignment_error(const DescribedShape& shape_template, const DescribedShape& candidate, const ShapeMatch& match,
                        const MatchOptions& options) {
+  return align_shapes(shape_template, candidate, match, options).error;
+}
+
+ShapeAlignment align_shapes(const DescribedShape& shape_template, const DescribedShape& candidate, const ShapeMatch& match,
+                            const MatchOptions& options) {
+  ShapeAlignment result;
   std::vector<Eigen::Vector3d> source, target;  // candidate → template
   source.reserve(match.pairs.size());
   target.reserve(match.pairs.size());
@@ -58,7 +64,10 @@ double alignment_error(const DescribedShape& shape_template, const DescribedShap
     target.push_back(shape_template.points[t].cast<double>());
   }
   const RansacAlignment fit = ransac_alignment(source, target, options.ransac);
-  if (!fit.found) return std::numeric_limits<double>::infinity();
+  result.error = std::numeric_limits<double>::infinity();
+  if (!fit.found) return result;
+  result.found = true;
+  result.transform = fit.transform;
   // Eq. 5 over the assignment's pairs: the smaller shape has every point matched; each point of
   // the larger beyond the smaller's count has no π and costs Δ².
   double residual = 0;
@@ -68,7 +77,8 @@ double alignment_error(const DescribedShape& shape_template, const DescribedShap
     const double unmatched = static_cast<double>(points - match.pairs.size());
     return std::sqrt((residual + unmatched * delta2) / static_cast<double>(points));
   };
-  return std::min(rms(match.template_points), rms(match.candidate_points));
+  result.error = std::min(rms(match.template_points), rms(match.candidate_points));
+  return result;
 }
 
 }  // namespace sm::algo

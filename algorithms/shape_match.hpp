@@ -4,6 +4,7 @@
 // RANSAC rigid fit of the matched pairs. spec/search.md SRC-7 … SRC-11.
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include <cstdint>
 #include <span>
@@ -45,6 +46,15 @@ double cost_lower_bound(std::size_t template_points, std::size_t candidate_point
 
 ShapeMatch match_shapes(const DescribedShape& shape_template, const DescribedShape& candidate,
                         const MatchOptions& options = {});
+
+// The RANSAC rigid fit of the matched pairs (candidate → template) and E of eq. 5 under it.
+struct ShapeAlignment {
+  Eigen::Isometry3d transform = Eigen::Isometry3d::Identity();
+  double error = 0;  // E; infinite when no fit exists
+  bool found = false;
+};
+ShapeAlignment align_shapes(const DescribedShape& shape_template, const DescribedShape& candidate, const ShapeMatch& match,
+                            const MatchOptions& options = {});
 
 // E of eq. 5: the smaller of the two RMS residuals after the rigid fit, unmatched points
 // counting Δ. Infinite when no rigid fit exists (fewer than three pairs, degenerate).

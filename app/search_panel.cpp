@@ -199,7 +199,10 @@ void SearchPanel::start(bool guided) {
       [this, doc = session_.document(), request, seed](BackgroundJob::Control& control) {
         auto outcome = std::make_shared<Outcome>();
         outcome->guided = seed.has_value();
-        auto samples = ops::sample_regions(doc);
+        // Sampled densely enough for the template (SRC-50), as the CLI does.
+        auto samples = ops::sample_for_template(doc, {}, [&request](const ops::RegionSamples& s) {
+          return ops::samples_in(s, request.template_regions);
+        });
         if (!samples) {
           outcome->error = samples.error();
         } else if (seed) {

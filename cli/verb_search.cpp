@@ -16,7 +16,11 @@
 namespace sm::cli {
 
 void SearchOptions::add_to(CLI::App& cmd) {
-  cmd.add_option("--samples", sampling.count, "Surface samples of the scene (default 20000)")->check(CLI::Range(100, 1000000));
+  cmd.add_option("--samples", sampling.count, "Surface samples of the scene, at least (default 20000)")
+      ->check(CLI::Range(100, 1000000));
+  cmd.add_option("--template-samples", sampling.template_points,
+                 "Sample the scene densely enough for the template to get about this many samples (default 150; 0: off)")
+      ->check(CLI::Range(0, 100000));
   cmd.add_option("--sample-seed", sampling.seed, "Seed of the surface sampling");
   cmd.add_option("--shape-threshold", search.shape_threshold, "τs: a match needs C below it (default 0.7)")
       ->check(CLI::PositiveNumber);
@@ -27,6 +31,16 @@ void SearchOptions::add_to(CLI::App& cmd) {
   cmd.add_option("--dummy-cost", search.match.dummy_cost, "Cost of a point matched to a dummy (default 2)")
       ->check(CLI::Range(0.0, 10.0));
   cmd.add_option("--iterations", search.iterations, "Grow-shrink iterations (default 10)")->check(CLI::Range(1, 1000));
+  cmd.add_option("--overlap-threshold", search.overlap_threshold,
+                 "With E: after ICP, this share of each shape must lie on the other (default 0.6; 0: off)")
+      ->check(CLI::Range(0.0, 1.0));
+  cmd.add_option("--color-threshold", search.color_threshold,
+                 "With E: the close pairs' mean colour distance must stay under this (0 … 1, default 0.15; 1: off)")
+      ->check(CLI::Range(0.0, 1.0));
+  cmd.add_flag("--pieces-everywhere", search.pieces_everywhere, "Offer every region supervertex by supervertex (slower)");
+  cmd.add_flag("!--window-order", search.best_first, "Take matches in window order (the paper's) instead of best first");
+  cmd.add_option("--overlap-weight", search.overlap_weight, "Weight of 1 − overlap in the score proposals are sorted by");
+  cmd.add_option("--color-weight", search.color_weight, "Weight of the colour distance in that score");
 }
 
 namespace {
@@ -42,8 +56,8 @@ struct SearchArgs {
 // "3 regions, C 0.412, E 0.083 m, 1,203 vertices, box …"
 std::string describe(const ops::Proposal& p) {
   char line[256];
-  std::snprintf(line, sizeof line, "C %.3f  E %.3f m  %llu vertices  box %.2f %.2f %.2f .. %.2f %.2f %.2f", p.cost, p.error,
-                static_cast<unsigned long long>(p.vertices), p.bounds.min().x(), p.bounds.min().y(), p.bounds.min().z(),
+  std::snprintf(line, sizeof line, "C %.3f  E %.3f m  overlap %.2f  %llu vertices  box %.2f %.2f %.2f .. %.2f %.2f %.2f",
+                p.cost, p.error, p.overlap, static_cast<unsigned long long>(p.vertices), p.bounds.min().x(), p.bounds.min().y(), p.bounds.min().z(),
                 p.bounds.max().x(), p.bounds.max().y(), p.bounds.max().z());
   return line;
 }
@@ -64,6 +78,8 @@ Status render_hits(const model::Document& doc, const std::vector<ops::RegionId>&
   for (std::size_t i = 0; i < proposals.size(); ++i) {
     const model::Rgb8 color = ops::id_color(i + 1);
     for (const auto r : proposals[i].regions) paint(r, color);
+    for (const auto sv : proposals[i].supervertices)
+      for (const auto v : doc.segmentation()->vertices_of(sv)) colors[v] = color;
     char name[64];
     std::snprintf(name, sizeof name, "proposal %zu  C %.2f  E %.2f", i + 1, proposals[i].cost, proposals[i].error);
     legend.push_back({name, color});
@@ -105,7 +121,9 @@ VerbResult run_search(const SearchArgs& a, const GlobalOptions& options) {
     request = request_of(doc, a);
     if (!request) return request.error();
     Progress sampling(options, "sampling the surface");
-    auto samples = ops::sample_regions(doc, a.search.sampling);
+    auto samples = ops::sample_for_template(doc, a.search.sampling, [&](const ops::RegionSamples& s) {
+      return ops::samples_in(s, request->template_regions);
+    });
     if (!samples) return samples.error();
     sampling.done(std::to_string(samples->samples.points.size()) + " points");
     Progress searching(options, "searching");
@@ -124,7 +142,10 @@ VerbResult run_search(const SearchArgs& a, const GlobalOptions& options) {
       for (std::size_t i = 0; i < found.proposals.size(); ++i) {
         std::string regions;
         for (const auto r : found.proposals[i].regions) regions += (regions.empty() ? "" : ",") + region_hex(r);
-        std::printf("%3zu  %s  regions %s\n", i + 1, describe(found.proposals[i]).c_str(), regions.c_str());
+        std::string pieces;
+        for (const auto sv : found.proposals[i].supervertices) pieces += (pieces.empty() ? "" : ",") + std::to_string(sv);
+        std::printf("%3zu  %s  regions %s%s%s\n", i + 1, describe(found.proposals[i]).c_str(),
+                    regions.empty() ? "-" : regions.c_str(), pieces.empty() ? "" : "  supervertices ", pieces.c_str());
       }
     }
     if (!a.png.empty()) SM_TRY(render_hits(doc, request->template_regions, found.proposals, "iso", a.png));
@@ -159,7 +180,9 @@ VerbResult run_guided(const SearchArgs& a, const GlobalOptions& options) {
     auto request = request_of(b.document(), a);
     if (!request) return request.error();
     Progress sampling(options, "sampling the surface");
-    auto samples = ops::sample_regions(b.document(), a.search.sampling);
+    auto samples = ops::sample_for_template(b.document(), a.search.sampling, [&](const ops::RegionSamples& s) {
+      return ops::samples_in(s, request->template_regions);
+    });
     if (!samples) return samples.error();
     sampling.done();
     auto grown = ops::guided_merge(b.document(), *samples, *request, *seed);
@@ -208,7 +231,7 @@ Verb add_guided_merge(CLI::App& app, const GlobalOptions& options) {
 namespace {
 
 struct EvalSearchArgs {
-  std::string document, truth, by = "auto";
+  std::string document, truth, by = "auto", template_from = "truth";
   std::vector<std::string> classes;
   bool json = false;
   SearchOptions search;
@@ -225,6 +248,10 @@ CLI::App* add_eval_search(CLI::App& eval, const GlobalOptions& options, std::fun
   cmd->add_option("--classes", args->classes, "Classes to evaluate (default: all with two or more instances)")->delimiter(',');
   cmd->add_option("--by", args->by, "Group instances by note (model name), label, or auto")
       ->check(CLI::IsMember({"auto", "note", "label"}));
+  cmd->add_option("--template-from", args->template_from,
+                  "truth: each template is the truth instance itself (an annotator's refined object); regions: the "
+                  "document's regions lying mostly inside it (default truth)")
+      ->check(CLI::IsMember({"truth", "regions"}));
   cmd->add_flag("--json", args->json, "Print one JSON object");
   args->search.add_to(*cmd);
   run = [args, &options]() -> VerbResult {
@@ -236,6 +263,7 @@ CLI::App* add_eval_search(CLI::App& eval, const GlobalOptions& options, std::fun
     request.options = args->search.search;
     request.sampling = args->search.sampling;
     request.classes = args->classes;
+    request.template_source = args->template_from == "regions" ? ops::TemplateSource::regions : ops::TemplateSource::truth;
     request.grouping = args->by == "note"    ? ops::InstanceGrouping::note
                        : args->by == "label" ? ops::InstanceGrouping::label
                                              : ops::InstanceGrouping::automatic;
@@ -248,13 +276,24 @@ CLI::App* add_eval_search(CLI::App& eval, const GlobalOptions& options, std::fun
       std::printf("%s\n", format::to_json(r).c_str());
       return ok;
     }
-    std::printf("%-28s %9s %7s %9s\n", "", "precision", "recall", "F");
-    std::printf("%-28s %9.3f %7.3f %9.3f\n", "without alignment error", r.without_alignment.precision,
-                r.without_alignment.recall, r.without_alignment.f);
-    std::printf("%-28s %9.3f %7.3f %9.3f\n", "with alignment error", r.with_alignment.precision, r.with_alignment.recall,
-                r.with_alignment.f);
-    std::printf("%zu templates (instances grouped by %s)", r.templates.size(), r.grouping.c_str());
-    if (!r.skipped.empty()) std::printf("; %zu skipped: no region lies mostly inside them", r.skipped.size());
+    const auto row = [](const char* name, const ops::SearchScores& sc) {
+      std::printf("%-28s %9.3f %7.3f %7.3f %7.3f\n", name, sc.precision, sc.recall, sc.f, sc.average_precision);
+    };
+    std::printf("%-28s %9s %7s %7s %7s\n", "", "precision", "recall", "F", "AP");
+    row("without alignment error", r.without_alignment);
+    row("with alignment error", r.with_alignment);
+    if (r.classes.size() > 1) {
+      std::printf("per class, with alignment error:\n");
+      for (const auto& c : r.classes) {
+        const std::string name = "  " + c.name + " (" + std::to_string(c.templates) + "/" + std::to_string(c.instances) + ")";
+        row(name.c_str(), c.scores[1]);
+      }
+    }
+    std::printf("%zu templates from the %s (instances grouped by %s), %.2f s a search", r.templates.size(),
+                r.template_source == "truth" ? "truth" : "document's regions", r.grouping.c_str(), r.seconds_per_search);
+    if (!r.skipped.empty())
+      std::printf("; %zu skipped: %s", r.skipped.size(),
+                  r.template_source == "truth" ? "too few samples in them" : "no region lies mostly inside them");
     std::printf("\n");
     return ok;
   };

@@ -166,12 +166,15 @@ json bounds_json(const Eigen::AlignedBox3f& b) {
   return {{"min", {b.min().x(), b.min().y(), b.min().z()}}, {"max", {b.max().x(), b.max().y(), b.max().z()}}};
 }
 
-json scores_json(const ops::SearchScores& s) { return {{"precision", s.precision}, {"recall", s.recall}, {"f", s.f}}; }
+json scores_json(const ops::SearchScores& s) {
+  return {{"precision", s.precision}, {"recall", s.recall}, {"f", s.f}, {"average_precision", s.average_precision}};
+}
 
 json row_json(const ops::TemplateEvaluation& t, int row) {
   json outcomes = json::array();
   for (const auto& o : t.outcomes[row]) outcomes.push_back({{"hit", o.hit}, {"iou", o.iou}, {"cost", o.cost},
-                        {"error", std::isfinite(o.error) ? json(o.error) : json(nullptr)}, {"detection", o.detection}});
+                        {"error", std::isfinite(o.error) ? json(o.error) : json(nullptr)}, {"overlap", o.overlap},
+                        {"color_distance", o.color_distance}, {"detection", o.detection}});
   return {{"proposals", t.proposals[row]}, {"detections", t.detections[row]}, {"scores", scores_json(t.scores[row])},
           {"outcomes", outcomes}};
 }
@@ -183,8 +186,9 @@ std::string to_json(const ops::SearchReport& search) {
   for (const auto& p : search.proposals) {
     json regions = json::array();
     for (const auto r : p.regions) regions.push_back(model::id_to_hex(raw(r)));
-    proposals.push_back({{"regions", regions}, {"cost", p.cost}, {"error", std::isfinite(p.error) ? json(p.error) : json(nullptr)},
-                         {"vertices", p.vertices}, {"bounds", bounds_json(p.bounds)}});
+    proposals.push_back({{"regions", regions}, {"supervertices", p.supervertices}, {"cost", p.cost}, {"error", std::isfinite(p.error) ? json(p.error) : json(nullptr)},
+                         {"overlap", p.overlap}, {"color_distance", p.color_distance}, {"score", p.score}, {"vertices", p.vertices},
+                         {"bounds", bounds_json(p.bounds)}});
   }
   return json{{"template_points", search.template_points}, {"windows", search.windows},
               {"windows_examined", search.windows_examined}, {"evaluations", search.evaluations},
@@ -197,8 +201,13 @@ std::string to_json(const ops::SearchEvaluation& e) {
     templates.push_back({{"instance", model::id_to_hex(raw(t.instance))}, {"class", t.name},
                          {"template_regions", t.template_regions}, {"truths", t.truths},
                          {"without_alignment", row_json(t, 0)}, {"with_alignment", row_json(t, 1)}});
+  json classes = json::array();
+  for (const auto& c : e.classes)
+    classes.push_back({{"class", c.name}, {"instances", c.instances}, {"templates", c.templates},
+                       {"without_alignment", scores_json(c.scores[0])}, {"with_alignment", scores_json(c.scores[1])}});
   return json{{"without_alignment", scores_json(e.without_alignment)}, {"with_alignment", scores_json(e.with_alignment)},
-              {"grouping", e.grouping}, {"templates", templates}, {"skipped", e.skipped}}.dump();
+              {"grouping", e.grouping}, {"template_from", e.template_source}, {"classes", classes},
+              {"seconds_per_search", e.seconds_per_search}, {"templates", templates}, {"skipped", e.skipped}}.dump();
 }
 
 }  // namespace sm::format

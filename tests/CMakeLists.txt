@@ -72,7 +72,9 @@ add_dependencies(sm_format_tests sm_crash_worker)
 sm_test_suite(sm_search_tests
   algorithms/test_object_search.cpp
   ops/test_object_search.cpp
+  ops/test_search_real_scan.cpp
 )
+target_link_libraries(sm_search_tests PRIVATE sm_format)
 
 sm_test_suite(sm_cli_tests cli/test_cli.cpp cli/test_cli_interop.cpp cli/test_cli_reconstruct.cpp cli/test_cli_search.cpp
   cli/test_cli_behaviour.cpp cli/test_cli_hostile.cpp support/crafted_documents.cpp cli/test_cli_hardening.cpp)

@@ -13,6 +13,7 @@
 #include "algorithms/rigid_alignment.hpp"
 #include "algorithms/shape_context.hpp"
 #include "algorithms/shape_match.hpp"
+#include "algorithms/shape_verification.hpp"
 #include "algorithms/surface_samples.hpp"
 #include "tests/support/hungarian_reference.hpp"
 
@@ -187,6 +188,39 @@ TEST_CASE("SRC-8 a moved copy matches with C and E near zero, another shape does
   CHECK(partial.pairs.size() == 75);
   CHECK(partial.cost >= algo::cost_lower_bound(150, 75, {}) - 1e-12);
   CHECK(algo::cost_lower_bound(150, 75, {}) == doctest::Approx(0.5 * algo::MatchOptions{}.dummy_cost));
+}
+
+TEST_CASE("SRC-47 verification: a moved copy lies on the template after ICP, a board or a bigger chair does not") {
+  std::vector<Eigen::Vector3f> points, normals;
+  chair_points(points, normals, 2, 300);
+  const Eigen::Isometry3f motion = Eigen::Translation3f(2, 1, 0) * Eigen::AngleAxisf(0.7f, Eigen::Vector3f::UnitZ());
+  // Another scan of the same chair: other samples, moved.
+  std::vector<Eigen::Vector3f> other_points, other_normals;
+  chair_points(other_points, other_normals, 9, 300);
+  std::vector<Eigen::Vector3f> moved;
+  for (const auto& p : other_points) moved.push_back(motion * p);
+  // RANSAC's fit is rough: start ICP 4 cm and a few degrees off the true inverse motion.
+  const Eigen::Isometry3d rough = Eigen::Translation3d(0.04, -0.03, 0.02) *
+                                  Eigen::AngleAxisd(0.08, Eigen::Vector3d::UnitZ()) * motion.inverse().cast<double>();
+  const auto copy = algo::verify_alignment(points, moved, rough);
+  CHECK(copy.radius > 0.01);
+  CHECK(copy.radius < 0.1);
+  CHECK(copy.overlap() > 0.85);
+  CHECK((copy.transform * moved[0].cast<double>() - other_points[0].cast<double>()).norm() < 0.02);
+
+  // A flat board of the chair's footprint: ICP lays it on the seat, but most of the chair is off it.
+  std::vector<Eigen::Vector3f> board;
+  std::mt19937_64 random(4);
+  std::uniform_real_distribution<float> u(0, 0.45f);
+  for (int i = 0; i < 300; ++i) board.emplace_back(u(random), u(random), 0.45f);
+  const auto flat = algo::verify_alignment(points, board, Eigen::Isometry3d::Identity());
+  CHECK(flat.template_covered < 0.6);
+  CHECK(flat.overlap() < copy.overlap() - 0.3);
+
+  // Colours: the same chair in another colour is far in colour, the same colour is near.
+  const std::vector<Eigen::Vector3f> red(300, Eigen::Vector3f(200, 30, 30)), blue(300, Eigen::Vector3f(30, 30, 200));
+  CHECK(algo::verify_alignment(points, moved, rough, red, red).color_distance < 0.01);
+  CHECK(algo::verify_alignment(points, moved, rough, red, blue).color_distance > 0.5);
 }
 
 TEST_CASE("SRC-1 surface samples are uniform over the area, on the surface, deterministic") {

@@ -99,9 +99,13 @@ struct LibrarySearch {
   Result<ops::RegionSamples> samples;
   ops::SearchRequest request;
   explicit LibrarySearch(const SearchRoom& room)
-      : store(open_store(room.doc)), samples(ops::sample_regions(store.history().current())) {
-    REQUIRE(samples.has_value());
+      : store(open_store(room.doc)), samples(Error(ErrorCode::invalid_argument, "not sampled")) {
     request.template_regions = room.chair;
+    // Sampled as the app samples: densely enough for the template (SRC-50).
+    samples = ops::sample_for_template(start(), {}, [this](const ops::RegionSamples& s) {
+      return ops::samples_in(s, request.template_regions);
+    });
+    REQUIRE(samples.has_value());
   }
   const model::Document& start() const { return store.history().current(); }
   std::size_t changes() const { return store.history().changes().size(); }

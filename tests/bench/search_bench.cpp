@@ -13,6 +13,7 @@
 #include "ops/segment.hpp"
 #include "tests/bench/bench_report.hpp"
 #include "tests/support/hungarian_reference.hpp"
+#include "tests/support/real_scan.hpp"
 #include "tests/support/search_rooms.hpp"
 
 using namespace sm;
@@ -36,6 +37,53 @@ std::vector<model::RegionId> first_instance_template(const model::Document& doc,
   for (auto& regions : testing::instance_templates(doc, truth, note))
     if (!regions.empty()) return regions;
   return {};
+}
+
+void print_scores(const char* name, const ops::SearchScores& s) {
+  std::printf("  %-30s P %.3f R %.3f F %.3f AP %.3f\n", name, s.precision, s.recall, s.f, s.average_precision);
+}
+
+// The real scan (issue 21): eval search on the segmented plain mesh against its annotation,
+// templates from the truth (the default) and from the document's regions, per class, with E.
+// Today's figures (issue 21, before this work): templates from regions, F 0.00 with E, 15 of 23
+// templates skipped.
+void real_scan_figures(bench::Report& report) {
+  if (!testing::has_real_scan()) {
+    std::printf("real scan: skipped (../shared/data/scannet/scene0000_00 is absent)\n");
+    return;
+  }
+  auto scan = testing::load_real_scan();
+  if (!scan) {
+    std::fprintf(stderr, "real scan: %s\n", scan.error().what().c_str());
+    std::exit(1);
+  }
+  for (const auto source : {ops::TemplateSource::truth, ops::TemplateSource::regions}) {
+    const bool truth = source == ops::TemplateSource::truth;
+    ops::SearchEvaluationRequest request;
+    request.template_source = source;
+    const auto start = std::chrono::steady_clock::now();
+    auto r = ops::evaluate_search(scan->doc.current(), scan->truth.current(), request);
+    if (!r) {
+      std::fprintf(stderr, "real scan: %s\n", r.error().what().c_str());
+      std::exit(1);
+    }
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    std::printf("scene0000_00, templates from the %s: %zu templates, %zu skipped, %.1f s\n", truth ? "truth" : "regions",
+                r->templates.size(), r->skipped.size(), seconds);
+    for (const auto& c : r->classes) {
+      const std::string name = c.name + " (" + std::to_string(c.templates) + "/" + std::to_string(c.instances) + ")";
+      print_scores(name.c_str(), c.scores[1]);
+    }
+    print_scores("all, without E", r->without_alignment);
+    print_scores("all, with E", r->with_alignment);
+    const std::string prefix = std::string("scene0000_00 from ") + (truth ? "truth" : "regions");
+    report.figure(prefix + ": F with E", r->with_alignment.f, "", truth ? std::optional<double>(0.65) : std::nullopt,
+                  "higher");
+    report.figure(prefix + ": AP with E", r->with_alignment.average_precision, "");
+    report.figure(prefix + ": skipped templates", double(r->skipped.size()), "", truth ? std::optional<double>(0) : std::nullopt);
+    report.figure(prefix + ": s a search", r->seconds_per_search, "s");
+  }
+  report.figure("scene0000_00 today (regions, issue 21): F with E", 0.0, "");
 }
 
 }  // namespace
@@ -88,43 +136,62 @@ int main(int argc, char** argv) {
     report.figure("search, " + std::to_string(found->template_points) + "-point template, 20000 points", search, "s", 1.0);
   }
 
-  // Table 2 on three generated rooms: the most repeated model's instances, each the template.
-  double sums[2][3] = {};
+  real_scan_figures(report);
+
+  // Table 2 on three generated rooms: the most repeated model's instances, each the template,
+  // from the truth (the default) and from the document's regions (today's protocol: F 0.52).
+  double sums[2][2][4] = {};  // [source][row][P, R, F, AP]
   const std::uint64_t seeds[] = {3, 8, 21, 11, 5, 13, 17};
   const int rooms = quick ? 1 : 3;
   int done = 0;
   for (const std::uint64_t seed : seeds) {
     if (done == rooms) break;
     const testing::ScannedRoom room = scanned_room(seed, 150'000);
-    ops::SearchEvaluationRequest request;
     const std::string model = most_repeated_model(room.truth.current());
     if (model.empty()) continue;  // a room without a chair or table model to search for
-    request.classes = {model};
-    const auto start = std::chrono::steady_clock::now();
-    auto r = ops::evaluate_search(room.doc.current(), room.truth.current(), request);
-    if (!r) {
-      std::fprintf(stderr, "%s\n", r.error().what().c_str());
-      return 1;
+    ops::SearchEvaluation results[2];
+    double seconds[2] = {};
+    for (int source = 0; source < 2; ++source) {
+      ops::SearchEvaluationRequest request;
+      request.classes = {model};
+      request.template_source = source == 0 ? ops::TemplateSource::truth : ops::TemplateSource::regions;
+      const auto start = std::chrono::steady_clock::now();
+      auto r = ops::evaluate_search(room.doc.current(), room.truth.current(), request);
+      if (!r) {
+        std::fprintf(stderr, "%s\n", r.error().what().c_str());
+        return 1;
+      }
+      seconds[source] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      results[source] = std::move(*r);
     }
-    if (r->templates.size() < 2) continue;
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    std::printf("seed %llu, %s, %zu templates (%.1f s): without E P %.3f R %.3f F %.3f | with E P %.3f R %.3f F %.3f\n",
-                static_cast<unsigned long long>(seed), model.c_str(), r->templates.size(), seconds,
-                r->without_alignment.precision, r->without_alignment.recall, r->without_alignment.f,
-                r->with_alignment.precision, r->with_alignment.recall, r->with_alignment.f);
-    const ops::SearchScores* rows[2] = {&r->without_alignment, &r->with_alignment};
-    for (int row = 0; row < 2; ++row) {
-      sums[row][0] += rows[row]->precision / rooms;
-      sums[row][1] += rows[row]->recall / rooms;
-      sums[row][2] += rows[row]->f / rooms;
+    if (results[0].templates.size() < 2) continue;
+    for (int source = 0; source < 2; ++source) {
+      const ops::SearchEvaluation& r = results[source];
+      std::printf("seed %llu, %s, from %s, %zu templates (%.1f s, %.2f s a search): without E P %.3f R %.3f F %.3f | "
+                  "with E P %.3f R %.3f F %.3f AP %.3f\n",
+                  static_cast<unsigned long long>(seed), model.c_str(), source == 0 ? "truth" : "regions",
+                  r.templates.size(), seconds[source], r.seconds_per_search, r.without_alignment.precision,
+                  r.without_alignment.recall, r.without_alignment.f, r.with_alignment.precision, r.with_alignment.recall,
+                  r.with_alignment.f, r.with_alignment.average_precision);
+      const ops::SearchScores* rows[2] = {&r.without_alignment, &r.with_alignment};
+      for (int row = 0; row < 2; ++row) {
+        sums[source][row][0] += rows[row]->precision / rooms;
+        sums[source][row][1] += rows[row]->recall / rooms;
+        sums[source][row][2] += rows[row]->f / rooms;
+        sums[source][row][3] += rows[row]->average_precision / rooms;
+      }
     }
     ++done;
   }
-  report.figure("Table 2 without E: precision", sums[0][0], "");
-  report.figure("Table 2 without E: recall", sums[0][1], "");
-  report.figure("Table 2 without E: F", sums[0][2], "");
-  report.figure("Table 2 with E: precision", sums[1][0], "", sums[0][0], "higher");
-  report.figure("Table 2 with E: recall", sums[1][1], "");
-  report.figure("Table 2 with E: F", sums[1][2], "", 0.65, "higher");
+  for (int source = 0; source < 2; ++source) {
+    const std::string from = source == 0 ? " (templates from truth)" : " (from regions)";
+    report.figure("Table 2 without E: precision" + from, sums[source][0][0], "");
+    report.figure("Table 2 without E: F" + from, sums[source][0][2], "");
+    report.figure("Table 2 with E: precision" + from, sums[source][1][0], "", sums[source][0][0], "higher");
+    report.figure("Table 2 with E: recall" + from, sums[source][1][1], "");
+    report.figure("Table 2 with E: F" + from, sums[source][1][2], "", source == 0 ? 0.75 : 0.65, "higher");
+    report.figure("Table 2 with E: AP" + from, sums[source][1][3], "");
+  }
+  report.figure("Table 2 with E: F today (issue 21, from regions)", 0.52, "");
   return 0;
 }

@@ -1,6 +1,6 @@
 // CLI behaviour that must match the documentation (issue 28): re-segmenting keeps labels
 // (SEG-40), 3D points far from the mesh are refused (REF-5), search thresholds are monotone and
-// proposals sorted (SRC-26, SRC-27), pose refinement never reports or keeps a worse cost
+// proposals sorted (SRC-26, SRC-27, SRC-46), pose refinement never reports or keeps a worse cost
 // (REC-32), Slurm re-runs keep their options (DS-34), exports make their parent folders
 // (CLI-14), id prefixes (CLI-44) and the default author (CLI-80).
 #include <doctest/doctest.h>
@@ -166,7 +166,7 @@ TEST_CASE("REF-5: a --points point farther than the tolerance from the mesh is r
   CHECK_MESSAGE(near.exit_code == 0, near.err);
 }
 
-TEST_CASE("SRC-26, SRC-27: a lower shape threshold only removes proposals above it; proposals come sorted by C") {
+TEST_CASE("SRC-26, SRC-27: a lower shape threshold only removes proposals above it; proposals come sorted by score (SRC-46)") {
   // The walk-through's room and template: a chair of the round table (docs/walkthrough.md §11).
   testing::TempDir dir;
   const fs::path folder = dir.path() / "room", scene = folder / "scene.smk";
@@ -177,12 +177,16 @@ TEST_CASE("SRC-26, SRC-27: a lower shape threshold only removes proposals above 
     REQUIRE_MESSAGE(r.exit_code == 0, r.err);
     std::vector<std::pair<double, std::string>> out;
     const json found = json::parse(r.out);  // held: a range-for over a temporary's member dangles
-    for (const auto& p : found["proposals"]) out.emplace_back(p["cost"].get<double>(), p["regions"].dump());
+    double previous_score = -1;
+    for (const auto& p : found["proposals"]) {
+      CHECK(p["score"].get<double>() >= previous_score);
+      previous_score = p["score"].get<double>();
+      out.emplace_back(p["cost"].get<double>(), p["regions"].dump());
+    }
     return out;
   };
   const auto all = proposals("0.7");
   REQUIRE(!all.empty());
-  for (std::size_t i = 1; i < all.size(); ++i) CHECK(all[i - 1].first <= all[i].first);
   for (const double tau : {0.6, 0.5, 0.4, 0.3}) {
     std::vector<std::pair<double, std::string>> expected;
     for (const auto& p : all)

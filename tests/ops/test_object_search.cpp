@@ -18,6 +18,10 @@ using testing::meta;
 
 namespace {
 
+// SRC-43: the F (with E) the generated rooms' chair templates from the truth must reach; each
+// room is measured in spec/search.md's table.
+constexpr double kGeneratedFloor = 0.7;
+
 using testing::instance_templates;
 using testing::most_repeated_model;
 
@@ -207,4 +211,93 @@ TEST_CASE("SRC-23 bad requests are refused with the reason") {
   auto unsegmented = ops::sample_regions(model::Document(testing::grid_mesh(4, 4)));
   REQUIRE_FALSE(unsegmented);
   CHECK(unsegmented.error().message.find("not segmented") != std::string::npos);
+}
+
+TEST_CASE("SRC-43 templates from the truth: every instance is a template, F and AP on generated rooms") {
+  for (const std::uint64_t seed : {3, 8}) {
+    const testing::ScannedRoom s = scanned_room(seed);
+    const std::string model = most_repeated_model(s.truth.current());
+    CAPTURE(seed);
+    ops::SearchEvaluationRequest request;
+    request.classes = {model};
+    REQUIRE(request.template_source == ops::TemplateSource::truth);
+    auto r = ops::evaluate_search(s.doc.current(), s.truth.current(), request);
+    REQUIRE(r);
+    CHECK(r->template_source == "truth");
+    CHECK(r->skipped.empty());  // a truth instance is always a template
+    REQUIRE(r->classes.size() == 1);
+    CHECK(r->classes[0].templates == r->templates.size());
+    MESSAGE("seed " << seed << " " << model << " from truth: with E P " << r->with_alignment.precision << " R "
+                    << r->with_alignment.recall << " F " << r->with_alignment.f << " AP "
+                    << r->with_alignment.average_precision);
+    CHECK(r->with_alignment.f >= kGeneratedFloor);
+    for (const auto& t : r->templates)
+      for (int row = 0; row < 2; ++row) {
+        CHECK(t.scores[row].average_precision <= t.scores[row].recall + 1e-9);
+        CHECK(t.scores[row].average_precision >= 0);
+      }
+  }
+}
+
+TEST_CASE("SRC-46 proposals are shown best score first") {
+  const testing::ScannedRoom s = scanned_room(8);
+  const model::Document& doc = s.doc.current();
+  const auto templates = instance_templates(doc, s.truth.current(), most_repeated_model(s.truth.current()));
+  REQUIRE(!templates.empty());
+  auto samples = ops::sample_regions(doc);
+  REQUIRE(samples);
+  ops::SearchRequest request;
+  request.template_regions = templates[0];
+  auto found = ops::search_objects(doc, *samples, request);
+  REQUIRE(found);
+  REQUIRE(found->proposals.size() >= 2);
+  for (std::size_t i = 1; i < found->proposals.size(); ++i)
+    CHECK(found->proposals[i - 1].score <= found->proposals[i].score);
+}
+
+TEST_CASE("SRC-48 accepting a proposal with supervertices extracts them from their region and merges") {
+  testing::ScannedRoom s = scanned_room(3, 30'000);
+  const model::Document doc = s.doc.current();  // a copy: the edit below replaces the current state
+  // The largest region: some of its supervertices and one other region make a proposal.
+  const auto ids = doc.region_ids_sorted();
+  const model::RegionId big = *std::max_element(ids.begin(), ids.end(), [&](auto a, auto b) {
+    return doc.region(a)->supervertices.size() < doc.region(b)->supervertices.size();
+  });
+  const auto& svs = doc.region(big)->supervertices;
+  REQUIRE(svs.size() >= 3);
+  const model::RegionId other = ids.front() == big ? ids.back() : ids.front();
+  ops::Proposal p;
+  p.regions = {other};
+  p.supervertices = {svs[0], svs[1]};
+  std::sort(p.supervertices.begin(), p.supervertices.end());
+  const std::uint64_t expected = doc.region(other)->vertex_count + doc.segmentation()->size_of(svs[0]) +
+                                 doc.segmentation()->size_of(svs[1]);
+  const std::uint64_t big_before = doc.region(big)->vertex_count;
+  const std::uint64_t other_before = doc.region(other)->vertex_count;
+  std::vector<model::RegionId> objects;
+  auto accepted = s.doc.edit(meta("Accept"), [&](ops::ChangeBuilder& b) -> Status {
+    auto label = b.create_label("thing", {1, 2, 3});
+    if (!label) return label.error();
+    auto r = ops::accept_proposals(b, {&p, 1}, *label);
+    if (!r) return r.error();
+    objects = *r;
+    return {};
+  });
+  REQUIRE_MESSAGE(accepted, (accepted ? "" : accepted.error().what()));
+  REQUIRE(objects.size() == 1);
+  const model::Document& after = s.doc.current();
+  CHECK(after.region(objects[0])->vertex_count == expected);
+  CHECK(after.region_of(p.supervertices[0]) == objects[0]);
+  CHECK(after.region(big)->vertex_count == big_before - (expected - other_before));
+  CHECK(after.check_invariants().ok());
+
+  // A supervertex in two proposals is refused.
+  ops::Proposal q = p;
+  q.regions.clear();
+  const ops::Proposal both[] = {p, q};
+  auto refused = s.doc.edit(meta("Accept"), [&](ops::ChangeBuilder& b) -> Status {
+    auto r = ops::accept_proposals(b, both, model::LabelId::none);
+    return r ? Status{} : Status{r.error()};
+  });
+  CHECK_FALSE(refused);
 }
