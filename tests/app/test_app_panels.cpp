@@ -122,10 +122,13 @@ void run_app(const std::filesystem::path& doc, const std::filesystem::path& scri
   REQUIRE(outcome.exit_code == 0);
 }
 
-std::set<model::VertexIndex> vertices_of(const model::Document& doc, const std::vector<model::RegionId>& regions) {
+// A proposal's vertices: its whole regions' and its supervertex pieces' (SRC-48).
+std::set<model::VertexIndex> vertices_of(const model::Document& doc, const ops::Proposal& proposal) {
   std::set<model::VertexIndex> out;
-  for (const auto r : regions)
+  for (const auto r : proposal.regions)
     for (const auto v : doc.vertices_of(r)) out.insert(v);
+  for (const auto sv : proposal.supervertices)
+    for (const auto v : doc.segmentation()->vertices_of(sv)) out.insert(v);
   return out;
 }
 
@@ -172,9 +175,9 @@ TEST_CASE("APP-10: the search panel runs the search in the background and an acc
   CHECK(change.title == "Accept search proposal");
   CHECK(change.author == "app-tester");
   // The proposal's regions are one region now, labelled chair; everything else as it was.
-  const auto merged = region_with(doc, vertices_of(start, first.regions));
+  const auto merged = region_with(doc, vertices_of(start, first));
   REQUIRE_MESSAGE(merged.has_value(), "the first proposal's vertices are not one region");
-  CHECK(*merged == first.regions.front());  // the first keeps its id (REF-10)
+  if (!first.regions.empty()) CHECK(*merged == first.regions.front());  // the first keeps its id (REF-10)
   const auto* label = doc.label(doc.region(*merged)->annotation.label);
   REQUIRE(label != nullptr);
   CHECK(label->name == "chair");
@@ -231,7 +234,7 @@ TEST_CASE("APP-11: guided merge grows the selected region in the background, and
   const model::Document& doc = after.history().current();
   REQUIRE(after.history().changes().size() == changes + 1);
   CHECK(after.history().changes().back().title == "Guided merge");
-  const auto merged = region_with(doc, vertices_of(start, grown.regions));
+  const auto merged = region_with(doc, vertices_of(start, grown));
   REQUIRE_MESSAGE(merged.has_value(), "the grown regions are not one region");
   const auto* label = doc.label(doc.region(*merged)->annotation.label);
   REQUIRE(label != nullptr);

@@ -23,7 +23,7 @@ TEST_CASE("SRC-43 scene0000_00: search from truth templates finds repeated stool
   auto scan = testing::load_real_scan();
   REQUIRE_MESSAGE(scan, (scan ? "" : scan.error().what()));
   ops::SearchEvaluationRequest request;
-  request.classes = {"stool", "trash can"};
+  request.classes = {"stool", "trashcan"};
   auto r = ops::evaluate_search(scan->doc.current(), scan->truth.current(), request);
   REQUIRE_MESSAGE(r, (r ? "" : r.error().what()));
   CHECK(r->grouping == "label");
