@@ -186,7 +186,7 @@ int main(int argc, char** argv) {
     auto projector = ops::FrameProjector::create(doc);
     SM_ASSERT_BENCH(projector.has_value());
     const ops::ProjectRequest plain;
-    const auto source = format::frame_image_source(real.folder, doc);
+    const auto source = format::frame_image_source(real.images, doc);
     std::vector<ops::FrameImages> images;
     std::vector<algo::ProjectedLabels> projections;
     for (std::size_t i = 0; i < doc.frames().size(); ++i) {
