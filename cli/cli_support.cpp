@@ -41,8 +41,9 @@ void warn_about(const format::DocumentStore& store) {
   for (const auto& line : store.journal_report().notices()) std::fprintf(stderr, "scenemark: warning: %s\n", line.c_str());
 }
 
-Result<format::DocumentStore> open_document(const std::string& document, format::OpenMode mode) {
-  auto store = format::DocumentStore::open(document, mode);
+Result<format::DocumentStore> open_document(const std::string& document, format::OpenMode mode,
+                                            const format::ReadOptions& read) {
+  auto store = format::DocumentStore::open(document, mode, read);
   if (store) warn_about(*store);
   return store;
 }
@@ -56,8 +57,9 @@ VerbResult finish_edit(format::DocumentStore& store, const std::optional<Error>&
   return folded ? ok : report(folded.error());
 }
 
-VerbResult record_change(const std::string& document, const GlobalOptions& options, const ops::EditCommand& command) {
-  auto store = open_document(document, format::OpenMode::write);
+VerbResult record_change(const std::string& document, const GlobalOptions& options, const ops::EditCommand& command,
+                         const format::ReadOptions& read) {
+  auto store = open_document(document, format::OpenMode::write, read);
   if (!store) return report(store.error());
   auto done = format::run_command(*store, change_meta(options, command.title), command);
   if (!done) return report(done.error());
@@ -71,8 +73,9 @@ VerbResult record_change(const std::string& document, const GlobalOptions& optio
 }
 
 VerbResult record_change(const std::string& document, const GlobalOptions& options, const std::string& title,
-                         const std::function<Result<std::string>(ops::ChangeBuilder&)>& edit) {
-  return record_change(document, options, ops::EditCommand{title, edit});
+                         const std::function<Result<std::string>(ops::ChangeBuilder&)>& edit,
+                         const format::ReadOptions& read) {
+  return record_change(document, options, ops::EditCommand{title, edit}, read);
 }
 
 VerbResult create_document(const std::string& output, bool force, const GlobalOptions& options,

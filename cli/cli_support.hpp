@@ -58,7 +58,12 @@ class Progress {
 
 // Opens a document (FMT-40 …), telling the user on stderr what was found beside it: a damaged
 // journal (recovered, or set aside by a writer), temporaries of interrupted saves (FMT-47).
-Result<format::DocumentStore> open_document(const std::string& document, format::OpenMode mode);
+// `read`: kWithoutGeometry for a verb that uses no vertex or face (FMT-81).
+Result<format::DocumentStore> open_document(const std::string& document, format::OpenMode mode,
+                                            const format::ReadOptions& read = {});
+// What a verb opens with when it needs no geometry (labels, label by region, undo, redo, info,
+// log, save, frames, apply): the mesh section stays compressed unless something uses it after all.
+inline constexpr format::ReadOptions kWithoutGeometry{.defer_mesh = true};
 // Prints the store's findings as "scenemark: warning: …" lines (also after create).
 void warn_about(const format::DocumentStore& store);
 
@@ -71,9 +76,11 @@ VerbResult finish_edit(format::DocumentStore& store, const std::optional<Error>&
 // returns the line that tells the user what it did; it is printed with the change it made
 // ("… (change 12: 3 ops)"). Nothing is recorded when `edit` fails or adds nothing.
 VerbResult record_change(const std::string& document, const GlobalOptions& options, const std::string& title,
-                         const std::function<Result<std::string>(ops::ChangeBuilder&)>& edit);
+                         const std::function<Result<std::string>(ops::ChangeBuilder&)>& edit,
+                         const format::ReadOptions& read = {});
 // The same for a command the Python module shares (ops/refine_commands.hpp, format/command_run.hpp).
-VerbResult record_change(const std::string& document, const GlobalOptions& options, const ops::EditCommand& command);
+VerbResult record_change(const std::string& document, const GlobalOptions& options, const ops::EditCommand& command,
+                         const format::ReadOptions& read = {});
 
 // A new document at `output` over `mesh`, its first change titled `title` made by `edit`, saved
 // with progress on stderr: what every importing verb ends with.

@@ -5,6 +5,7 @@
 #include "cli/frames2d_verbs.hpp"
 #include "cli/interop_verbs.hpp"
 #include "cli/search_verbs.hpp"
+#include "model/mesh.hpp"
 
 int main(int argc, char** argv) {
   using namespace sm::cli;
@@ -36,6 +37,10 @@ int main(int argc, char** argv) {
     if (verb.command->parsed()) {
       try {
         return verb.run();
+      } catch (const sm::model::MeshLoadError& e) {
+        // A verb that opened its document without decoding the mesh (FMT-81) met a damaged mesh
+        // section after all: the file's error, as any verb reports it.
+        return report(e.error);
       } catch (const std::exception& e) {
         std::fprintf(stderr, "scenemark: internal error: %s\n", e.what());
         return internal_error;

@@ -32,7 +32,7 @@ std::string format_time(std::int64_t ms) {
 
 // Opens for writing, runs `step` (undo or redo), and journals it.
 VerbResult step(const std::string& path, const GlobalOptions& options, bool undo) {
-  auto store = open_document(path, format::OpenMode::write);
+  auto store = open_document(path, format::OpenMode::write, kWithoutGeometry);
   if (!store) return report(store.error());
   auto done = undo ? store->undo(change_meta(options, "")) : store->redo(change_meta(options, ""));
   if (!done) return report(done.error());
@@ -50,7 +50,7 @@ Verb add_log(CLI::App& app, const GlobalOptions&) {
   cmd->add_flag("--json", args->json, "Print a JSON array");
   cmd->add_flag("--oplog", args->oplog, "Print the changes themselves as a JSON-lines op log (spec/oplog.md), for apply");
   return {cmd, [args]() -> VerbResult {
-            auto store = open_document(args->document, format::OpenMode::read);
+            auto store = open_document(args->document, format::OpenMode::read, kWithoutGeometry);
             if (!store) return report(store.error());
             const auto& changes = store->history().changes();
             const std::size_t first = args->limit && args->limit < changes.size() ? changes.size() - args->limit : 0;
@@ -95,7 +95,7 @@ Verb add_save(CLI::App& app, const GlobalOptions& options) {
   CLI::App* cmd = app.add_subcommand("save", "Fold the journal into the document file");
   cmd->add_option("document", args->document, "Document (.smk)")->required();
   return {cmd, [args, &options]() -> VerbResult {
-            auto store = open_document(args->document, format::OpenMode::write);
+            auto store = open_document(args->document, format::OpenMode::write, kWithoutGeometry);
             if (!store) return report(store.error());
             Progress saving(options, "saving " + args->document);
             Status saved = store->save();

@@ -40,7 +40,7 @@ Verb add_info(CLI::App& app, const GlobalOptions&) {
   cmd->add_option("document", args->document, "Document (.smk)")->required();
   cmd->add_flag("--json", args->json, "Print one JSON object");
   return {cmd, [args]() -> VerbResult {
-            auto store = open_document(args->document, format::OpenMode::read);
+            auto store = open_document(args->document, format::OpenMode::read, kWithoutGeometry);
             if (!store) return report(store.error());
             std::error_code ec;
             format::FileState file{args->document, std::filesystem::file_size(args->document, ec),

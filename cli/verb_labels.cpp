@@ -63,7 +63,7 @@ Verb add_labels(CLI::App& app, const GlobalOptions& options) {
 
   return {cmd, [=, &options]() -> VerbResult {
             if (list->parsed()) {
-              auto store = open_document(args->document, format::OpenMode::read);
+              auto store = open_document(args->document, format::OpenMode::read, kWithoutGeometry);
               if (!store) return report(store.error());
               const auto& doc = store->history().current();
               if (args->json) {
@@ -83,7 +83,7 @@ Verb add_labels(CLI::App& app, const GlobalOptions& options) {
                 if (!c) return report(c.error());
                 spec.color = *c;
               }
-              return record_change(args->document, options, ops::create_label_command(std::move(spec)));
+              return record_change(args->document, options, ops::create_label_command(std::move(spec)), kWithoutGeometry);
             }
             if (load->parsed()) {
               auto table = format::read_label_table(args->table);
@@ -96,7 +96,7 @@ Verb add_labels(CLI::App& app, const GlobalOptions& options) {
                                      return "labels from " + args->table + " (" + format::to_string(table->kind()) +
                                             "): " + std::to_string(r->created) + " created, " + std::to_string(r->updated) +
                                             " updated, " + std::to_string(r->unchanged) + " unchanged";
-                                   });
+                                   }, kWithoutGeometry);
             }
             const std::string title = rename->parsed() ? "Rename label " : recolor->parsed() ? "Recolour label " : "Delete label ";
             return record_change(args->document, options, title + args->name, [&](ops::ChangeBuilder& b) -> Result<std::string> {
@@ -114,7 +114,7 @@ Verb add_labels(CLI::App& app, const GlobalOptions& options) {
               }
               SM_TRY(b.delete_label(*id));
               return "deleted label " + args->name;
-            });
+            }, kWithoutGeometry);
           }};
 }
 

@@ -164,9 +164,12 @@ Verb add_label(CLI::App& app, const GlobalOptions& options) {
   return {cmd, [args, &options]() -> VerbResult {
             auto choice = region_choice(*args);
             if (!choice) return report(choice.error());
+            // Listed regions need no geometry; a stroke picks them on the mesh (FMT-81).
+            const bool by_region = !args->regions.empty();
             return record_change(args->document, options,
                                  ops::label_command(std::move(*choice), args->label,
-                                                    args->has_note ? std::optional(args->note) : std::nullopt, args->clear));
+                                                    args->has_note ? std::optional(args->note) : std::nullopt, args->clear),
+                                 by_region ? kWithoutGeometry : format::ReadOptions{});
           }};
 }
 

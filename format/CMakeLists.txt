@@ -50,7 +50,7 @@ add_library(sm_format STATIC
   scenenn_interop.cpp
   parent_folders.cpp
   staged_folder.cpp
-  stored_mesh.cpp
+  stored_sections.cpp
   # -- 2D masks of the frames (spec/frames2d.md) --
   frame_images.cpp
   mask_export.cpp

@@ -407,7 +407,27 @@ void encode_mesh(schema::Mesh::Builder out, const model::Mesh& mesh) {
   encode_array_field(out.initNormals(), mesh.normals().data(), mesh.normals().size() * 3, 4, ArrayCodec::shuffled);
 }
 
+void encode_mesh_summary(schema::MeshSummary::Builder out, const model::MeshSummary& summary) {
+  out.setVertexCount(summary.vertices);
+  out.setFaceCount(summary.faces);
+  out.setHasColors(summary.colors);
+  out.setHasNormals(summary.normals);
+  out.setContentHash(summary.content_hash);
+}
+
+model::MeshSummary decode_mesh_summary(schema::MeshSummary::Reader in) {
+  return {in.getVertexCount(), in.getFaceCount(), in.getHasColors(), in.getHasNormals(), in.getContentHash()};
+}
+
 Result<std::shared_ptr<const model::Mesh>> decode_mesh(schema::Mesh::Reader in) {
+  auto data = decode_mesh_data(in);
+  if (!data) return data.error();
+  auto mesh = model::Mesh::create(std::move(*data));
+  if (!mesh) return bad("mesh: " + mesh.error().message);
+  return mesh;
+}
+
+Result<model::MeshData> decode_mesh_data(schema::Mesh::Reader in) {
   model::MeshData data;
   auto positions = decode_vector<model::Vec3f>(in.getPositions(), 3, "mesh positions");
   if (!positions) return positions.error();
@@ -421,9 +441,7 @@ Result<std::shared_ptr<const model::Mesh>> decode_mesh(schema::Mesh::Reader in) 
   auto normals = decode_vector<model::Vec3f>(in.getNormals(), 3, "mesh normals");
   if (!normals) return normals.error();
   data.normals = std::move(*normals);
-  auto mesh = model::Mesh::create(std::move(data));
-  if (!mesh) return bad("mesh: " + mesh.error().message);
-  return mesh;
+  return data;
 }
 
 void encode_segmentations(schema::Segmentations::Builder out, const Segmentations& items) {

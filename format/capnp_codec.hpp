@@ -36,6 +36,10 @@ void encode_array_field(schema::Array::Builder out, const void* data, std::size_
 
 void encode_mesh(schema::Mesh::Builder out, const model::Mesh& mesh);
 Result<std::shared_ptr<const model::Mesh>> decode_mesh(schema::Mesh::Reader in);
+// The arrays alone, unchecked (a deferred mesh checks them as it loads, FMT-81).
+Result<model::MeshData> decode_mesh_data(schema::Mesh::Reader in);
+void encode_mesh_summary(schema::MeshSummary::Builder out, const model::MeshSummary& summary);
+model::MeshSummary decode_mesh_summary(schema::MeshSummary::Reader in);
 
 void encode_segmentations(schema::Segmentations::Builder out, const Segmentations& items);
 // Every segmentation must cover `vertex_count` vertices (FMT-7), the ones no state uses too.

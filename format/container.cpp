@@ -36,50 +36,67 @@ const char* section_name(std::uint32_t kind) {
   return "unknown";
 }
 
-Result<std::vector<std::byte>> write_container(std::span<const SectionInput> sections, const ContainerOptions& options) {
+Result<ContainerPieces> container_pieces(std::span<const SectionInput> sections, const ContainerOptions& options) {
   const std::size_t table_size = sections.size() * kEntrySize;
-  std::vector<std::byte> out(kHeaderSize + table_size);
+  ContainerPieces out;
+  out.head.resize(kHeaderSize + table_size);
+  out.compressed.reserve(sections.size());
+  out.pieces.reserve(sections.size() + 1);
+  out.pieces.emplace_back(out.head);
   const ZstdCContext cctx = make_zstd_compressor();
   ZSTD_CCtx_setParameter(cctx.get(), ZSTD_c_compressionLevel, options.compression_level);
   ZSTD_CCtx_setParameter(cctx.get(), ZSTD_c_checksumFlag, 0);  // our xxHash guards the stored bytes
+  std::size_t offset = out.head.size();
   for (std::size_t i = 0; i < sections.size(); ++i) {
     const auto& s = sections[i];
-    const std::size_t offset = out.size();
-    std::size_t stored = 0, raw_size = s.bytes.size();
+    std::span<const std::byte> stored;
+    std::size_t raw_size = s.bytes.size();
     if (!s.stored.empty()) {  // already a frame: its content size is in its header (FMT-3)
       const unsigned long long framed = ZSTD_getFrameContentSize(s.stored.data(), s.stored.size());
       if (framed == ZSTD_CONTENTSIZE_UNKNOWN || framed == ZSTD_CONTENTSIZE_ERROR)
         return Error(ErrorCode::invalid_argument, std::string("the stored section ") + section_name(std::uint32_t(s.kind)) +
                                                       " is not a zstd frame with its size");
-      out.insert(out.end(), s.stored.begin(), s.stored.end());
-      stored = s.stored.size();
+      stored = s.stored;
       raw_size = static_cast<std::size_t>(framed);
     } else {
       // Worker threads pay off only on large inputs; small sections compress inline.
       ZSTD_CCtx_setParameter(cctx.get(), ZSTD_c_nbWorkers, s.bytes.size() > (std::size_t{4} << 20) ? options.threads : 0);
-      out.resize(offset + ZSTD_compressBound(s.bytes.size()));
-      stored = ZSTD_compress2(cctx.get(), out.data() + offset, out.size() - offset, s.bytes.data(), s.bytes.size());
-      if (ZSTD_isError(stored))
+      auto& buffer = out.compressed.emplace_back(ZSTD_compressBound(s.bytes.size()));
+      const std::size_t n = ZSTD_compress2(cctx.get(), buffer.data(), buffer.size(), s.bytes.data(), s.bytes.size());
+      if (ZSTD_isError(n))
         return Error(ErrorCode::io, std::string("zstd failed on section ") + section_name(std::uint32_t(s.kind)) + ": " +
-                                        ZSTD_getErrorName(stored));
-      out.resize(offset + stored);
+                                        ZSTD_getErrorName(n));
+      buffer.resize(n);
+      stored = buffer;
     }
+    out.pieces.push_back(stored);
     const std::size_t e = kHeaderSize + i * kEntrySize;
-    put_field<std::uint32_t>(out, e, static_cast<std::uint32_t>(s.kind));
-    put_field<std::uint32_t>(out, e + 4, kCompressionZstd);
-    put_field<std::uint64_t>(out, e + 8, offset);
-    put_field<std::uint64_t>(out, e + 16, stored);
-    put_field<std::uint64_t>(out, e + 24, raw_size);
-    put_field<std::uint64_t>(out, e + 32, XXH3_64bits(out.data() + offset, stored));
-    put_field<std::uint64_t>(out, e + 40, 0);
+    put_field<std::uint32_t>(out.head, e, static_cast<std::uint32_t>(s.kind));
+    put_field<std::uint32_t>(out.head, e + 4, kCompressionZstd);
+    put_field<std::uint64_t>(out.head, e + 8, offset);
+    put_field<std::uint64_t>(out.head, e + 16, stored.size());
+    put_field<std::uint64_t>(out.head, e + 24, raw_size);
+    put_field<std::uint64_t>(out.head, e + 32, XXH3_64bits(stored.data(), stored.size()));
+    put_field<std::uint64_t>(out.head, e + 40, 0);
+    offset += stored.size();
   }
-  std::memcpy(out.data(), kMagic, 8);
-  put_field<std::uint32_t>(out, 8, kFormatVersion);
-  put_field<std::uint32_t>(out, 12, 0);
-  put_field<std::uint32_t>(out, 16, static_cast<std::uint32_t>(sections.size()));
-  put_field<std::uint32_t>(out, 20, 0);
-  put_field<std::uint64_t>(out, 24, XXH3_64bits(out.data() + kHeaderSize, table_size));
-  put_field<std::uint64_t>(out, 32, XXH3_64bits(out.data(), 32));
+  std::memcpy(out.head.data(), kMagic, 8);
+  put_field<std::uint32_t>(out.head, 8, kFormatVersion);
+  put_field<std::uint32_t>(out.head, 12, 0);
+  put_field<std::uint32_t>(out.head, 16, static_cast<std::uint32_t>(sections.size()));
+  put_field<std::uint32_t>(out.head, 20, 0);
+  put_field<std::uint64_t>(out.head, 24, XXH3_64bits(out.head.data() + kHeaderSize, table_size));
+  put_field<std::uint64_t>(out.head, 32, XXH3_64bits(out.head.data(), 32));
+  out.size = offset;
+  return out;
+}
+
+Result<std::vector<std::byte>> write_container(std::span<const SectionInput> sections, const ContainerOptions& options) {
+  auto pieces = container_pieces(sections, options);
+  if (!pieces) return pieces.error();
+  std::vector<std::byte> out;
+  out.reserve(pieces->size);
+  for (const auto& p : pieces->pieces) out.insert(out.end(), p.begin(), p.end());
   return out;
 }
 

@@ -77,6 +77,17 @@ struct ContainerOptions {
   int threads = 2;  // zstd workers for large sections; 0 = single-threaded
 };
 
+// A file image as the pieces it is made of, in file order: header and table, then each section's
+// stored bytes (compressed here, or a SectionInput's `stored` span as it is). Written piece by
+// piece, a save never copies a 40 MB mesh section into a fresh image (FMT-82).
+struct ContainerPieces {
+  std::vector<std::byte> head;                   // header and section table
+  std::vector<std::vector<std::byte>> compressed;  // the sections compressed here
+  std::vector<std::span<const std::byte>> pieces;  // head, then every section's stored bytes
+  std::size_t size = 0;                            // bytes in all
+};
+Result<ContainerPieces> container_pieces(std::span<const SectionInput> sections, const ContainerOptions& options);
+
 // Serialises the sections into one file image.
 Result<std::vector<std::byte>> write_container(std::span<const SectionInput> sections, const ContainerOptions& options);
 

@@ -89,11 +89,13 @@ std::vector<std::string> JournalReport::notices() const {
   return out;
 }
 
-DocumentStore::DocumentStore(std::filesystem::path path, ops::History history, OpenMode mode, int lock_fd)
-    : path_(std::move(path)), history_(std::move(history)), mode_(mode), lock_fd_(lock_fd) {}
+DocumentStore::DocumentStore(std::filesystem::path path, ops::History history, OpenMode mode, int lock_fd,
+                             StoredSections stored)
+    : path_(std::move(path)), history_(std::move(history)), stored_(std::move(stored)), mode_(mode), lock_fd_(lock_fd) {}
 
 DocumentStore::DocumentStore(DocumentStore&& o) noexcept
-    : path_(std::move(o.path_)), history_(std::move(o.history_)), mode_(o.mode_), lock_fd_(o.lock_fd_),
+    : path_(std::move(o.path_)), history_(std::move(o.history_)), stored_(std::move(o.stored_)), mode_(o.mode_),
+      lock_fd_(o.lock_fd_),
       journal_(std::move(o.journal_)), report_(std::move(o.report_)), journaled_(o.journaled_) {
   o.lock_fd_ = -1;
 }
@@ -103,6 +105,7 @@ DocumentStore& DocumentStore::operator=(DocumentStore&& o) noexcept {
     if (lock_fd_ >= 0) ::close(lock_fd_);
     path_ = std::move(o.path_);
     history_ = std::move(o.history_);
+    stored_ = std::move(o.stored_);
     mode_ = o.mode_;
     lock_fd_ = o.lock_fd_;
     journal_ = std::move(o.journal_);
@@ -118,7 +121,7 @@ DocumentStore::~DocumentStore() {
   if (lock_fd_ >= 0) ::close(lock_fd_);
 }
 
-Result<DocumentStore> DocumentStore::open(const std::filesystem::path& path, OpenMode mode) {
+Result<DocumentStore> DocumentStore::open(const std::filesystem::path& path, OpenMode mode, const ReadOptions& read) {
   int lock_fd = -1;
   if (mode == OpenMode::write) {
     auto lock = lock_document(path);
@@ -129,12 +132,12 @@ Result<DocumentStore> DocumentStore::open(const std::filesystem::path& path, Ope
     if (lock_fd >= 0) ::close(lock_fd);
     return e;
   };
-  auto history = load_document(path);
-  if (!history) return fail(history.error());
+  auto document = read_document(path, read);
+  if (!document) return fail(document.error());
   auto journal = read_journal(path);
   if (!journal) return fail(journal.error());
 
-  DocumentStore store(path, std::move(*history), mode, lock_fd);
+  DocumentStore store(path, std::move(document->history), mode, lock_fd, std::move(document->stored));
   std::unordered_set<model::Uuid> saved;
   for (const auto& c : store.history_.changes()) saved.insert(c.id);
   for (auto& change : journal->changes) {
@@ -166,7 +169,7 @@ Result<DocumentStore> DocumentStore::open(const std::filesystem::path& path, Ope
     // Fold what was good into the file first, then keep the damaged journal for inspection,
     // so new changes never follow a bad record. A crash between the two leaves the journal,
     // whose changes the file now holds: the next open skips them.
-    SM_TRY(save_document(path, store.history_));
+    SM_TRY(save_document(path, store.history_, {}, &store.stored_));
     auto aside = set_journal_aside(path, ".damaged");
     if (!aside) return aside.error();
     store.report_.set_aside = *aside;
@@ -265,7 +268,7 @@ Result<std::size_t> DocumentStore::go_to(std::size_t point, const ops::ChangeMet
 
 Status DocumentStore::save(const SaveOptions& options) {
   SM_ASSERT(mode_ == OpenMode::write, "saving a document opened for reading");
-  SM_TRY(save_document(path_, history_, options));
+  SM_TRY(save_document(path_, history_, options, &stored_));
   // The file now holds every journaled change; a crash before this unlink is harmless
   // because opening skips journaled changes the file already has.
   journal_.reset();

@@ -35,7 +35,8 @@ class DocumentStore {
  public:
   // Opens `path` and replays its journal. In write mode an exclusive lock is taken first:
   // a second writer gets an error naming the document.
-  static Result<DocumentStore> open(const std::filesystem::path& path, OpenMode mode);
+  // `read` may defer the mesh's decoding to its first use (FMT-81).
+  static Result<DocumentStore> open(const std::filesystem::path& path, OpenMode mode, const ReadOptions& read = {});
   // Writes `history` as a new document at `path` (refusing to replace one unless `overwrite`).
   static Result<DocumentStore> create(const std::filesystem::path& path, ops::History history, bool overwrite = false);
 
@@ -63,11 +64,12 @@ class DocumentStore {
   Status save_if_journal_large();
 
  private:
-  DocumentStore(std::filesystem::path path, ops::History history, OpenMode mode, int lock_fd);
+  DocumentStore(std::filesystem::path path, ops::History history, OpenMode mode, int lock_fd, StoredSections stored = {});
   Result<const ops::Change*> journal(Result<const ops::Change*> committed);
 
   std::filesystem::path path_;
   ops::History history_;
+  StoredSections stored_;  // the file image this store read: its big sections are saved as stored (FMT-80)
   OpenMode mode_;
   int lock_fd_ = -1;
   std::optional<JournalWriter> journal_;

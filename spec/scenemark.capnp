@@ -216,6 +216,16 @@ struct History {
 struct Current {
   state @0 :State;
   contentHash @1 :UInt64;
+  mesh @2 :MeshSummary;  # FMT-81: what the mesh section decodes to; absent in files before it
+}
+
+# A mesh known without its arrays (FMT-81): an edit that needs no geometry never decodes them.
+struct MeshSummary {
+  vertexCount @0 :UInt64;
+  faceCount @1 :UInt64;
+  hasColors @2 :Bool;
+  hasNormals @3 :Bool;
+  contentHash @4 :UInt64;  # of the mesh's canonical bytes (spec/model.md), as Mesh computes it
 }
 
 # One record of the journal beside a document: a committed change, with any segmentation it

@@ -41,6 +41,7 @@ sm_test_suite(sm_format_tests
   format/test_atomic_file.cpp
   # -- native document file and journal --
   format/test_document_file.cpp
+  format/test_deferred_mesh.cpp
   format/test_crash.cpp
   format/test_journal.cpp
   format/test_hostile_documents.cpp

@@ -71,3 +71,9 @@ sm_target_warnings(frames_bench)
 add_executable(reader_scaling_bench reader_scaling_bench.cpp)  # issue 23 item 9: readers linear in their input
 target_link_libraries(reader_scaling_bench PRIVATE sm_format sm_test_support)
 sm_target_warnings(reader_scaling_bench)
+# Whole processes against ScanNet's Segmentator (SM_SEGMENTATOR) and in-process compute (issue 24).
+add_executable(pipeline_bench pipeline_bench.cpp)
+target_link_libraries(pipeline_bench PRIVATE sm_format sm_test_support)
+target_compile_definitions(pipeline_bench PRIVATE SM_CLI_PATH="$<TARGET_FILE:scenemark>")
+add_dependencies(pipeline_bench scenemark)
+sm_target_warnings(pipeline_bench)

@@ -8,7 +8,6 @@
 #include "format/atomic_file.hpp"
 #include "format/container.hpp"
 #include "format/document_file.hpp"
-#include "format/stored_mesh.hpp"
 #include "tests/support/random_edits.hpp"
 #include "tests/support/result_text.hpp"
 #include "tests/support/scenes.hpp"
@@ -169,36 +168,52 @@ std::vector<std::byte> stored_mesh_bytes(std::span<const std::byte> image) {
 
 }  // namespace
 
+// An image of its own, as read_document keeps one.
+std::shared_ptr<const format::FileImage> image_of(std::span<const std::byte> bytes) {
+  return std::make_shared<const format::FileImage>(bytes.begin(), bytes.end());
+}
+
 TEST_CASE("FMT-22: a mesh read from a file is saved again with the bytes its section was stored in") {
   auto original = random_history(5, 6);
-  CHECK_FALSE(format::stored_mesh_section(original.current().mesh()));  // made here: nothing stored
   auto first = format::encode_document(original);
   REQUIRE(first);
-  const model::Mesh* address = nullptr;
-  {
-    auto loaded = format::decode_document(*first);
-    REQUIRE_MESSAGE(loaded, loaded.error().what());
-    address = &loaded->current().mesh();
-    const auto stored = format::stored_mesh_section(*address);
-    REQUIRE(stored);
-    CHECK(*stored == stored_mesh_bytes(*first));
+  auto read = format::decode_document(image_of(*first));
+  REQUIRE_MESSAGE(read, read.error().what());
+  auto& loaded = read->history;
+  const auto stored = read->stored.mesh_section_of(loaded.current().mesh());
+  REQUIRE_FALSE(stored.empty());
+  CHECK(std::vector<std::byte>(stored.begin(), stored.end()) == stored_mesh_bytes(*first));
+  // A mesh made here is not the one the stored bytes hold: it is encoded afresh.
+  CHECK(read->stored.mesh_section_of(original.current().mesh()).empty());
 
-    // After an edit the mesh is the same object, and its section is written as it was read, at
-    // whatever level is asked for: the file still reads back whole, to the same content.
-    REQUIRE(loaded->edit(testing::meta("edit"), [&](ops::ChangeBuilder& b) -> Status {
-      testing::RandomEditor(9, 16, 16).edit(b);
-      return Status{};
-    }));
-    auto second = format::encode_document(*loaded, {.compression_level = 19, .threads = 0});
-    REQUIRE(second);
-    CHECK(stored_mesh_bytes(*second) == *stored);
-    auto again = format::decode_document(*second);
-    REQUIRE_MESSAGE(again, again.error().what());
-    check_same(*loaded, *again);
+  // After an edit the mesh is the same object, and its section is written as it was read, at
+  // whatever level is asked for: the file still reads back whole, to the same content.
+  REQUIRE(loaded.edit(testing::meta("edit"), [&](ops::ChangeBuilder& b) -> Status {
+    testing::RandomEditor(9, 16, 16).edit(b);
+    return Status{};
+  }));
+  auto second = format::encode_document(loaded, {.compression_level = 19, .threads = 0}, &read->stored);
+  REQUIRE(second);
+  CHECK(stored_mesh_bytes(*second) == std::vector<std::byte>(stored.begin(), stored.end()));
+  auto again = format::decode_document(*second);
+  REQUIRE_MESSAGE(again, again.error().what());
+  check_same(loaded, *again);
+}
+
+TEST_CASE("FMT-80: what a document was stored as belongs to what read it, not to the process") {
+  auto original = random_history(6, 4);
+  auto first = format::encode_document(original);
+  REQUIRE(first);
+  // The stored sections keep their image alive on their own.
+  format::StoredSections kept;
+  {
+    auto read = format::decode_document(image_of(*first));
+    REQUIRE(read);
+    kept = read->stored;
+    CHECK(kept.mesh == read->history.current().mesh_ptr());  // the very mesh the history holds
   }
-  // Once the documents holding the mesh are gone, its stored bytes are too: a new mesh at the
-  // same address would be encoded afresh.
-  CHECK_FALSE(format::stored_mesh_section(*address));
+  REQUIRE(kept.image);
+  CHECK(std::vector<std::byte>(kept.mesh_bytes.begin(), kept.mesh_bytes.end()) == stored_mesh_bytes(*first));
 }
 
 TEST_CASE("FMT-23: the segmentations section is saved again with its stored bytes while the table holds the same segmentations") {
@@ -215,11 +230,12 @@ TEST_CASE("FMT-23: the segmentations section is saved again with its stored byte
     const auto stored = image.subspan(e->offset, e->stored_size);
     return std::vector<std::byte>(stored.begin(), stored.end());
   };
-  auto loaded = format::decode_document(*first);
-  REQUIRE(loaded);
+  auto read = format::decode_document(image_of(*first));
+  REQUIRE(read);
+  auto* loaded = &read->history;
   REQUIRE(loaded->edit(testing::meta("note"), [](ops::ChangeBuilder& b) { return b.set_metadata("k", "v"); }));
   // Another level: a re-encoded section would differ; the stored one is written as it was.
-  auto second = format::encode_document(*loaded, {.compression_level = 19, .threads = 0});
+  auto second = format::encode_document(*loaded, {.compression_level = 19, .threads = 0}, &read->stored);
   REQUIRE(second);
   CHECK(stored_of(*second) == stored_of(*first));
   auto again = format::decode_document(*second);
@@ -233,7 +249,7 @@ TEST_CASE("FMT-23: the segmentations section is saved again with its stored byte
     const std::vector<model::RegionAnnotation> one_region(1);
     return b.replace_segmentation(seg, region_of, one_region);
   }));
-  auto third = format::encode_document(*loaded, {.compression_level = 19, .threads = 0});
+  auto third = format::encode_document(*loaded, {.compression_level = 19, .threads = 0}, &read->stored);
   REQUIRE(third);
   CHECK(stored_of(*third) != stored_of(*first));
   auto back = format::decode_document(*third);
