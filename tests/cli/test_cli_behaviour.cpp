@@ -288,3 +288,32 @@ TEST_CASE("CLI-80: --author defaults to git's user.name, then $USER") {
   auto later = scenemark({"log", room.truth.string()});
   CHECK(later.out.find("  ada  ") != std::string::npos);
 }
+
+TEST_CASE("CLI-91: git's user.name is read from git's own files as git reads them, and git is asked for what they include") {
+  if (std::system("git --version >/dev/null 2>&1") != 0) {
+    MESSAGE("skipped: git is not installed");
+    return;
+  }
+  Room room;
+  // Outside any repository (the temporary folder), so that only the global file speaks.
+  struct ScopedCwd {
+    fs::path old = fs::current_path();
+    explicit ScopedCwd(const fs::path& to) { fs::current_path(to); }
+    ~ScopedCwd() { fs::current_path(old); }
+  } cwd(room.dir.path());
+  ScopedEnv home("HOME", room.dir.path().c_str());
+  ScopedEnv no_xdg("XDG_CONFIG_HOME", nullptr);
+  ScopedEnv no_author("SCENEMARK_AUTHOR", nullptr);
+  ScopedEnv no_global("GIT_CONFIG_GLOBAL", nullptr);
+  {
+    std::ofstream(room.dir.path() / ".gitconfig") << "[core]\n\tname = not this\n[User]\n\tName = Grace Hopper ; a comment\n";
+  }
+  REQUIRE(std::system("test \"$(git config user.name)\" = 'Grace Hopper'") == 0);  // git reads it so too
+  REQUIRE(scenemark({"--quiet", "labels", "create", room.truth.string(), "mine"}).exit_code == 0);
+  CHECK(scenemark({"log", room.truth.string()}).out.find("Grace Hopper") != std::string::npos);
+  // An include is git's to follow.
+  { std::ofstream(room.dir.path() / ".gitconfig") << "[include]\n\tpath = more.gitconfig\n"; }
+  { std::ofstream(room.dir.path() / "more.gitconfig") << "[user]\n\tname = Included Name\n"; }
+  REQUIRE(scenemark({"--quiet", "labels", "create", room.truth.string(), "other"}).exit_code == 0);
+  CHECK(scenemark({"log", room.truth.string()}).out.find("Included Name") != std::string::npos);
+}
