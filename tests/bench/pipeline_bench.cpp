@@ -6,7 +6,7 @@
 //   label, undo, info, labels_create   one small edit (or read) each on the segmented document
 // Side by side, alternating within each round, with ScanNet's Segmentator (`segmentator
 // MESH.ply 0.01 20`: read PLY → segs.json) when SM_SEGMENTATOR names its binary; always with
-// this process's own pure compute on the same mesh (PLY read, scannet-mode graph segmentation),
+// the pure compute on the same mesh (PLY read, scannet-mode graph segmentation, in a forked child),
 // so the ratio of whole process to compute is printed whether or not the anchor is there.
 // Medians over the rounds (3; --quick: one round on 100k only). --sizes 100000,1500000 picks sizes;
 // SM_PIPELINE_CLI=PATH times another scenemark binary the same way (before and after a change).
@@ -110,6 +110,54 @@ std::string tag_of(std::size_t vertices) {
   return vertices >= 1'000'000 ? std::to_string(vertices / 100'000 * 100) + "k" : std::to_string(vertices / 1000) + "k";
 }
 
+// Pure compute on a mesh: the PLY read and the scannet-mode graph segmentation, medians.
+struct Compute {
+  double read_s = 0, segment_s = 0, mesh_mib = 0;
+};
+
+Compute compute(const std::string& ply, int rounds) {
+  Compute c;
+  model::MeshData data;
+  c.read_s = bench::median_seconds(rounds, [&] {
+    auto read = format::read_mesh(ply);
+    SM_ASSERT_BENCH(read.has_value());
+    data = std::move(*read);
+  });
+  auto mesh = model::Mesh::create(std::move(data));
+  SM_ASSERT_BENCH(mesh.has_value());
+  c.mesh_mib = static_cast<double>((*mesh)->memory_bytes()) / (1024.0 * 1024.0);
+  const auto options = algo::GraphSegmentationOptions::scannet();
+  c.segment_s = bench::median_seconds(rounds, [&] {
+    auto s = algo::graph_segmentation((*mesh)->position_matrix(), (*mesh)->face_matrix(), options);
+    SM_ASSERT_BENCH(s.supervertex_count > 0);
+  });
+  return c;
+}
+
+// compute() in a forked child, its figures sent back through a pipe: this process stays small
+// and single-threaded, because on Linux a spawned process's peak resident set (ru_maxrss) starts
+// from its parent's, which would count the bench's meshes into every process it measures.
+Compute compute_in_child(const std::string& ply, int rounds) {
+  int fds[2];
+  SM_ASSERT_BENCH(::pipe(fds) == 0);
+  const pid_t pid = ::fork();
+  SM_ASSERT_BENCH(pid >= 0);
+  if (pid == 0) {
+    ::close(fds[0]);
+    const Compute c = compute(ply, rounds);
+    const bool sent = ::write(fds[1], &c, sizeof c) == static_cast<ssize_t>(sizeof c);
+    ::_exit(sent ? 0 : 1);
+  }
+  ::close(fds[1]);
+  Compute c;
+  const bool got = ::read(fds[0], &c, sizeof c) == static_cast<ssize_t>(sizeof c);
+  ::close(fds[0]);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  SM_ASSERT_BENCH(got && WIFEXITED(status) && WEXITSTATUS(status) == 0);
+  return c;
+}
+
 // The first region id the document lists (for `label --region`).
 std::string first_region(const std::string& cli, const std::string& document) {
   auto r = testing::run_command(cli, {"--quiet", "regions", document, "--ids"});
@@ -170,24 +218,9 @@ int main(int argc, char** argv) {
       f.add("undo", run_process({cli, "--quiet", "undo", doc}));
       f.add("info", run_process({cli, "--quiet", "info", doc}));
     }
-    // Pure compute in this process on the same mesh: what the processes cannot do less than.
-    double read_s = 0, segment_s = 0, mesh_mib = 0;
-    {
-      model::MeshData data;
-      read_s = bench::median_seconds(rounds, [&] {
-        auto read = format::read_mesh(ply);
-        SM_ASSERT_BENCH(read.has_value());
-        data = std::move(*read);
-      });
-      auto mesh = model::Mesh::create(std::move(data));
-      SM_ASSERT_BENCH(mesh.has_value());
-      mesh_mib = static_cast<double>((*mesh)->memory_bytes()) / (1024.0 * 1024.0);
-      const auto options = algo::GraphSegmentationOptions::scannet();
-      segment_s = bench::median_seconds(rounds, [&] {
-        auto s = algo::graph_segmentation((*mesh)->position_matrix(), (*mesh)->face_matrix(), options);
-        SM_ASSERT_BENCH(s.supervertex_count > 0);
-      });
-    }
+    // Pure compute on the same mesh, in a forked child of this process (see compute_in_child).
+    const Compute c = compute_in_child(ply, rounds);
+    const double read_s = c.read_s, segment_s = c.segment_s, mesh_mib = c.mesh_mib;
     report.figure("compute_read_ply_" + tag, read_s, "s");
     report.figure("compute_segment_scannet_" + tag, segment_s, "s");
     const double compute = read_s + segment_s;
