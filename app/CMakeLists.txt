@@ -18,6 +18,7 @@ add_executable(scenemark-app
   frame_panel.cpp
   gl_program.cpp
   history_panel.cpp
+  label_keys.cpp
   label_panel.cpp
   main_frame.cpp
   main_frame_menus.cpp
@@ -27,11 +28,13 @@ add_executable(scenemark-app
   scene_renderer.cpp
   scene_view.cpp
   search_panel.cpp
+  segment_dialog.cpp
   segment_task.cpp
   self_test.cpp
   bench_mode.cpp
   stroke_picker.cpp
   vertex_color_cache.cpp
+  view_bar.cpp
 )
 target_include_directories(scenemark-app PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(scenemark-app PRIVATE sm_ops sm_format ${wxWidgets_LIBRARIES} OpenGL::OpenGL PkgConfig::EPOXY)

@@ -12,7 +12,9 @@ Result<AppOptions> parse_app_options(const std::vector<std::string>& args) {
       if (i + 1 >= args.size()) return Error(ErrorCode::invalid_argument, a + " needs a value");
       return args[++i];
     };
-    if (a == "--self-test" || a == "--bench" || a == "--size" || a == "--bench-launch") {
+    if (a == "--help" || a == "-h") {
+      o.help = true;
+    } else if (a == "--self-test" || a == "--bench" || a == "--size" || a == "--bench-launch") {
       auto v = value();
       if (!v) return v.error();
       if (a == "--self-test") o.self_test = *v;

@@ -14,10 +14,11 @@ struct AppOptions {
   std::string bench_out;    // --bench FILE: measure and write "metric value" lines to FILE
   long long bench_launch_ns = 0;  // --bench-launch NS: steady clock when the bench driver forked
   int width = 1280, height = 860;  // initial window size
+  bool help = false;               // --help / -h: print the usage and the controls, exit 0 (APP-39)
 
   static constexpr const char* kUsage =
       "usage: scenemark-app [DOC.smk | MESH.ply | MESH.obj | SCANNET_DIR] [--size WxH] [--self-test SCRIPT]\n"
-      "                     [--bench FILE [--bench-launch NS]]\n";
+      "                     [--bench FILE [--bench-launch NS]] [--help]\n";
 };
 
 Result<AppOptions> parse_app_options(const std::vector<std::string>& args);

@@ -55,10 +55,36 @@ void run_bench(MainFrame& frame, const std::string& out_path, long long launch_n
   std::fprintf(out, "redraw_moving_max %.6f s\n", *std::max_element(moving.begin(), moving.end()));
   std::fprintf(out, "redraw_still %.6f s\n", median(still));
 
-  // A merge of the two regions either side of a boundary at the centre of the view, as the
-  // self-test's Shift+drag does, timed without the mouse.
+  // APP-35: the stroke preview while dragging — a merge stroke across the middle of the view,
+  // growing as mouse events would bring it; each step picks the vertices under the stroke so far,
+  // resolves what it touches (ops::stroke_touch) and uploads the flags. (The redraw that follows
+  // is the redraw_still figure.) The first point, as on the button press, draws the id buffer.
   view.fit();
   view.draw_now(false);
+  {
+    const wxSize size = view.GetClientSize();
+    std::vector<wxPoint> points{wxPoint(size.x / 4, size.y / 2)};
+    view.begin_stroke_for_bench(StrokeTool::merge, points);
+    view.update_preview();
+    std::vector<double> steps;
+    for (int x = size.x / 4 + 12; x < 3 * size.x / 4; x += 12) {
+      points.emplace_back(x, size.y / 2 + (x / 12) % 3);
+      view.begin_stroke_for_bench(StrokeTool::merge, points);
+      const auto start = std::chrono::steady_clock::now();
+      view.update_preview();
+      steps.push_back(seconds_since(start));
+    }
+    std::fprintf(out, "stroke_preview_regions %zu count\n", view.preview().regions.size());
+    std::fprintf(out, "stroke_preview_steps %zu count\n", steps.size());
+    if (!steps.empty()) {
+      std::fprintf(out, "stroke_preview_update %.6f s\n", median(steps));
+      std::fprintf(out, "stroke_preview_update_max %.6f s\n", *std::max_element(steps.begin(), steps.end()));
+    }
+    view.cancel_stroke();
+  }
+
+  // A merge of the two regions either side of a boundary at the centre of the view, as the
+  // self-test's Shift+drag does, timed without the mouse.
   if (auto ends = view.boundary_stroke()) {
     const auto a = view.region_at(ends->first), b = view.region_at(ends->second);
     const auto& doc = frame.session().document();

@@ -95,6 +95,15 @@ Status DocumentSession::edit(const std::string& title, const std::function<Statu
   return notify({});
 }
 
+Result<format::CommandOutcome> DocumentSession::run(const ops::EditCommand& command) {
+  if (!store_) return Error(ErrorCode::precondition, "no document is open");
+  auto done = format::run_command(*store_, change_meta(command.title), command);
+  if (!done) return done.error();
+  if (!done->change) return Error(ErrorCode::precondition, "nothing changed");
+  SM_TRY(notify({}));
+  return done;
+}
+
 Status DocumentSession::commit(ops::Change change) {
   if (!store_) return Error(ErrorCode::precondition, "no document is open");
   auto done = store_->commit(std::move(change));

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "format/command_run.hpp"
 #include "format/document_store.hpp"
 #include "format/scene_import.hpp"
 
@@ -49,6 +50,10 @@ class DocumentSession {
   // One command = one change (REF-*): `edit` adds its ops to the builder. An edit that adds
   // nothing records nothing and is reported as a precondition error ("nothing changed").
   Status edit(const std::string& title, const std::function<Status(ops::ChangeBuilder&)>& edit);
+  // An ops command (ops/refine_commands.hpp, ops/stroke_command.hpp) as one change, recorded as
+  // the CLI records it (format::run_command: same title, same ops). A command that changes
+  // nothing records nothing and is a precondition error ("nothing changed"), as `edit`.
+  Result<format::CommandOutcome> run(const ops::EditCommand& command);
   // A change computed elsewhere (a background command on a copy of the document).
   Status commit(ops::Change change);
   Status undo();

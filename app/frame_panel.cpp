@@ -175,7 +175,9 @@ void FramePanel::make_overlay() {
   const model::Document& doc = session_.document();
   const model::Frame& f = doc.frames()[*current_];
   const bool has_mask = doc.mask(f.id) != nullptr;
-  caption_->SetLabel(wxString::Format("frame %zu / %zu%s", *current_ + 1, doc.frames().size(), has_mask ? ", masked" : ""));
+  // APP-36: frames numbered from 0, as the CLI and the change titles ("Paint mask of frame 0") number them.
+  caption_->SetLabel(wxString::FromUTF8("frame " + std::to_string(*current_) + " (of 0 … " + std::to_string(doc.frames().size() - 1) +
+                                        ")" + (has_mask ? ", masked" : "")));
   if (has_mask && show_mask_->GetValue()) {
     // The CLI's `mask overlay` picture: regions tinted by their colours, boundaries in white.
     auto overlay = ops::mask_overlay(doc, {*current_, ops::ColorBy::region, 0.5}, rgb_);

@@ -3,6 +3,8 @@
 #include <wx/datetime.h>
 #include <wx/settings.h>
 
+#include <algorithm>
+
 #include "app/ui_text.hpp"
 
 namespace sm::app {
@@ -18,8 +20,15 @@ HistoryPanel::HistoryPanel(wxWindow* parent, const DocumentSession& session, std
   AppendColumn("", wxLIST_FORMAT_CENTER, 22);
   AppendColumn("Change", wxLIST_FORMAT_LEFT, 160);
   AppendColumn("Author", wxLIST_FORMAT_LEFT, 70);
-  AppendColumn("Time", wxLIST_FORMAT_LEFT, 120);
+  AppendColumn("Time", wxLIST_FORMAT_LEFT, 96);
   unreachable_.SetTextColour(wxSystemSettings::GetColour(wxSYS_COLOUR_GRAYTEXT));
+  // APP-36: the Change column takes whatever width the others leave, so titles are not cut off.
+  Bind(wxEVT_SIZE, [this](wxSizeEvent& e) {
+    e.Skip();
+    const int rest = GetClientSize().x - GetColumnWidth(column_number) - GetColumnWidth(column_mark) -
+                     GetColumnWidth(column_author) - GetColumnWidth(column_time);
+    SetColumnWidth(column_title, std::max(120, rest - 4));
+  });
   Bind(wxEVT_LIST_ITEM_ACTIVATED, [jump = std::move(jump)](wxListEvent& e) {
     if (e.GetIndex() >= 0) jump(static_cast<std::size_t>(e.GetIndex()));
   });
@@ -42,11 +51,11 @@ wxString HistoryPanel::OnGetItemText(long item, long column) const {
   if (item < 0 || static_cast<std::size_t>(item) >= changes.size()) return {};
   const ops::Change& c = changes[static_cast<std::size_t>(item)];
   switch (column) {
-    case column_number: return wxString::Format("%ld", item + 1);
+    case column_number: return wxString::Format("%ld", item);  // APP-36: as `scenemark log` numbers them
     case column_mark: return point_of(static_cast<std::size_t>(item)) == current_point_ ? ui("▶") : wxString();
     case column_title: return wxString::FromUTF8(c.title);
     case column_author: return wxString::FromUTF8(c.author);
-    case column_time: return wxDateTime(static_cast<wxLongLong>(c.time_ms)).Format("%Y-%m-%d %H:%M:%S");
+    case column_time: return wxDateTime(static_cast<wxLongLong>(c.time_ms)).Format("%d %b %H:%M");  // the full time: `scenemark log`
     default: return {};
   }
 }

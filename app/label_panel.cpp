@@ -2,7 +2,9 @@
 
 #include <wx/bitmap.h>
 #include <wx/button.h>
+#include <wx/choicdlg.h>
 #include <wx/colordlg.h>
+#include <wx/config.h>
 #include <wx/filedlg.h>
 #include <wx/dcmemory.h>
 #include <wx/imaglist.h>
@@ -31,6 +33,23 @@ wxBitmap swatch(const model::Rgb8& c) {
   return bitmap;
 }
 
+// The pins live in the user's settings (app state, never history): one entry per key.
+constexpr const char* kKeysPath = "/LabelKeys/";
+
+LabelKeys load_keys() {
+  std::vector<std::string> lines;
+  for (int s = 1; s <= LabelKeys::kSlots; ++s)
+    lines.push_back(wxConfigBase::Get()->Read(wxString::Format("%s%d", kKeysPath, s), "").utf8_string());
+  return LabelKeys::from_lines(lines);
+}
+
+void save_keys(const LabelKeys& keys) {
+  const auto lines = keys.to_lines();
+  for (int s = 1; s <= LabelKeys::kSlots; ++s)
+    wxConfigBase::Get()->Write(wxString::Format("%s%d", kKeysPath, s), wxString::FromUTF8(lines[static_cast<std::size_t>(s - 1)]));
+  wxConfigBase::Get()->Flush();
+}
+
 std::string lower(std::string s) {
   std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   return s;
@@ -39,8 +58,9 @@ std::string lower(std::string s) {
 
 LabelPanel::LabelPanel(wxWindow* parent, DocumentSession& session, std::function<void(model::LabelId)> assign,
                        std::function<void(const std::string&, const Error&)> failed,
-                       std::function<void(const std::string&)> said)
-    : wxPanel(parent), session_(session), assign_(std::move(assign)), failed_(std::move(failed)), loaded_(std::move(said)) {
+                       std::function<void(const std::string&)> said, std::function<void()> keys_changed)
+    : wxPanel(parent), session_(session), assign_(std::move(assign)), failed_(std::move(failed)), loaded_(std::move(said)),
+      keys_changed_(std::move(keys_changed)), keys_(load_keys()) {
   auto* sizer = new wxBoxSizer(wxVERTICAL);
   search_ = new wxSearchCtrl(this, wxID_ANY);
   search_->SetDescriptiveText("Search labels");
@@ -64,6 +84,7 @@ LabelPanel::LabelPanel(wxWindow* parent, DocumentSession& session, std::function
   button(ui("Delete"), [this] { delete_label(); });
   button(ui("Clear"), [this] { assign_(model::LabelId::none); });
   button(ui("Load TSV…"), [this] { load_labels(); });
+  button(ui("Key…"), [this] { pin_dialog(); });
   sizer->Add(buttons, 0, wxEXPAND | wxALL, 4);
   SetSizer(sizer);
   search_->Bind(wxEVT_TEXT, [this](wxCommandEvent&) { refill(); });
@@ -74,22 +95,24 @@ LabelPanel::LabelPanel(wxWindow* parent, DocumentSession& session, std::function
 
 void LabelPanel::document_changed() { refill(); }
 
+void LabelPanel::document_opened() {
+  if (session_.is_open() && keys_.adopt_small_label_set(session_.document())) keys_edited();
+}
+
 void LabelPanel::refill() {
   const auto keep = current();
   list_->DeleteAllItems();
   shown_.clear();
   auto* images = new wxImageList(kSwatch, kSwatch, false);
   if (session_.is_open()) {
-    const std::string needle = lower(search_->GetValue().utf8_string());
-    // Sorted by name: the order (and so the number keys) does not depend on label ids.
-    std::vector<const model::Label*> labels;
-    for (const auto& [id, l] : session_.document().labels())
-      if (needle.empty() || lower(l.name).find(needle) != std::string::npos) labels.push_back(&l);
-    std::sort(labels.begin(), labels.end(), [](auto* a, auto* b) { return a->name < b->name; });
-    for (const model::Label* l : labels) {
+    // APP-32: exact matches first, then prefixes, word prefixes, substrings. The keys are the
+    // pins (APP-31), whatever the order.
+    for (const model::LabelId id : ranked_labels(session_.document(), search_->GetValue().utf8_string())) {
+      const model::Label* l = session_.document().label(id);
       const long row = static_cast<long>(shown_.size());
       const int image = images->Add(swatch(l->color));
-      list_->InsertItem(row, row < 9 ? wxString::Format("%ld", row + 1) : wxString(), image);
+      const auto slot = keys_.slot_of(l->name);
+      list_->InsertItem(row, slot ? wxString::Format("%d", *slot) : wxString(), image);
       list_->SetItem(row, 1, wxString::FromUTF8(l->name));
       shown_.push_back(l->id);
       if (keep && *keep == l->id) list_->SetItemState(row, wxLIST_STATE_SELECTED, wxLIST_STATE_SELECTED);
@@ -98,9 +121,39 @@ void LabelPanel::refill() {
   list_->AssignImageList(images, wxIMAGE_LIST_SMALL);
 }
 
-std::optional<model::LabelId> LabelPanel::nth(int n) const {
-  if (n < 1 || static_cast<std::size_t>(n) > shown_.size()) return std::nullopt;
-  return shown_[static_cast<std::size_t>(n - 1)];
+void LabelPanel::set_search(const std::string& text) { search_->SetValue(wxString::FromUTF8(text)); }
+
+void LabelPanel::focus_search() { search_->SetFocus(); }
+
+void LabelPanel::keys_edited() {
+  save_keys(keys_);
+  refill();
+  if (keys_changed_) keys_changed_();
+}
+
+void LabelPanel::pin(int slot, const std::string& name) {
+  keys_.pin(slot, name);
+  keys_edited();
+}
+
+void LabelPanel::pin_dialog() {
+  const auto id = current();
+  if (!id || !session_.is_open()) return;
+  const std::string name = session_.document().label(*id)->name;
+  wxArrayString choices;
+  for (int s = 1; s <= LabelKeys::kSlots; ++s)
+    choices.Add(wxString::FromUTF8(std::to_string(s) + "   " + (keys_.pinned(s).empty() ? "(free)" : keys_.pinned(s))));
+  choices.Add("No key");
+  wxSingleChoiceDialog ask(this, wxString::FromUTF8("Which key assigns “" + name + "”?"), "Label key", choices);
+  if (const auto slot = keys_.slot_of(name)) ask.SetSelection(*slot - 1);
+  if (ask.ShowModal() != wxID_OK) return;
+  const int chosen = ask.GetSelection() + 1;
+  if (chosen > LabelKeys::kSlots) {
+    if (const auto slot = keys_.slot_of(name)) keys_.unpin(*slot);
+    keys_edited();
+    return;
+  }
+  pin(chosen, name);
 }
 
 std::optional<model::LabelId> LabelPanel::current() const {
@@ -109,20 +162,31 @@ std::optional<model::LabelId> LabelPanel::current() const {
   return shown_[static_cast<std::size_t>(row)];
 }
 
-void LabelPanel::run(const std::string& title, const std::function<Status(ops::ChangeBuilder&)>& edit) {
-  if (Status s = session_.edit(title, edit); !s) failed_("Cannot " + lower(title.substr(0, 1)) + title.substr(1), s.error());
+bool LabelPanel::run(const std::string& title, const std::function<Status(ops::ChangeBuilder&)>& edit) {
+  Status s = session_.edit(title, edit);
+  if (!s) failed_("Cannot " + lower(title.substr(0, 1)) + title.substr(1), s.error());
+  return s.ok();
 }
 
 void LabelPanel::create_label() {
   if (!session_.is_open()) return;
   wxTextEntryDialog ask(this, "Name of the new label:", "New label");
   if (ask.ShowModal() != wxID_OK || ask.GetValue().empty()) return;
-  const std::string name = ask.GetValue().utf8_string();
-  run("Create label " + name, [&](ops::ChangeBuilder& b) -> Status {
-    auto id = ops::create_label(b, ops::LabelSpec{name, std::nullopt, std::nullopt, std::nullopt});
-    if (!id) return id.error();
-    return {};
-  });
+  create_label(ask.GetValue().utf8_string());
+}
+
+void LabelPanel::create_label(const std::string& name) {
+  if (!session_.is_open()) return;
+  if (!run("Create label " + name, [&](ops::ChangeBuilder& b) -> Status {
+        auto id = ops::create_label(b, ops::LabelSpec{name, std::nullopt, std::nullopt, std::nullopt});
+        if (!id) return id.error();
+        return {};
+      }))
+    return;
+  // APP-31: the first free key, so the new label is one key press away at once.
+  const auto slot = keys_.pin_to_free_slot(name);
+  keys_edited();
+  loaded_("Created label " + name + (slot ? " — key " + std::to_string(*slot) : " — every key is taken (Key… pins it)"));
 }
 
 void LabelPanel::rename_label() {
@@ -132,7 +196,9 @@ void LabelPanel::rename_label() {
   wxTextEntryDialog ask(this, "New name:", "Rename label", wxString::FromUTF8(l->name));
   if (ask.ShowModal() != wxID_OK || ask.GetValue().empty()) return;
   const std::string name = ask.GetValue().utf8_string();
-  run("Rename label " + l->name + " to " + name, [&](ops::ChangeBuilder& b) { return b.rename_label(*id, name); });
+  const std::string old = l->name;
+  if (!run("Rename label " + old + " to " + name, [&](ops::ChangeBuilder& b) { return b.rename_label(*id, name); })) return;
+  if (const auto slot = keys_.slot_of(old)) pin(*slot, name);  // the key follows its label
 }
 
 void LabelPanel::recolor_label() {

@@ -1,7 +1,8 @@
 #pragma once
 // The label set beside the 3D view: colour swatches, search as you type, and the label
 // commands (create, rename, recolour, delete — ops::ChangeBuilder's label methods, one change
-// each), and loading a ScanNet label table. Keys 1 … 9 in the 3D view assign the n-th label shown here.
+// each), and loading a ScanNet label table. Keys 1 … 9 assign the labels pinned to them
+// (app/label_keys.hpp, APP-31): the Key column shows them, Key… pins the selected label.
 
 #include <wx/listctrl.h>
 #include <wx/panel.h>
@@ -13,6 +14,7 @@
 #include <vector>
 
 #include "app/document_session.hpp"
+#include "app/label_keys.hpp"
 
 namespace sm::app {
 
@@ -20,15 +22,28 @@ class LabelPanel : public wxPanel {
  public:
   // `assign` labels the selected region; `failed` reports an error of a label command; `said`
   // shows what a command did in the status bar.
+  // `keys_changed` hears every change of the pins (the label bar shows them).
   LabelPanel(wxWindow* parent, DocumentSession& session, std::function<void(model::LabelId)> assign,
-             std::function<void(const std::string&, const Error&)> failed, std::function<void(const std::string&)> said);
+             std::function<void(const std::string&, const Error&)> failed, std::function<void(const std::string&)> said,
+             std::function<void()> keys_changed);
 
   void document_changed();
-  // The labels as listed (after the search filter), in order.
+  // A document was opened: a small label set takes the free keys (APP-31).
+  void document_opened();
+  // The labels as listed (ranked by the search, APP-32), in order.
   const std::vector<model::LabelId>& shown() const { return shown_; }
-  std::optional<model::LabelId> nth(int n) const;  // 1-based
+  // The label key `n` (1 … 9) assigns, if its pinned label is in the document.
+  std::optional<model::LabelId> key(int n) const { return session_.is_open() ? keys_.label(session_.document(), n) : std::nullopt; }
+  const LabelKeys& keys() const { return keys_; }
+  // Pins `name` to key `slot` (1 … 9), and remembers it in the user's settings.
+  void pin(int slot, const std::string& name);
+  void pin_dialog();  // asks which key the selected label gets
+  // The search box's text (tests; the user types it), and the keyboard focus in it.
+  void set_search(const std::string& text);
+  void focus_search();
 
-  void create_label();
+  void create_label();                         // asks for the name
+  void create_label(const std::string& name);  // one change; the label takes a free key (APP-31)
   void rename_label();
   void recolor_label();
   void delete_label();
@@ -40,12 +55,15 @@ class LabelPanel : public wxPanel {
  private:
   std::optional<model::LabelId> current() const;
   void refill();
-  void run(const std::string& title, const std::function<Status(ops::ChangeBuilder&)>& edit);
+  bool run(const std::string& title, const std::function<Status(ops::ChangeBuilder&)>& edit);
+  void keys_edited();  // saves the pins and tells the listeners
 
   DocumentSession& session_;
   std::function<void(model::LabelId)> assign_;
   std::function<void(const std::string&, const Error&)> failed_;
   std::function<void(const std::string&)> loaded_;
+  std::function<void()> keys_changed_;
+  LabelKeys keys_;
   wxSearchCtrl* search_ = nullptr;
   wxListCtrl* list_ = nullptr;
   std::vector<model::LabelId> shown_;

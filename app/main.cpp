@@ -13,6 +13,7 @@
 
 #include "app/app_options.hpp"
 #include "app/bench_mode.hpp"
+#include "app/controls_help.hpp"
 #include "app/document_preload.hpp"
 #include "app/error_dialog.hpp"
 #include "app/main_frame.hpp"
@@ -126,6 +127,11 @@ int main(int argc, char** argv) {
   if (!parsed) {
     std::fprintf(stderr, "scenemark-app: %s\n%s", parsed.error().what().c_str(), sm::app::AppOptions::kUsage);
     return 2;
+  }
+  if (parsed->help) {  // APP-39: asked for, so not an error
+    std::printf("%s\nOpens DOC.smk, or imports a mesh or a ScanNet scan folder into a new document beside it.\n\n%s\n",
+                sm::app::AppOptions::kUsage, sm::app::controls_help());
+    return 0;
   }
   if (sm::app::is_document_file(parsed->document))
     sm::app::preload = std::make_unique<sm::app::DocumentPreload>(parsed->document);

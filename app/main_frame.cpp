@@ -5,6 +5,7 @@
 #include <wx/sizer.h>
 #include <wx/splitter.h>
 #include <wx/statbox.h>
+#include <wx/textentry.h>
 
 #include <cstdio>
 
@@ -13,6 +14,7 @@
 #include "app/coverage.hpp"
 #include "app/error_dialog.hpp"
 #include "app/refine_tools.hpp"
+#include "ops/command_requests.hpp"
 
 namespace sm::app {
 
@@ -25,13 +27,19 @@ MainFrame::MainFrame(wxSize size) : wxFrame(nullptr, wxID_ANY, "scenemark", wxDe
   SceneViewEvents events;
   events.stroke = [this](StrokeTool tool, std::vector<model::VertexIndex> v) { stroke(tool, std::move(v)); };
   events.pick = [this](std::optional<model::RegionId> r) { pick(r); };
-  events.number_key = [this](int n) {
-    if (auto label = labels_->nth(n)) assign_label(*label);
-    else status("no label " + std::to_string(n) + " in the label list");
-  };
   events.status = [this](const std::string& s) { status(s); };
   events.fatal = [this](const Error& e) { show_error(this, "The 3D view cannot start", e); };
-  view_ = new SceneView(split, session_, std::move(events));
+  // The view with its bar of tools and label keys above it (APP-30, APP-34).
+  auto* left = new wxPanel(split);
+  ViewBarEvents bar_events;
+  bar_events.tool = [this](std::optional<StrokeTool> t) { set_tool(t); };
+  bar_events.key = [this](int n) { label_key(n); };
+  bar_ = new ViewBar(left, std::move(bar_events));
+  view_ = new SceneView(left, session_, std::move(events));
+  auto* left_column = new wxBoxSizer(wxVERTICAL);
+  left_column->Add(bar_, 0, wxEXPAND | wxALL, 2);
+  left_column->Add(view_, 1, wxEXPAND);
+  left->SetSizer(left_column);
 
   auto* side = new wxPanel(split);
   auto* column = new wxBoxSizer(wxVERTICAL);
@@ -45,13 +53,14 @@ MainFrame::MainFrame(wxSize size) : wxFrame(nullptr, wxID_ANY, "scenemark", wxDe
   labels_ = section("Labels", [&](wxWindow* p) {
     return new LabelPanel(p, session_, [this](model::LabelId l) { assign_label(l); },
                           [this](const std::string& what, const Error& e) { command_failed(what, e); },
-                          [this](const std::string& said) { status(said); });
+                          [this](const std::string& said) { status(said); },
+                          [this] { bar_->show_keys(labels_->keys(), session_.is_open() ? &session_.document() : nullptr); });
   }, 2);
   history_ = section("History (double-click a change to go back to it)", [&](wxWindow* p) {
     return new HistoryPanel(p, session_, [this](std::size_t row) { go_to_change(row); });
-  }, 1);
+  }, 2);
   // The lists scroll: small minimum heights leave the tabs below room for the frame image.
-  labels_->SetMinSize(wxSize(-1, 140));
+  labels_->SetMinSize(wxSize(-1, 200));
   history_->SetMinSize(wxSize(-1, 90));
   // The 2D panel and the search panel share a notebook below the history.
   auto* tabs_box = new wxStaticBoxSizer(wxVERTICAL, side, "Frames and search");
@@ -76,7 +85,7 @@ MainFrame::MainFrame(wxSize size) : wxFrame(nullptr, wxID_ANY, "scenemark", wxDe
   tabs_box->Add(tabs_, 1, wxEXPAND);
   column->Add(tabs_box, 3, wxEXPAND | wxALL, 3);
   side->SetSizer(column);
-  split->SplitVertically(view_, side, -330);
+  split->SplitVertically(left, side, -380);
   split->SetSashGravity(1.0);
   split->SetMinimumPaneSize(200);
 
@@ -87,9 +96,11 @@ MainFrame::MainFrame(wxSize size) : wxFrame(nullptr, wxID_ANY, "scenemark", wxDe
   session_.set_listener([this] { document_changed(); });
   Bind(wxEVT_MENU, &MainFrame::on_menu, this);
   Bind(wxEVT_CLOSE_WINDOW, &MainFrame::on_close, this);
+  Bind(wxEVT_CHAR_HOOK, &MainFrame::on_char_hook, this);
   Bind(wxEVT_TIMER, &MainFrame::on_pulse, this, pulse_.GetId());
   document_changed();
-  status("Left drag orbits · middle/right drag pans · wheel zooms · click picks · Shift/Alt/Ctrl+drag merge/extract/split");
+  status("Left drag orbits · middle/right drag pans · wheel zooms · click picks · M/E/S or Shift/Alt/Ctrl+drag "
+         "merge/extract/split · 1…9 label · Help ▸ Controls");
 }
 
 MainFrame::~MainFrame() {
@@ -146,6 +157,8 @@ void MainFrame::opened() {
   else
     status("Opened " + session_.path().filename().string());
   report_import_warnings();
+  labels_->document_opened();
+  view_->SetFocus();  // APP-30: the keys are the view's from the start, not the label search's
   // What was found beside the document (FMT-41, FMT-45 … FMT-47): a damaged journal (recovered
   // and set aside), temporaries of interrupted saves, a journal set aside by a new document.
   const auto notices = journal.notices();
@@ -177,6 +190,11 @@ bool MainFrame::save() {
 }
 
 void MainFrame::undo() {
+  // Ctrl+Z in a text field undoes the typing (the menu's accelerator would take it first).
+  if (auto* text = dynamic_cast<wxTextEntryBase*>(FindFocus())) {
+    if (text->CanUndo()) text->Undo();
+    return;
+  }
   if (!session_.is_open() || !session_.history().can_undo() || refused_while_busy()) return;
   const std::string title = session_.history().undo_title();
   if (Status s = session_.undo(); !s) return command_failed("Cannot undo " + title, s.error());
@@ -184,6 +202,10 @@ void MainFrame::undo() {
 }
 
 void MainFrame::redo() {
+  if (auto* text = dynamic_cast<wxTextEntryBase*>(FindFocus())) {
+    if (text->CanRedo()) text->Redo();
+    return;
+  }
   if (!session_.is_open() || !session_.history().can_redo() || refused_while_busy()) return;
   const std::string title = session_.history().redo_title();
   if (Status s = session_.redo(); !s) return command_failed("Cannot redo " + title, s.error());
@@ -193,7 +215,7 @@ void MainFrame::redo() {
 void MainFrame::go_to_change(std::size_t row) {
   if (!session_.is_open() || refused_while_busy() || row >= session_.history().changes().size()) return;
   const std::string title = session_.history().changes()[row].title;
-  const std::string name = "#" + std::to_string(row + 1) + " " + title;
+  const std::string name = "#" + std::to_string(row) + " " + title;  // APP-36: numbered as `scenemark log` does
   const auto point = history_->point_of(row);
   if (!point) {
     // Undone, then replaced by a newer change: redo no longer reaches it, but it stays listed.
@@ -211,6 +233,7 @@ void MainFrame::go_to_change(std::size_t row) {
 
 void MainFrame::document_changed() {
   view_->document_changed();
+  bar_->show_keys(labels_->keys(), session_.is_open() ? &session_.document() : nullptr);
   labels_->document_changed();
   history_->document_changed();
   frames_->document_changed();
@@ -255,9 +278,8 @@ void MainFrame::command_failed(const std::string& what, const Error& error) {
 
 void MainFrame::stroke(StrokeTool tool, std::vector<model::VertexIndex> vertices) {
   if (refused_while_busy()) return;
-  const char* names[] = {"Merge", "Extract", "Split"};
   auto done = apply_stroke(session_, tool, vertices);
-  if (!done) return command_failed(std::string(names[static_cast<int>(tool)]) + " failed", done.error());
+  if (!done) return command_failed(std::string(ops::tool_name(tool)) + " failed", done.error());
   view_->set_selected(done->region);
   status(done->message);
 }
@@ -288,17 +310,56 @@ void MainFrame::assign_label(model::LabelId label) {
   status(done->message);
 }
 
-void MainFrame::start_segmentation() {
+void MainFrame::label_key(int n) {
+  if (auto label = labels_->key(n)) return assign_label(*label);
+  const std::string& name = labels_->keys().pinned(n);
+  status(name.empty() ? "Key " + std::to_string(n) + " has no label: select one in Labels and press Key… to pin it"
+                      : "Key " + std::to_string(n) + " is pinned to " + name + ", which this document has no label of");
+  wxBell();
+}
+
+void MainFrame::set_tool(std::optional<StrokeTool> tool) {
+  view_->set_tool(tool);
+  bar_->show_tool(tool);
+  status(tool ? std::string(ops::tool_name(*tool)) + " tool: drag across the scene (right drag orbits, Esc leaves the tool)"
+              : std::string("Navigate: left drag orbits, click picks"));
+}
+
+void MainFrame::on_char_hook(wxKeyEvent& event) {
+  // Typing goes to the text field (a label search, a dialog's field): never to the view. Esc
+  // there hands the keyboard back to the view.
+  if (dynamic_cast<wxTextEntryBase*>(FindFocus())) {
+    if (event.GetKeyCode() == WXK_ESCAPE && !event.HasAnyModifiers()) return view_->SetFocus();
+    return event.Skip();
+  }
+  const int key = event.GetKeyCode();
+  if (key == WXK_ESCAPE && !event.HasAnyModifiers()) {
+    if (view_->cancel_stroke()) return status("Stroke cancelled: nothing recorded");
+    if (view_->tool()) return set_tool(std::nullopt);
+    return event.Skip();
+  }
+  if (event.HasAnyModifiers()) return event.Skip();
+  if (key >= '1' && key <= '9') return label_key(key - '0');
+  if (key >= WXK_NUMPAD1 && key <= WXK_NUMPAD9) return label_key(key - WXK_NUMPAD0);
+  const std::optional<StrokeTool> tool = key == 'M' ? std::optional(StrokeTool::merge)
+                                         : key == 'E' ? std::optional(StrokeTool::extract)
+                                         : key == 'S' ? std::optional(StrokeTool::split)
+                                                      : std::nullopt;
+  if (!tool) return event.Skip();
+  set_tool(view_->tool() == tool ? std::nullopt : tool);  // the same key again: back to navigating
+}
+
+void MainFrame::start_segmentation(const ops::SegmentFlags& flags) {
   if (!session_.is_open() || refused_while_busy()) return;
-  ops::SegmentRequest request;
-  if (auto problem = request.validate(); !problem.empty())
-    return show_error(this, "Cannot segment", Error(ErrorCode::invalid_argument, problem));
+  auto made = ops::segment_request(flags);  // the CLI's `segment` flags, checked the same way
+  if (!made) return show_error(this, "Cannot segment", made.error());
+  const ops::SegmentRequest request = *made;
   segment_cancelled_ = false;
   progress_ = new wxProgressDialog("Segmenting", ui("Graph segmentation and MRF grouping (" + request.describe() + ") …"),
                                    100, this, wxPD_APP_MODAL | wxPD_CAN_ABORT | wxPD_ELAPSED_TIME);
   pulse_.Start(100);
   segment_ = std::make_unique<SegmentTask>(
-      session_.document(), session_.history().head(), change_meta("Segment (" + request.describe() + ")"), request,
+      session_.document(), session_.history().head(), change_meta(ops::segment_title(flags)), request,
       [this](Result<ops::Change> change) {
         // Worker thread: hand the result to the UI thread, which owns the store.
         CallAfter([this, change = std::move(change)]() mutable { segmentation_done(std::move(change)); });

@@ -18,6 +18,8 @@
 #include "app/scene_view.hpp"
 #include "app/search_panel.hpp"
 #include "app/segment_task.hpp"
+#include "app/view_bar.hpp"
+#include "ops/command_requests.hpp"
 
 namespace sm::app {
 
@@ -36,7 +38,12 @@ class MainFrame : public wxFrame {
   // Goes back (or forward) to the document as it was right after change `row` (History panel).
   void go_to_change(std::size_t row);
   void assign_label(model::LabelId label);
-  void start_segmentation();
+  // Key `n` (1 … 9) of the label bar: assigns the label pinned to it (APP-31).
+  void label_key(int n);
+  // The tool a plain drag uses (APP-34): none navigates.
+  void set_tool(std::optional<StrokeTool> tool);
+  // The segment command with the CLI's flags (APP-40), in the background.
+  void start_segmentation(const ops::SegmentFlags& flags = {});
   bool segmenting() const { return segment_ != nullptr; }
   // A background job will change the document (segmentation, projection): edits wait for it,
   // since the change it brings follows the head it started from.
@@ -52,6 +59,7 @@ class MainFrame : public wxFrame {
   FramePanel& frames() { return *frames_; }
   SearchPanel& search() { return *search_; }
   HistoryPanel& history() { return *history_; }
+  ViewBar& view_bar() { return *bar_; }
   void status(const std::string& text);
   // Unattended runs (self-test, bench) also print the status line to stderr, for their logs.
   void echo_status(bool on) { echo_status_ = on; }
@@ -73,9 +81,12 @@ class MainFrame : public wxFrame {
   void on_menu(wxCommandEvent& event);
   void on_close(wxCloseEvent& event);
   void on_pulse(wxTimerEvent&);
+  // APP-30: the view's keys (1 … 9, M, E, S, Esc) work wherever the focus is, except in a text field.
+  void on_char_hook(wxKeyEvent& event);
 
   DocumentSession session_;
   SceneView* view_ = nullptr;
+  ViewBar* bar_ = nullptr;
   LabelPanel* labels_ = nullptr;
   HistoryPanel* history_ = nullptr;
   FramePanel* frames_ = nullptr;

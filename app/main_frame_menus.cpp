@@ -10,8 +10,10 @@
 #include <filesystem>
 
 #include "app/ui_text.hpp"
+#include "app/controls_help.hpp"
 #include "app/coverage.hpp"
 #include "app/error_dialog.hpp"
+#include "app/segment_dialog.hpp"
 #include "app/main_frame.hpp"
 
 namespace sm::app {
@@ -152,6 +154,7 @@ void MainFrame::import_dialog(bool scannet) {
   status("Imported " + source.filename().string() +
          (session_.document().is_segmented() ? "" : " — Tools ▸ Segment automatically to start"));
   report_import_warnings();
+  labels_->document_opened();
 }
 
 void MainFrame::update_menus() {
@@ -224,11 +227,8 @@ void MainFrame::on_menu(wxCommandEvent& event) {
     case id_frame_next: frames_->step(1); return;
     case id_segment: {
       if (!session_.is_open()) return;
-      if (session_.document().is_segmented() &&
-          wxMessageBox("Segmenting again replaces the regions and their labels (undo brings them back). Go on?",
-                       "Segment", wxYES_NO | wxICON_QUESTION, this) != wxYES)
-        return;
-      start_segmentation();
+      SegmentDialog ask(this, session_.document().is_segmented());
+      if (ask.ShowModal() == wxID_OK) start_segmentation(ask.flags());
       return;
     }
     case id_search:
@@ -250,14 +250,7 @@ void MainFrame::on_menu(wxCommandEvent& event) {
     case id_label_load: labels_->load_labels(); return;
     case id_label_clear: assign_label(model::LabelId::none); return;
     case id_controls:
-      wxMessageBox(
-          ui("Left drag: orbit · middle or right drag: pan · wheel: zoom\n"
-          "Click: pick a region · 1 … 9: give it the n-th label of the list\n"
-          "Shift+drag: merge the regions under the stroke\n"
-          "Alt+drag: extract the supervertices under the stroke into a new region\n"
-          "Ctrl+drag: split the region under the stroke, its ends apart\n"
-          "Ctrl+Z: undo · Ctrl+Shift+Z or Ctrl+Y: redo"),
-          "Controls", wxOK | wxICON_INFORMATION, this);
+      wxMessageBox(ui(controls_help()), "Controls", wxOK | wxICON_INFORMATION, this);
       return;
     case wxID_ABOUT: {
       wxAboutDialogInfo info;

@@ -55,6 +55,23 @@ void OrbitCamera::zoom(float steps) {
   distance_ = std::clamp(distance_ * std::pow(0.85f, steps), 1e-3f * scene_radius_, 100.0f * scene_radius_);
 }
 
+void OrbitCamera::zoom_at(float steps, float x, float y) {
+  const float half_fov_y = 0.5f * kFovYDegrees * std::numbers::pi_v<float> / 180.0f;
+  const float per_pixel = 2.0f * distance_ * std::tan(half_fov_y) / static_cast<float>(height_);
+  const Eigen::Vector3f f = forward();
+  Eigen::Vector3f right = f.cross(Eigen::Vector3f::UnitZ());
+  if (right.norm() < 1e-6f) right = Eigen::Vector3f::UnitX();
+  right.normalize();
+  const Eigen::Vector3f up = right.cross(f).normalized();
+  const Eigen::Vector3f offset = ((x - 0.5f * static_cast<float>(width_)) * right -
+                                  (y - 0.5f * static_cast<float>(height_)) * up) * per_pixel;
+  const float before = distance_;
+  zoom(steps);
+  // The cursor's point was target + offset; at the new distance a pixel spans k times as much,
+  // so moving the target by (1 − k) · offset leaves that point under the cursor.
+  target_ += (1.0f - distance_ / before) * offset;
+}
+
 Eigen::Vector3f OrbitCamera::eye() const {
   const Eigen::Vector3f dir(std::cos(pitch_) * std::cos(yaw_), std::cos(pitch_) * std::sin(yaw_), std::sin(pitch_));
   return target_ + distance_ * dir;

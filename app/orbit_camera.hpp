@@ -26,6 +26,9 @@ class OrbitCamera {
   void orbit(float dx, float dy);
   void pan(float dx, float dy);
   void zoom(float steps);  // positive: closer
+  // APP-37: zooms keeping the point under pixel (x, y) where it is on screen (on the plane
+  // through the target facing the camera), as every 3D tool an annotator knows does.
+  void zoom_at(float steps, float x, float y);
 
   Eigen::Vector3f eye() const;
   Eigen::Matrix4f view() const;        // world → OpenGL eye space (looking down −z)

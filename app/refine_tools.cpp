@@ -1,83 +1,39 @@
 #include "app/refine_tools.hpp"
 
-#include "ops/refine.hpp"
-#include "ops/stroke.hpp"
-
 namespace sm::app {
 
 namespace {
-std::string plural(std::size_t n, const char* one, const char* many) {
-  return std::to_string(n) + " " + (n == 1 ? one : many);
+Status ready(const DocumentSession& session) {
+  if (!session.is_open()) return Error(ErrorCode::precondition, "no document is open");
+  return {};
 }
 }  // namespace
 
 Result<ToolOutcome> apply_stroke(DocumentSession& session, StrokeTool tool, const std::vector<model::VertexIndex>& vertices) {
-  if (!session.is_open()) return Error(ErrorCode::precondition, "no document is open");
+  SM_TRY(ready(session));
   if (vertices.empty()) return Error(ErrorCode::invalid_argument, "the stroke touches no surface");
-  const model::Document& doc = session.document();
-  if (!doc.is_segmented()) return Error(ErrorCode::precondition, "the document is not segmented (Tools ▸ Segment first)");
-  const ops::Stroke stroke = ops::VertexStroke{vertices};
+  if (!session.document().is_segmented())
+    return Error(ErrorCode::precondition, "the document is not segmented (Tools ▸ Segment first)");
+  auto done = session.run(ops::stroke_command(tool, ops::VertexStroke{vertices}));
+  if (!done) return done.error();
   ToolOutcome out;
-  switch (tool) {
-    case StrokeTool::merge: {
-      auto regions = ops::stroke_regions(doc, stroke);
-      if (!regions) return regions.error();
-      if (regions->size() < 2) return Error(ErrorCode::precondition, "a merge stroke must cross at least two regions");
-      const std::string title = "Merge " + plural(regions->size(), "region", "regions");
-      model::RegionId target = model::RegionId::none;
-      SM_TRY(session.edit(title, [&](ops::ChangeBuilder& b) -> Status {
-        auto merged = ops::merge_regions(b, *regions);
-        if (!merged) return merged.error();
-        target = *merged;
-        return {};
-      }));
-      out.message = title;
-      out.region = target;
-      return out;
-    }
-    case StrokeTool::extract: {
-      auto supervertices = ops::stroke_supervertices(doc, stroke);
-      if (!supervertices) return supervertices.error();
-      const std::string title = "Extract " + plural(supervertices->size(), "supervertex", "supervertices");
-      model::RegionId created = model::RegionId::none;
-      SM_TRY(session.edit(title, [&](ops::ChangeBuilder& b) -> Status {
-        auto id = ops::extract_supervertices(b, *supervertices);
-        if (!id) return id.error();
-        created = *id;
-        return {};
-      }));
-      out.message = title;
-      out.region = created;
-      return out;
-    }
-    case StrokeTool::split: {
-      const auto& seg = *doc.segmentation();
-      ops::SplitRequest request;
-      request.first = seg.supervertex_of(vertices.front());
-      request.last = seg.supervertex_of(vertices.back());
-      ops::SplitReport report;
-      SM_TRY(session.edit("Split region", [&](ops::ChangeBuilder& b) -> Status {
-        auto r = ops::split_region(b, request);
-        if (!r) return r.error();
-        report = *r;
-        return {};
-      }));
-      out.message = "Split a region of " + plural(report.supervertices, "supervertex", "supervertices") + " into " +
-                    std::to_string(report.created.size() + 1) + " parts";
-      out.region = report.region;
-      return out;
-    }
-  }
-  return Error(ErrorCode::invalid_argument, "unknown tool");
+  out.message = done->change->title;
+  const model::Document& doc = session.document();
+  out.region = doc.region_of(doc.segmentation()->supervertex_of(vertices.front()));
+  return out;
 }
 
 Result<ToolOutcome> apply_label(DocumentSession& session, model::RegionId region, model::LabelId label) {
-  if (!session.is_open()) return Error(ErrorCode::precondition, "no document is open");
-  const model::Label* l = session.document().label(label);
-  if (label != model::LabelId::none && !l) return Error(ErrorCode::not_found, "no such label");
-  const std::string title = l ? "Label " + l->name : "Clear label";
-  SM_TRY(session.edit(title, [&](ops::ChangeBuilder& b) -> Status { return ops::label_region(b, region, label); }));
-  return ToolOutcome{title, region};
+  SM_TRY(ready(session));
+  const bool clear = label == model::LabelId::none;
+  if (!clear && !session.document().label(label)) return Error(ErrorCode::not_found, "no such label");
+  ops::RegionChoice choice;
+  choice.regions = {region};
+  // By id: the command names the change by the label's name (OP-30), as the CLI's `label` does.
+  const std::string which = clear ? std::string() : model::id_to_hex(raw(label));
+  auto done = session.run(ops::label_command(std::move(choice), which, std::nullopt, clear));
+  if (!done) return done.error();
+  return ToolOutcome{done->change->title, region};
 }
 
 }  // namespace sm::app

@@ -43,8 +43,14 @@ void main() {
   if ((v_flags & 1u) != 0u) discard;
   float n = length(v_normal) > 0.0 ? abs(dot(normalize(v_normal), light_direction)) : 1.0;
   vec3 c = v_color * (0.55 + 0.45 * n);
-  if ((v_flags & 4u) != 0u) c = mix(c, vec3(1.0, 0.92, 0.2), 0.45);
+  // Selected (APP-33): thin white diagonal hatching over the region's own colour, never a tint
+  // that would shift its hue (a blue chair must stay blue, not turn green under yellow).
+  if ((v_flags & 4u) != 0u && mod(gl_FragCoord.x + gl_FragCoord.y, 9.0) < 2.0) c = vec3(1.0);
   if ((v_flags & 2u) != 0u) c = mix(c, vec3(1.0), 0.35);
+  // What the stroke being drawn will touch (APP-35): bright cyan and near-black stripes, a
+  // pattern no region colour resembles (a cyan wall stays distinguishable).
+  if ((v_flags & 8u) != 0u)
+    c = mod(gl_FragCoord.x - gl_FragCoord.y, 8.0) < 4.0 ? vec3(0.0, 1.0, 1.0) : vec3(0.05, 0.1, 0.12);
   frag = vec4(c, 1.0);
 }
 )";

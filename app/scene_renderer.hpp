@@ -22,7 +22,7 @@
 namespace sm::app {
 
 namespace flag {
-inline constexpr std::uint8_t hidden = 1, hovered = 2, selected = 4;
+inline constexpr std::uint8_t hidden = 1, hovered = 2, selected = 4, preview = 8;  // preview: APP-35
 }
 
 struct DrawRequest {

@@ -41,7 +41,6 @@ SceneView::SceneView(wxWindow* parent, const DocumentSession& session, SceneView
   for (auto type : {wxEVT_LEFT_DOWN, wxEVT_LEFT_UP, wxEVT_MIDDLE_DOWN, wxEVT_MIDDLE_UP, wxEVT_RIGHT_DOWN, wxEVT_RIGHT_UP,
                     wxEVT_MOTION, wxEVT_LEAVE_WINDOW})
     Bind(type, &SceneView::on_mouse, this);
-  Bind(wxEVT_KEY_DOWN, &SceneView::on_key, this);
   Bind(wxEVT_TIMER, &SceneView::on_settle, this, settle_.GetId());
   // Painting the background ourselves avoids flicker (GTK would clear it first).
   SetBackgroundStyle(wxBG_STYLE_PAINT);
@@ -162,6 +161,9 @@ void SceneView::update_flags() {
     if (hide_labelled_ && doc.region(r)->annotation.label != model::LabelId::none) f |= flag::hidden;
     if ((selected_ && r == *selected_) || std::binary_search(highlighted_.begin(), highlighted_.end(), r))
       f |= flag::selected;
+    if (std::binary_search(preview_.regions.begin(), preview_.regions.end(), r) ||
+        std::binary_search(preview_.supervertices.begin(), preview_.supervertices.end(), s))
+      f |= flag::preview;
     if (hovered_ && r == *hovered_) f |= flag::hovered;
     flags[s] = f;
   }
@@ -414,9 +416,47 @@ void SceneView::on_settle(wxTimerEvent&) {
 }
 
 void SceneView::on_wheel(wxMouseEvent& event) {
+  if (drag_ == Drag::stroke) return;  // the stroke's pixels hold for the camera it began with
   const int delta = event.GetWheelDelta() > 0 ? event.GetWheelDelta() : 120;
-  camera_.zoom(static_cast<float>(event.GetWheelRotation()) / static_cast<float>(delta));
+  const wxPoint at = to_pixels(event.GetPosition());
+  camera_.zoom_at(static_cast<float>(event.GetWheelRotation()) / static_cast<float>(delta), static_cast<float>(at.x),
+                  static_cast<float>(at.y));
   navigated();
+}
+
+void SceneView::update_preview() {
+  ops::StrokeTouch touch;
+  preview_vertices_.clear();
+  if (drag_ == Drag::stroke && session_.is_open() && session_.document().is_segmented()) {
+    preview_vertices_ = stroke_vertices(ids(), session_.document().mesh(), stroke_);
+    if (!preview_vertices_.empty())
+      if (auto t = ops::stroke_touch(session_.document(), tool_, ops::VertexStroke{preview_vertices_})) touch = std::move(*t);
+  }
+  std::sort(touch.regions.begin(), touch.regions.end());
+  std::sort(touch.supervertices.begin(), touch.supervertices.end());
+  if (touch.regions == preview_.regions && touch.supervertices == preview_.supervertices) return;
+  preview_ = std::move(touch);
+  if (make_current()) update_flags();
+  Refresh(false);
+}
+
+bool SceneView::cancel_stroke() {
+  if (drag_ != Drag::stroke) return false;
+  if (HasCapture()) ReleaseMouse();
+  drag_ = Drag::none;
+  stroke_.clear();
+  update_preview();  // clears it
+  return true;
+}
+
+void SceneView::begin_stroke_for_bench(StrokeTool tool, const std::vector<wxPoint>& points) {
+  drag_ = Drag::stroke;
+  tool_ = tool;
+  stroke_.clear();
+  for (const auto& p : points) {
+    const wxPoint px = to_pixels(p);
+    stroke_.emplace_back(px.x, px.y);
+  }
 }
 
 void SceneView::on_mouse(wxMouseEvent& event) {
@@ -427,11 +467,18 @@ void SceneView::on_mouse(wxMouseEvent& event) {
     drag_start_ = drag_last_ = p;
     drag_moved_ = false;
     stroke_.clear();
-    if (event.LeftDown() && (event.ShiftDown() || event.AltDown() || event.ControlDown())) {
+    const bool modifier = event.ShiftDown() || event.AltDown() || event.ControlDown();
+    if (event.LeftDown() && (modifier || sticky_tool_)) {
       drag_ = Drag::stroke;
-      tool_ = event.ShiftDown() ? StrokeTool::merge : event.AltDown() ? StrokeTool::extract : StrokeTool::split;
+      tool_ = event.ShiftDown()     ? StrokeTool::merge
+              : event.AltDown()     ? StrokeTool::extract
+              : event.ControlDown() ? StrokeTool::split
+                                    : *sticky_tool_;
       (void)ids();  // the camera is still during a stroke: one id pass serves all of it
       stroke_.push_back(pixel_of(event));
+      update_preview();
+    } else if (sticky_tool_ && event.RightDown()) {
+      drag_ = Drag::orbit;  // with a tool on, the right button orbits (the left one draws)
     } else {
       drag_ = event.LeftDown() ? Drag::orbit : Drag::pan;
     }
@@ -443,6 +490,7 @@ void SceneView::on_mouse(wxMouseEvent& event) {
     if (std::abs(p.x - drag_start_.x) > kClickSlop || std::abs(p.y - drag_start_.y) > kClickSlop) drag_moved_ = true;
     if (drag_ == Drag::stroke) {
       stroke_.push_back(pixel_of(event));
+      update_preview();
     } else if (drag_moved_) {
       if (drag_ == Drag::orbit) camera_.orbit(static_cast<float>(d.x), static_cast<float>(d.y));
       else camera_.pan(static_cast<float>(d.x) * static_cast<float>(GetContentScaleFactor()),
@@ -457,9 +505,17 @@ void SceneView::on_mouse(wxMouseEvent& event) {
     drag_ = Drag::none;
     if (was == Drag::stroke) {
       stroke_.push_back(pixel_of(event));
-      if (session_.is_open() && events_.stroke)
-        events_.stroke(tool_, stroke_vertices(ids(), session_.document().mesh(), stroke_));
+      drag_ = Drag::stroke;
+      update_preview();  // APP-35: exactly the vertices the preview showed are committed
+      drag_ = Drag::none;
+      std::vector<model::VertexIndex> vertices = std::move(preview_vertices_);
       stroke_.clear();
+      update_preview();  // clears it
+      if (sticky_tool_ && !drag_moved_ && events_.pick) {
+        events_.pick(region_at(p));  // a click with a tool on still picks
+      } else if (session_.is_open() && events_.stroke) {
+        events_.stroke(tool_, std::move(vertices));
+      }
     } else if (was == Drag::orbit && !drag_moved_ && events_.pick) {
       events_.pick(region_at(p));
     }
@@ -478,19 +534,6 @@ void SceneView::on_mouse(wxMouseEvent& event) {
     if (make_current()) update_flags();
     Refresh(false);
   }
-}
-
-void SceneView::on_key(wxKeyEvent& event) {
-  const int key = event.GetKeyCode();
-  if (!event.HasAnyModifiers() && key >= '1' && key <= '9' && events_.number_key) {
-    events_.number_key(key - '0');
-    return;
-  }
-  if (!event.HasAnyModifiers() && key >= WXK_NUMPAD1 && key <= WXK_NUMPAD9 && events_.number_key) {
-    events_.number_key(key - WXK_NUMPAD0);
-    return;
-  }
-  event.Skip();
 }
 
 }  // namespace sm::app

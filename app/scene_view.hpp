@@ -1,8 +1,10 @@
 #pragma once
 // The 3D view: a wxGLCanvas (OpenGL 3.3 core) that shows the document and turns the
 // annotator's gestures into requests — orbit / pan / zoom change only the camera (app state,
-// never history); a click picks a region; Shift / Alt / Ctrl + drag is a merge / extract /
-// split stroke, handed to the frame as the vertices under it (one command per stroke).
+// never history); a click picks a region; Shift / Alt / Ctrl + drag, or a drag with a tool on
+// (M / E / S, the bar above the view), is a merge / extract / split stroke, its preview drawn
+// live (APP-35) and handed to the frame as the vertices under it on release (one command per
+// stroke); Esc cancels it.
 
 // libepoxy must come before any GL header, and wx/glcanvas.h pulls in GL/gl.h.
 #include <epoxy/gl.h>
@@ -18,15 +20,15 @@
 #include "app/orbit_camera.hpp"
 #include "app/scene_renderer.hpp"
 #include "app/stroke_picker.hpp"
+#include "ops/stroke_command.hpp"
 
 namespace sm::app {
 
-enum class StrokeTool { merge, extract, split };
+using ops::StrokeTool;
 
 struct SceneViewEvents {
   std::function<void(StrokeTool, std::vector<model::VertexIndex>)> stroke;
   std::function<void(std::optional<model::RegionId>)> pick;
-  std::function<void(int)> number_key;  // 1 … 9
   std::function<void(const std::string&)> status;
   std::function<void(const Error&)> fatal;  // OpenGL unusable
 };
@@ -81,13 +83,27 @@ class SceneView : public wxGLCanvas {
   std::optional<model::SupervertexIndex> supervertex_at(wxPoint window_point);
   std::size_t last_color_upload_vertices() const { return last_upload_vertices_; }
 
+  // The tool a plain left drag uses (APP-34); none: a left drag orbits.
+  void set_tool(std::optional<StrokeTool> tool) { sticky_tool_ = tool; }
+  std::optional<StrokeTool> tool() const { return sticky_tool_; }
+  bool stroking() const { return drag_ == Drag::stroke; }
+  // Drops the stroke being drawn, recording nothing (Esc); false when none was.
+  bool cancel_stroke();
+  // APP-35: what the stroke being drawn will touch (ops::stroke_touch of the vertices under it so
+  // far), and the vertices themselves: on release exactly these are committed.
+  const ops::StrokeTouch& preview() const { return preview_; }
+  const std::vector<model::VertexIndex>& preview_vertices() const { return preview_vertices_; }
+  // Recomputes the preview from the stroke's pixels and redraws its flags (the benchmark's step).
+  void update_preview();
+  // Benchmarks: a stroke with `tool` through these window points, left unreleased.
+  void begin_stroke_for_bench(StrokeTool tool, const std::vector<wxPoint>& points);
+
  private:
   bool make_current();
   void on_paint(wxPaintEvent&);
   void on_size(wxSizeEvent&);
   void on_mouse(wxMouseEvent& event);
   void on_wheel(wxMouseEvent& event);
-  void on_key(wxKeyEvent& event);
   void on_settle(wxTimerEvent&);
 
   void navigated();  // the camera moved: coarse drawing until it settles
@@ -122,7 +138,10 @@ class SceneView : public wxGLCanvas {
 
   // Gesture state.
   enum class Drag { none, orbit, pan, stroke } drag_ = Drag::none;
-  StrokeTool tool_ = StrokeTool::merge;
+  StrokeTool tool_ = StrokeTool::merge;            // of the stroke being drawn
+  std::optional<StrokeTool> sticky_tool_;          // chosen by key or bar
+  ops::StrokeTouch preview_;                       // sorted, for update_flags
+  std::vector<model::VertexIndex> preview_vertices_;
   wxPoint drag_start_, drag_last_;
   bool drag_moved_ = false;
   std::vector<Eigen::Vector2i> stroke_;

@@ -15,6 +15,7 @@
 #include "app/history_panel.hpp"
 #include "app/search_panel.hpp"
 #include "app/main_frame.hpp"
+#include "ops/command_requests.hpp"
 #include "format/image_io.hpp"
 
 namespace sm::app {
@@ -56,6 +57,10 @@ bool parse_key(const std::string& spec, int& code, int& modifiers) {
       rest.erase(at, std::string(prefix).size());
       modifiers |= mod;
     }
+  }
+  if (rest == "escape") {
+    code = WXK_ESCAPE;
+    return true;
   }
   if (rest.size() != 1) return false;
   code = static_cast<unsigned char>(rest[0]);
@@ -151,31 +156,109 @@ SelfTest::Step SelfTest::run(const std::string& line) {
   };
   if (command == "expect-view-ready") return waiting(view_ready(), "the 3D view to show the document");
   if (command == "stroke") {
-    const int modifier = arg == "shift" ? WXK_SHIFT : arg == "alt" ? WXK_ALT : arg == "ctrl" ? WXK_CONTROL : 0;
-    if (!modifier) return fail("stroke wants shift, alt or ctrl"), Step::failed;
+    // "stroke shift|alt|ctrl|tool [hold]": with a modifier, or with the tool the view has on
+    // (keys M / E / S); "hold" stops before the release (see release, print-preview, key escape).
+    std::istringstream words(arg);
+    std::string how, hold;
+    words >> how >> hold;
+    const int modifier = how == "shift" ? WXK_SHIFT : how == "alt" ? WXK_ALT : how == "ctrl" ? WXK_CONTROL : 0;
+    if (!modifier && how != "tool") return fail("stroke wants shift, alt, ctrl or tool"), Step::failed;
+    if (how == "tool" && !view.tool()) return fail("stroke tool: no tool is on (key m, e or s first)"), Step::failed;
+    const bool merge = modifier == WXK_SHIFT || (how == "tool" && view.tool() == StrokeTool::merge);
     switch (phase_++) {
       case 0: {
         if (!view_ready()) {
           phase_ = 0;
           return waiting(false, "the 3D view");
         }
-        auto ends = modifier == WXK_SHIFT ? view.boundary_stroke() : view.region_stroke();
+        auto ends = merge ? view.boundary_stroke() : view.region_stroke();
         if (!ends)
-          return fail(modifier == WXK_SHIFT ? "no region boundary near the centre of the view"
-                                            : "no region with several supervertices near the centre of the view"),
+          return fail(merge ? "no region boundary near the centre of the view"
+                            : "no region with several supervertices near the centre of the view"),
                  Step::failed;
         stroke_from_ = view.ClientToScreen(ends->first);
         stroke_to_ = view.ClientToScreen(ends->second);
+        held_modifier_ = modifier;
         sim_.MouseMove(stroke_from_);
         return Step::again;
       }
-      case 1: sim_.KeyDown(modifier); return Step::again;
+      case 1: if (modifier) sim_.KeyDown(modifier); return Step::again;
       case 2: sim_.MouseDown(); return Step::again;
       case 3: sim_.MouseMove((stroke_from_ + stroke_to_) / 2); return Step::again;
-      case 4: sim_.MouseMove(stroke_to_); return Step::again;
+      case 4: sim_.MouseMove(stroke_to_); return hold == "hold" ? Step::next : Step::again;
       case 5: sim_.MouseUp(); return Step::again;
-      default: sim_.KeyUp(modifier); return Step::next;
+      default: if (modifier) sim_.KeyUp(modifier); return Step::next;
     }
+  }
+  if (command == "release") {  // ends a held stroke
+    switch (phase_++) {
+      case 0: sim_.MouseUp(); return Step::again;
+      default: if (held_modifier_) sim_.KeyUp(held_modifier_); held_modifier_ = 0; return Step::next;
+    }
+  }
+  if (command == "print-preview") {
+    // The held stroke's preview, for the test to compare with the change it records (APP-35).
+    if (!view.stroking()) return waiting(false, "a stroke being drawn");
+    std::string line;
+    for (const auto r : view.preview().regions) line += (line.empty() ? "" : ",") + model::id_to_hex(raw(r));
+    std::string supervertices;
+    for (const auto sv : view.preview().supervertices) supervertices += (supervertices.empty() ? "" : ",") + std::to_string(sv);
+    std::fprintf(stderr, "self-test: preview regions [%s] supervertices [%s]\n", line.c_str(), supervertices.c_str());
+    return Step::next;
+  }
+  if (command == "create-label") {  // as New… in the Labels panel, without the name dialog
+    frame_.CallAfter([this, arg] { frame_.labels().create_label(arg); });
+    return Step::next;
+  }
+  if (command == "pin-label") {  // "pin-label N NAME", as Key… does
+    const int slot = std::atoi(arg.c_str());
+    const auto space = arg.find(' ');
+    if (slot < 1 || slot > 9 || space == std::string::npos) return fail("pin-label wants N NAME"), Step::failed;
+    frame_.labels().pin(slot, arg.substr(space + 1));
+    return Step::next;
+  }
+  if (command == "expect-key") {  // "expect-key N NAME": the label bar's key N reads "N NAME"
+    const int slot = std::atoi(arg.c_str());
+    const std::string have = frame_.view_bar().key_text(slot);
+    return waiting(have == arg, "key " + std::to_string(slot) + " to read \"" + arg + "\" (it reads \"" + have + "\")");
+  }
+  if (command == "segment") {
+    // "segment mode=paper k=100 min=30 gamma=0.3": what OK in Tools ▸ Segment automatically… starts
+    // with those fields (the dialog hands over the CLI's segment flags, APP-40).
+    ops::SegmentFlags flags;
+    std::istringstream words(arg);
+    for (std::string w; words >> w;) {
+      const auto eq = w.find('=');
+      if (eq == std::string::npos) return fail("segment wants key=value words, not " + w), Step::failed;
+      const std::string key = w.substr(0, eq), value = w.substr(eq + 1);
+      if (key == "mode") flags.mode = value;
+      else if (key == "k") flags.k = std::atof(value.c_str());
+      else if (key == "min") flags.min_size = static_cast<std::uint32_t>(std::atol(value.c_str()));
+      else if (key == "gamma") flags.gamma = std::atof(value.c_str());
+      else return fail("segment: unknown field " + key), Step::failed;
+    }
+    frame_.CallAfter([this, flags] { frame_.start_segmentation(flags); });
+    return Step::next;
+  }
+  if (command == "focus-label-search") {
+    frame_.labels().focus_search();
+    return Step::next;
+  }
+  if (command == "search-labels") {
+    frame_.labels().set_search(arg);
+    return Step::next;
+  }
+  if (command == "expect-first-label") {
+    const auto& shown = frame_.labels().shown();
+    const model::Label* first = shown.empty() ? nullptr : frame_.session().document().label(shown.front());
+    return waiting(first && first->name == arg, "the label list to start with " + arg);
+  }
+  if (command == "expect-tool") {  // merge|extract|split|navigate
+    const auto tool = view.tool();
+    const std::string have = tool ? ops::tool_name(*tool) : "Navigate";
+    std::string want = arg;
+    if (!want.empty()) want[0] = static_cast<char>(std::toupper(static_cast<unsigned char>(want[0])));
+    return waiting(have == want, "the " + arg + " tool (have " + have + ")");
   }
   if (command == "click-stroke-start") {
     switch (phase_++) {
@@ -195,7 +278,7 @@ SelfTest::Step SelfTest::run(const std::string& line) {
   }
   if (command == "history-activate") {
     HistoryPanel& history = frame_.history();
-    const long row = std::atol(arg.c_str()) - 1;
+    const long row = std::atol(arg.c_str());
     if (row < 0 || row >= history.GetItemCount()) return waiting(false, "history row " + arg);
     switch (phase_++) {
       case 0: history.EnsureVisible(row); return Step::again;  // scrolls: positions next tick
@@ -203,7 +286,7 @@ SelfTest::Step SelfTest::run(const std::string& line) {
         wxRect rect;
         if (!history.GetItemRect(row, rect)) return fail("history row " + arg + " has no place on screen"), Step::failed;
         const wxPoint at = history.ClientToScreen(wxPoint(rect.x + rect.width / 2, rect.y + rect.height / 2));
-        std::fprintf(stderr, "self-test: history row %ld at (%d, %d) of a %dx%d list\n", row + 1, at.x, at.y,
+        std::fprintf(stderr, "self-test: history row %ld at (%d, %d) of a %dx%d list\n", row, at.x, at.y,
                      history.GetClientSize().x, history.GetClientSize().y);
         sim_.MouseMove(at);
         return Step::again;

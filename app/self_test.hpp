@@ -10,9 +10,22 @@
 //   stroke shift                 drag across one region boundary near the view's centre (merge)
 //   stroke alt|ctrl              drag inside one region, over some of its supervertices (extract,
 //                                split)
+//   stroke tool                  the same with no modifier, for the tool on (key m, e or s)
+//   stroke HOW hold              the same, stopping before the button is released
+//   release                      release a held stroke
+//   print-preview                print what the held stroke's preview shows (regions, supervertices)
+//   create-label NAME            as New… in the Labels panel (the label takes a free key)
+//   pin-label N NAME             pin the label NAME to key N (as Key… does)
+//   expect-key N NAME            the label bar's key N reads "N NAME"
+//   segment mode=M k=K min=N gamma=G  segment with these fields of Tools ▸ Segment automatically…
+//                                (any subset; the rest keep the mode's defaults)
+//   focus-label-search           the keyboard focus in the label search box
+//   search-labels TEXT           type TEXT into the label search (as the user would)
+//   expect-first-label NAME      the label list starts with NAME
+//   expect-tool merge|extract|split|navigate
 //   click-stroke-start           click where the last stroke started (picks that region)
-//   key SPEC                     a key press: "1", "ctrl+z", "ctrl+shift+z", "ctrl+y", "ctrl+s"
-//   history-activate N           double-click row N (1-based, as the "#" column shows) of the
+//   key SPEC                     a key press: "1", "m", "escape", "ctrl+z", "ctrl+shift+z", "ctrl+y", "ctrl+s"
+//   history-activate N           double-click row N (from 0, as the "#" column and `scenemark log` show) of the
 //                                History panel
 //   load-labels PATH             load a label table (as Labels ▸ Load label table does, without
 //                                the file dialog)
@@ -79,6 +92,7 @@ class SelfTest : public wxEvtHandler {
   wxSize last_view_size_;
   int stable_ticks_ = 0;  // ticks the view's size has stayed the same
   wxPoint stroke_from_, stroke_to_;
+  int held_modifier_ = 0;  // of a held stroke (stroke … hold), released by `release`
   std::vector<std::string> errors_seen_;
   int exit_code_ = 0;
   bool finished_ = false, in_tick_ = false;

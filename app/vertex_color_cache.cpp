@@ -25,7 +25,12 @@ std::vector<VertexRange> VertexColorCache::update(const model::Document& doc, op
   // In the modes where a vertex takes its supervertex's colour, a change of regions or labels
   // is found among the supervertices (thousands), and only their vertices are touched: a merge
   // at 1.5M vertices costs the merged regions' vertices, not a pass over the scene.
-  auto fresh_sv = ops::supervertex_colors(doc, by);
+  if (doc.segmentation() && doc.segmentation() != adjacency_of_) {
+    adjacency_ = ops::supervertex_adjacency(doc.mesh(), *doc.segmentation());
+    adjacency_of_ = doc.segmentation();
+  }
+  const ops::SupervertexAdjacency* adjacency = doc.segmentation() ? &adjacency_ : nullptr;
+  auto fresh_sv = ops::supervertex_colors(doc, by, adjacency);
   const bool same_hierarchy = by == by_ && !fresh_sv.empty() && fresh_sv.size() == sv_colors_.size() &&
                               colors_.size() == doc.mesh().vertex_count() && doc.segmentation() == segmentation_;
   if (same_hierarchy) {
@@ -41,7 +46,7 @@ std::vector<VertexRange> VertexColorCache::update(const model::Document& doc, op
     sv_colors_ = std::move(fresh_sv);
     return runs_of(changed, gap);
   }
-  auto fresh = ops::vertex_colors(doc, by);
+  auto fresh = ops::vertex_colors(doc, by, adjacency);
   std::vector<VertexRange> runs;
   if (fresh.size() != colors_.size() || by != by_) {
     if (!fresh.empty()) runs.push_back({0, fresh.size()});

@@ -26,6 +26,7 @@ class VertexColorCache {
     colors_.clear();
     sv_colors_.clear();
     segmentation_ = nullptr;
+    adjacency_of_ = nullptr;
   }
 
  private:
@@ -33,6 +34,9 @@ class VertexColorCache {
   std::vector<model::Rgb8> sv_colors_;  // per supervertex, in the modes that colour by it
   std::shared_ptr<const model::Segmentation> segmentation_;  // the hierarchy sv_colors_ belong to (held: no reuse of its address)
   ops::ColorBy by_ = ops::ColorBy::rgb;
+  // The region palette's supervertex adjacency (REF-54), computed once per segmentation.
+  ops::SupervertexAdjacency adjacency_;
+  std::shared_ptr<const model::Segmentation> adjacency_of_;
 };
 
 }  // namespace sm::app

@@ -2,7 +2,7 @@
 
 #include <charconv>
 
-#include "ops/scannet_categories.hpp"
+#include "ops/label_set.hpp"
 
 namespace sm::format {
 
@@ -21,10 +21,10 @@ std::string encode_ids(std::uint64_t segmentation_hash, const std::vector<std::i
 
 }  // namespace
 
-model::Rgb8 import_color(std::optional<int> nyu40_id) {
-  if (!nyu40_id || *nyu40_id == 0) return {128, 128, 128};
-  const auto c = ops::nyu40_color(*nyu40_id);
-  return {c[0], c[1], c[2]};
+model::Rgb8 import_color(const std::string& name, std::optional<int> nyu40_id) {
+  // REF-53: a label without a class gets its name's colour, never the grey of unlabelled surface.
+  if (nyu40_id && *nyu40_id == 0) nyu40_id.reset();
+  return ops::default_label_color(name, nyu40_id);
 }
 
 Status record_annotation(ops::ChangeBuilder& b, ImportedAnnotation annotation) {
@@ -34,7 +34,7 @@ Status record_annotation(ops::ChangeBuilder& b, ImportedAnnotation annotation) {
 
   std::vector<model::LabelId> label_ids;
   for (auto& label : annotation.labels) {
-    auto id = b.create_label(label.name, import_color(label.nyu40_id), label.nyu40_id, label.scannet_id);
+    auto id = b.create_label(label.name, import_color(label.name, label.nyu40_id), label.nyu40_id, label.scannet_id);
     if (!id) return id.error().within("label '" + label.name + "'");
     label_ids.push_back(*id);
   }

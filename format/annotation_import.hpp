@@ -55,6 +55,6 @@ Status record_annotation(ops::ChangeBuilder& b, ImportedAnnotation annotation);
 std::optional<std::vector<std::int64_t>> kept_source_ids(const model::Document& doc, const std::string& key);
 
 // The colour a label gets on import: the NYU40 palette colour of its class, else mid grey.
-model::Rgb8 import_color(std::optional<int> nyu40_id);
+model::Rgb8 import_color(const std::string& name, std::optional<int> nyu40_id);
 
 }  // namespace sm::format

@@ -22,6 +22,8 @@ add_library(sm_ops STATIC
   op.cpp
   refine.cpp
   refine_commands.cpp
+  region_palette.cpp
+  stroke_command.cpp
   reconstruct.cpp
   correspondences.cpp
   region_table.cpp

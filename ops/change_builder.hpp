@@ -24,6 +24,12 @@ class ChangeBuilder {
   const Uuid& change_id() const { return change_id_; }
   bool empty() const { return ops_.empty(); }
 
+  // OP-30: a command names its change once it knows what it touched ("Merge 2 regions", not the
+  // "Merge regions" it could say before resolving the stroke). History::edit records this title
+  // instead of the one it was given, checked by CHG-5 like any other.
+  void name(std::string title) { title_ = std::move(title); }
+  const std::optional<std::string>& title() const { return title_; }
+
   // Adds a fully formed op (validated, then applied).
   Status add(Op op);
 
@@ -76,6 +82,7 @@ class ChangeBuilder {
   std::uint32_t next_ordinal_ = 0;
   std::vector<Op> ops_;
   bool finished_ = false;
+  std::optional<std::string> title_;
 };
 
 }  // namespace sm::ops

@@ -60,9 +60,17 @@ Result<const Change*> History::edit(const ChangeMeta& meta, const std::function<
     builder.rollback();
     return status.error();
   }
+  ChangeMeta named = meta;
+  if (builder.title()) {  // OP-30: the title the command gave once it knew what it touched
+    named.title = *builder.title();
+    if (Status s = check_change_text(named.author, named.title, named.gesture); !s) {
+      builder.rollback();
+      return s.error();
+    }
+  }
   std::vector<Op> ops = builder.finish();
   if (ops.empty()) return static_cast<const Change*>(nullptr);
-  record(make_change(meta, id, std::move(ops)));
+  record(make_change(named, id, std::move(ops)));
   return &changes_.back();
 }
 

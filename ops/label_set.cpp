@@ -45,7 +45,15 @@ Result<LabelImport> import_labels(ChangeBuilder& b, std::span<const LabelSpec> s
     const LabelId id = existing->id;
     bool changed = false;
     if (spec.has_classes && (existing->nyu40_id != spec.nyu40_id || existing->scannet_id != spec.scannet_id)) {
+      // REF-52: a colour the label had only by default (its old class's, its name's, or the
+      // grey older imports gave a label without a class) follows the new class; a colour someone
+      // chose stays.
+      const model::Rgb8 old = existing->color;
+      const bool by_default = old == default_label_color(spec.name, existing->nyu40_id) ||
+                              old == default_label_color(spec.name, std::nullopt) || old == model::Rgb8{128, 128, 128};
       SM_TRY(b.set_label_classes(id, spec.nyu40_id, spec.scannet_id));
+      if (!spec.color && by_default && old != default_label_color(spec.name, spec.nyu40_id))
+        SM_TRY(b.recolor_label(id, default_label_color(spec.name, spec.nyu40_id)));
       changed = true;
     }
     if (spec.color && b.document().label(id)->color != *spec.color) {

@@ -9,6 +9,10 @@ namespace {
 
 std::string hex(RegionId id) { return model::id_to_hex(raw(id)); }
 
+std::string counted(std::size_t n, const char* one, const char* many) {
+  return std::to_string(n) + " " + (n == 1 ? one : many);
+}
+
 std::string hex_list(const std::vector<RegionId>& ids) {
   std::string out;
   for (const auto id : ids) out += (out.empty() ? "" : ", ") + hex(id);
@@ -37,6 +41,7 @@ EditCommand merge_command(RegionChoice choice) {
             if (!regions) return regions.error();
             auto target = merge_regions(b, *regions);
             if (!target) return target.error();
+            b.name("Merge " + counted(regions->size(), "region", "regions"));  // OP-30
             return "merged " + hex_list(*regions) + " into " + hex(*target);
           }};
 }
@@ -54,7 +59,8 @@ EditCommand extract_command(std::vector<model::SupervertexIndex> supervertices, 
                                   : b.document().region_of(chosen[0]);
             auto id = extract_supervertices(b, chosen);
             if (!id) return id.error();
-            return "extracted " + std::to_string(chosen.size()) + " supervertices of " + hex(from) + " as " + hex(*id);
+            b.name("Extract " + counted(chosen.size(), "supervertex", "supervertices"));  // OP-30
+            return "extracted " + counted(chosen.size(), "supervertex", "supervertices") + " of " + hex(from) + " as " + hex(*id);
           }};
 }
 
@@ -95,6 +101,7 @@ EditCommand label_command(RegionChoice choice, std::string label, std::optional<
               auto found = find_label(b.document(), label);
               if (!found) return found.error();
               id = *found;
+              b.name("Label " + b.document().label(id)->name);  // OP-30: by its name, whether given by name or id
             }
             for (const auto r : *regions) SM_TRY(label_region(b, r, id, note));
             return (clear ? "cleared the label of " : "labelled ") + hex_list(*regions) + (clear ? "" : " " + label);

@@ -52,7 +52,7 @@ model::Rgb8 id_color(std::uint64_t id) {
   return hsv(hue, sat, val);
 }
 
-std::vector<model::Rgb8> vertex_colors(const model::Document& doc, ColorBy by) {
+std::vector<model::Rgb8> vertex_colors(const model::Document& doc, ColorBy by, const SupervertexAdjacency* adjacency) {
   const model::Mesh& mesh = doc.mesh();
   std::vector<model::Rgb8> out(mesh.vertex_count(), kGrey);
   if (by == ColorBy::rgb) {
@@ -62,19 +62,27 @@ std::vector<model::Rgb8> vertex_colors(const model::Document& doc, ColorBy by) {
   if (!doc.is_segmented()) return out;
   const auto& seg = *doc.segmentation();
   // Colour per supervertex first (S entries), then spread to vertices.
-  const std::vector<model::Rgb8> per_sv = supervertex_colors(doc, by);
+  const std::vector<model::Rgb8> per_sv = supervertex_colors(doc, by, adjacency);
   for (std::size_t v = 0; v < out.size(); ++v) out[v] = per_sv[seg.supervertex_of(static_cast<model::VertexIndex>(v))];
   return out;
 }
 
-std::vector<model::Rgb8> supervertex_colors(const model::Document& doc, ColorBy by) {
+std::vector<model::Rgb8> supervertex_colors(const model::Document& doc, ColorBy by, const SupervertexAdjacency* adjacency) {
   if (by == ColorBy::rgb || !doc.is_segmented()) return {};
   std::vector<model::Rgb8> per_sv(doc.supervertex_count(), kGrey);
+  std::unordered_map<model::RegionId, model::Rgb8> palette;
+  if (by == ColorBy::region) {
+    if (adjacency) {
+      palette = region_palette(doc, *adjacency);
+    } else {
+      palette = region_palette(doc, supervertex_adjacency(doc.mesh(), *doc.segmentation()));
+    }
+  }
   for (model::SupervertexIndex s = 0; s < per_sv.size(); ++s) {
     const model::RegionId r = doc.region_of(s);
     switch (by) {
       case ColorBy::supervertex: per_sv[s] = id_color(s + 1); break;
-      case ColorBy::region: per_sv[s] = id_color(raw(r)); break;
+      case ColorBy::region: per_sv[s] = palette.at(r); break;
       case ColorBy::label: {
         const model::Label* l = doc.label(doc.region(r)->annotation.label);
         if (l) per_sv[s] = l->color;

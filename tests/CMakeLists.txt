@@ -32,6 +32,9 @@ sm_test_suite(sm_ops_tests
   ops/test_history_points.cpp
   ops/test_generate.cpp
   ops/test_refine.cpp
+  ops/test_stroke_command.cpp
+  ops/test_label_colors.cpp
+  ops/test_region_palette.cpp
   ops/test_void_evaluation.cpp
   ops/test_merge.cpp
   ops/test_region_lookup.cpp
@@ -96,7 +99,8 @@ target_link_libraries(sm_algorithms_tests PRIVATE sm_algorithms sm_format nlohma
 
 # The app's pieces that need no window (tests/app/test_vertex_color_cache.cpp), built from the
 # app's own sources.
-sm_test_suite(sm_app_unit_tests app/test_vertex_color_cache.cpp ${PROJECT_SOURCE_DIR}/app/vertex_color_cache.cpp)
+sm_test_suite(sm_app_unit_tests app/test_vertex_color_cache.cpp app/test_label_keys.cpp
+              ${PROJECT_SOURCE_DIR}/app/vertex_color_cache.cpp ${PROJECT_SOURCE_DIR}/app/label_keys.cpp)
 target_link_libraries(sm_app_unit_tests PRIVATE sm_ops)
 
 # The desktop app under Xvfb (tests/app): real input events, then the documents it leaves.
@@ -107,7 +111,7 @@ if(SM_BUILD_APP)
   # Alone: an input-event test whose app starves for CPU beside another suite misses its
   # deadlines (APP-1 failed that way under ctest -j2, and passes alone).
   set(SM_SUITE_PROPERTIES RUN_SERIAL TRUE)
-  sm_test_suite(sm_app_tests app/test_app.cpp app/test_app_panels.cpp)
+  sm_test_suite(sm_app_tests app/test_app.cpp app/test_app_panels.cpp app/test_app_annotator.cpp)
   unset(SM_SUITE_PROPERTIES)
   target_link_libraries(sm_app_tests PRIVATE sm_format sm_app_test_support)
   target_compile_definitions(sm_app_tests PRIVATE SM_CLI_PATH="$<TARGET_FILE:scenemark>"

@@ -10,60 +10,21 @@
 #include "format/document_store.hpp"
 #include "format/image_io.hpp"
 #include "ops/vertex_colors.hpp"
+#include "tests/app/app_fixture.hpp"
 #include "tests/app/virtual_display.hpp"
 #include "tests/support/run_command.hpp"
 #include "tests/support/temp_dir.hpp"
 
 using namespace sm;
 using namespace std::chrono_literals;
+using testing::AppRun;
+using testing::kAppDeadline;
+using testing::Scene;
 
 namespace {
 
-// Longer than the self-test's own timeout (SelfTest::kTimeoutSeconds): a run that is merely slow
-// (a loaded machine) finishes and reports its own failure; a passing run never waits for this.
-constexpr auto kAppDeadline = 120s;
-
-// A generated, segmented room with two frames (20k vertices: quick under llvmpipe) and three
-// labels (the generator leaves the label set empty).
-struct Scene {
-  testing::TempDir dir;
-  std::filesystem::path doc = dir.path() / "scene.smk";
-  Scene() {
-    auto g = testing::run_command(SM_CLI_PATH, {"--quiet", "generate", "--seed", "2", "--vertices", "20000", "--frames", "2",
-                                                "-o", dir.path().string()});
-    REQUIRE_MESSAGE(g.exit_code == 0, g.err);
-    auto s = testing::run_command(SM_CLI_PATH, {"--quiet", "segment", doc.string()});
-    REQUIRE_MESSAGE(s.exit_code == 0, s.err);
-    for (const char* label : {"chair", "table", "wall"}) {
-      auto l = testing::run_command(SM_CLI_PATH, {"--quiet", "labels", "create", doc.string(), label});
-      REQUIRE_MESSAGE(l.exit_code == 0, l.err);
-    }
-    // Fold the CLI's journal into the file, so the app's journal holds the app's changes only.
-    auto store = format::DocumentStore::open(doc, format::OpenMode::write);
-    REQUIRE(store.has_value());
-    REQUIRE(store->save().ok());
-  }
-  format::DocumentStore open() const {
-    auto store = format::DocumentStore::open(doc, format::OpenMode::read);
-    REQUIRE_MESSAGE(store.has_value(), store.error().what());
-    return std::move(*store);
-  }
-  std::filesystem::path script(const std::string& text) const {
-    const auto path = dir.path() / "script.txt";
-    std::ofstream(path) << text;
-    return path;
-  }
-};
-
-struct AppRun {
-  testing::VirtualDisplay display;
-  std::unique_ptr<testing::Child> app;
-  AppRun(const std::vector<std::string>& args, const std::filesystem::path& log) {
-    app = std::make_unique<testing::Child>(SM_APP_PATH, args, testing::gui_environment(display), log);
-  }
-};
-
-// The first label in the label panel's order (names sorted): what key 1 assigns.
+// The first label by name: what key 1 assigns (a document of at most nine labels fills the free
+// keys alphabetically, APP-31, and a test's settings start empty).
 std::string first_label(const model::Document& doc) {
   std::set<std::string> names;
   for (const auto& [id, l] : doc.labels()) names.insert(l.name);
@@ -258,7 +219,7 @@ TEST_CASE("APP-6: a double-click in the History panel goes back two changes and 
   const std::size_t labelled_before = labelled_regions(before.history().current(), label);
   const std::string last_cli_title = before.history().changes().back().title;
   const auto n = [&](std::size_t k) { return std::to_string(changes + k); };
-  // Rows are 1-based: row `changes` is the last change before the app's, row changes + 2 the label.
+  // Rows count from 0 (APP-36): row `changes` − 1 is the last change before the app's, row changes + 1 the label.
   const auto script = scene.script(
       "expect-changes " + n(0) + "\n"
       "expect-view-ready\n"
@@ -268,10 +229,10 @@ TEST_CASE("APP-6: a double-click in the History panel goes back two changes and 
       "expect-selected\n"
       "key 1\n"
       "expect-changes " + n(2) + "\n"
-      "history-activate " + n(0) + "\n"
+      "history-activate " + std::to_string(changes - 1) + "\n"
       "expect-changes " + n(4) + "\n"
       "expect-undo " + last_cli_title + "\n"
-      "history-activate " + n(2) + "\n"
+      "history-activate " + n(1) + "\n"
       "expect-changes " + n(6) + "\n"
       "expect-undo Label " + label + "\n"
       "key ctrl+s\n"

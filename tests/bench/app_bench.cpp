@@ -1,6 +1,7 @@
 // app_bench: the desktop app under Xvfb + llvmpipe on a generated scene (1.5M vertices; --quick:
 // 200k): start and open, redraw while navigating (coarse level) and still (full detail), and
-// the view's update after a merge. Targets from issue 9: ≤ 2 s, ≤ 100 ms, ≤ 50 ms. Every figure
+// the view's update after a merge, and the stroke preview's update per mouse event while dragging.
+// Targets from issue 9: ≤ 2 s, ≤ 100 ms, ≤ 50 ms; issue 25: preview ≤ 16 ms. Every figure
 // is the median over several launches; the baseline is the app started without a document.
 // Usage: app_bench [--quick] [--keep DIR]   (DIR keeps the generated scene between runs)
 #include <algorithm>
@@ -102,6 +103,14 @@ int main(int argc, char** argv) {
   report.figure("redraw_moving_" + scale, m["redraw_moving"] * 1e3, "ms", 100.0);
   report.figure("redraw_moving_max_" + scale, m["redraw_moving_max"] * 1e3, "ms");
   report.figure("redraw_still_" + scale, m["redraw_still"] * 1e3, "ms");
+  // APP-35: a preview that touched nothing was not measured.
+  if (m["stroke_preview_regions"] < 2) {
+    std::printf("STROKE PREVIEW NOT MEASURED: the stroke across the view touched fewer than two regions\n");
+    return 1;
+  }
+  report.figure("stroke_preview_update_" + scale, m["stroke_preview_update"] * 1e3, "ms", 16.0);
+  report.figure("stroke_preview_update_max_" + scale, m["stroke_preview_update_max"] * 1e3, "ms");
+  report.figure("stroke_preview_regions_" + scale, m["stroke_preview_regions"], "count");
   // A merge that did not happen must not read as a fast one.
   if (!runs.contains("merge_view_total") || m["merge_recoloured_vertices"] == 0) {
     std::printf("MERGE NOT MEASURED: the app reported no merge (no region changed colour)\n");

@@ -41,4 +41,4 @@ def test_the_examples_run_as_written(room, tmp_path, monkeypatch, capsys):
     points, ids = names["Points"](["room.smk"], {"chair": 0, "table": 1})[0]
     assert points.shape == (len(xyz), 6) and ids.shape == (len(xyz),) and set(np.unique(ids)) <= {-1, 0, 1}
     out = capsys.readouterr().out
-    assert "Merge regions" in out
+    assert "Merge 2 regions" in out
