@@ -42,6 +42,15 @@ SceneView::SceneView(wxWindow* parent, const DocumentSession& session, SceneView
                     wxEVT_MOTION, wxEVT_LEAVE_WINDOW})
     Bind(type, &SceneView::on_mouse, this);
   Bind(wxEVT_TIMER, &SceneView::on_settle, this, settle_.GetId());
+  // Esc while the button is held: the pointer grab of a drag can keep the key from the frame's
+  // hook (APP-30), so the view cancels its own stroke too.
+  Bind(wxEVT_KEY_DOWN, [this](wxKeyEvent& e) {
+    if (e.GetKeyCode() == WXK_ESCAPE && cancel_stroke()) {
+      if (events_.status) events_.status("Stroke cancelled: nothing recorded");
+      return;
+    }
+    e.Skip();
+  });
   // Painting the background ourselves avoids flicker (GTK would clear it first).
   SetBackgroundStyle(wxBG_STYLE_PAINT);
 }

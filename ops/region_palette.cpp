@@ -18,7 +18,7 @@ double distance(const model::Rgb8& a, const model::Rgb8& b) {
 model::Rgb8 candidate(model::RegionId region, std::uint64_t k) {
   return k == 0 ? id_color(raw(region)) : id_color(raw(region) ^ (k * 0x9e3779b97f4a7c15ull));
 }
-constexpr std::uint64_t kCandidates = 12;
+constexpr std::uint64_t kCandidates = 32;
 }  // namespace
 
 SupervertexAdjacency supervertex_adjacency(const model::Mesh& mesh, const model::Segmentation& segmentation) {

@@ -54,13 +54,13 @@ Result<const ops::Change*> run(ops::History& h, const ops::EditCommand& command)
 TEST_CASE("REF-51: a merge stroke's preview is the set of regions its change merges, titled by their number (OP-30)") {
   auto h = grid();
   const model::Document before = h.current();
-  const ops::VertexStroke stroke{stroke_over(before, 3)};
+  const ops::VertexStroke stroke{stroke_over(before, 2)};
   auto touch = ops::stroke_touch(before, ops::StrokeTool::merge, stroke);
   REQUIRE(touch);
-  CHECK(touch->regions.size() == 3);
+  CHECK(touch->regions.size() == 2);
   auto done = run(h, ops::stroke_command(ops::StrokeTool::merge, stroke));
   REQUIRE(done);
-  CHECK((*done)->title == "Merge 3 regions");
+  CHECK((*done)->title == "Merge 2 regions");
   CHECK(changed_regions(before, h.current()) == std::set<model::RegionId>(touch->regions.begin(), touch->regions.end()));
 }
 
