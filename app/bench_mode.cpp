@@ -66,19 +66,21 @@ void run_bench(MainFrame& frame, const std::string& out_path, long long launch_n
     std::vector<wxPoint> points{wxPoint(size.x / 4, size.y / 2)};
     view.begin_stroke_for_bench(StrokeTool::merge, points);
     view.update_preview();
-    std::vector<double> steps;
+    std::vector<double> steps, frames;
     for (int x = size.x / 4 + 12; x < 3 * size.x / 4; x += 12) {
       points.emplace_back(x, size.y / 2 + (x / 12) % 3);
       view.begin_stroke_for_bench(StrokeTool::merge, points);
       const auto start = std::chrono::steady_clock::now();
       view.update_preview();
       steps.push_back(seconds_since(start));
+      frames.push_back(steps.back() + view.draw_now(true).seconds);  // + the coarse redraw it asks for
     }
     std::fprintf(out, "stroke_preview_regions %zu count\n", view.preview().regions.size());
     std::fprintf(out, "stroke_preview_steps %zu count\n", steps.size());
     if (!steps.empty()) {
       std::fprintf(out, "stroke_preview_update %.6f s\n", median(steps));
       std::fprintf(out, "stroke_preview_update_max %.6f s\n", *std::max_element(steps.begin(), steps.end()));
+      std::fprintf(out, "stroke_preview_frame %.6f s\n", median(frames));
     }
     view.cancel_stroke();
   }

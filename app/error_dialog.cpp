@@ -19,6 +19,10 @@ wxDialog* open_dialog = nullptr;  // the one being shown (modal: at most one at 
 
 bool error_dialog_open() { return open_dialog != nullptr; }
 
+void dismiss_error_dialog() {
+  if (open_dialog && open_dialog->IsModal()) open_dialog->EndModal(wxID_CANCEL);
+}
+
 bool error_dialog_has_focus() {
   if (!open_dialog || !open_dialog->IsShownOnScreen()) return false;
   for (wxWindow* w = wxWindow::FindFocus(); w; w = w->GetParent())

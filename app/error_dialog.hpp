@@ -19,6 +19,8 @@ void set_error_observer(std::function<void(const std::string& text)> observer);
 // Whether an error dialog is open, and whether it is on screen with the keyboard focus (a key
 // pressed before that would go to the window behind it).
 bool error_dialog_open();
+// Ends the open error dialog's modal loop (as Cancel would); its show_error call then returns.
+void dismiss_error_dialog();
 bool error_dialog_has_focus();
 
 }  // namespace sm::app

@@ -390,6 +390,14 @@ void MainFrame::segmentation_done(Result<ops::Change> change) {
 }
 
 void MainFrame::on_close(wxCloseEvent& event) {
+  // An error dialog lives on the stack of the show_error call waiting in its modal loop, as a
+  // child of this window: destroying the window now would free it from under that call (the
+  // self-test's `free(): invalid pointer`). End the dialog, and close once its call has returned.
+  if (error_dialog_open()) {
+    dismiss_error_dialog();
+    CallAfter([this] { Close(true); });
+    return;
+  }
   if (segmenting() && event.CanVeto()) {
     status("Waiting for the segmentation to finish …");
   }

@@ -298,7 +298,9 @@ void SceneView::show_regions(const std::vector<model::RegionId>& regions) {
 void SceneView::on_paint(wxPaintEvent&) {
   wxPaintDC dc(this);  // required by wx even when OpenGL draws everything
   if (!make_current()) return;
-  renderer_->draw(request(navigating_));
+  // While a stroke is drawn the preview changes at every mouse event: the coarse level keeps up
+  // with the hand (full detail again once the stroke is released or cancelled).
+  renderer_->draw(request(navigating_ || drag_ == Drag::stroke));
   SwapBuffers();
 }
 

@@ -344,6 +344,7 @@ SelfTest::Step SelfTest::run(const std::string& line) {
     if (seconds_since(enter_sent_) > 3) phase_ = 1;  // the key went astray: press it again
     return waiting(false, "the error dialog to close");
   }
+  if (command == "expect-dialog") return waiting(error_dialog_open(), "an error dialog");
   if (command == "expect-no-dialog") return waiting(!error_dialog_open(), "the error dialog to close");
   if (command == "color-by") {
     auto by = ops::parse_color_by(arg);

@@ -206,3 +206,21 @@ TEST_CASE("APP-40: the segmentation's parameters from the app give the change th
   CHECK(app_store->history().current().region_count() == cli_store->history().current().region_count());
   CHECK(app_store->history().current().supervertex_count() == cli_store->history().current().supervertex_count());
 }
+
+TEST_CASE("APP-4: a self-test step that fails while an error dialog waits ends the app cleanly (exit 1, no abort)") {
+  testing::TempDir dir;
+  const auto bad_doc = dir.path() / "broken.smk";
+  std::ofstream(bad_doc) << "SMK? this is not a scenemark document";
+  const auto script = dir.path() / "script.txt";
+  std::ofstream(script) << "expect-dialog\nstroke bogus\n";  // fails at once, the dialog still open
+  testing::VirtualDisplay display;
+  testing::Child app(SM_APP_PATH, {bad_doc.string(), "--self-test", script.string()}, testing::gui_environment(display),
+                     dir.path() / "app.log");
+  const auto outcome = app.wait(kAppDeadline);
+  INFO(outcome.err);
+  CHECK(outcome.finished);
+  CHECK(outcome.signal == 0);
+  CHECK(outcome.exit_code == 1);
+  CHECK(outcome.err.find("FAILED") != std::string::npos);
+  CHECK(outcome.err.find("invalid pointer") == std::string::npos);
+}

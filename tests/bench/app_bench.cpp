@@ -111,6 +111,8 @@ int main(int argc, char** argv) {
   report.figure("stroke_preview_update_" + scale, m["stroke_preview_update"] * 1e3, "ms", 16.0);
   report.figure("stroke_preview_update_max_" + scale, m["stroke_preview_update_max"] * 1e3, "ms");
   report.figure("stroke_preview_regions_" + scale, m["stroke_preview_regions"], "count");
+  // The update and the coarse redraw it triggers (the redraw is the renderer's: redraw_moving).
+  report.figure("stroke_preview_frame_" + scale, m["stroke_preview_frame"] * 1e3, "ms");
   // A merge that did not happen must not read as a fast one.
   if (!runs.contains("merge_view_total") || m["merge_recoloured_vertices"] == 0) {
     std::printf("MERGE NOT MEASURED: the app reported no merge (no region changed colour)\n");
