@@ -207,7 +207,7 @@ TEST_CASE("APP-40: the segmentation's parameters from the app give the change th
   CHECK(app_store->history().current().supervertex_count() == cli_store->history().current().supervertex_count());
 }
 
-TEST_CASE("APP-4: a self-test step that fails while an error dialog waits ends the app cleanly (exit 1, no abort)") {
+TEST_CASE("APP-41: a self-test step that fails while an error dialog waits ends the app cleanly (exit 1, no abort)") {
   testing::TempDir dir;
   const auto bad_doc = dir.path() / "broken.smk";
   std::ofstream(bad_doc) << "SMK? this is not a scenemark document";
