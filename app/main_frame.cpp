@@ -82,6 +82,8 @@ MainFrame::MainFrame(wxSize size) : wxFrame(nullptr, wxID_ANY, "scenemark", wxDe
   search_ = new SearchPanel(tabs_, session_, std::move(search_hooks));
   tabs_->AddPage(frames_, "Frame");
   tabs_->AddPage(search_, "Search");
+  warnings_ = new WarningsPanel(tabs_);
+  tabs_->AddPage(warnings_, "Warnings");
   tabs_box->Add(tabs_, 1, wxEXPAND);
   column->Add(tabs_box, 3, wxEXPAND | wxALL, 3);
   side->SetSizer(column);
@@ -172,7 +174,10 @@ void MainFrame::opened() {
 
 void MainFrame::report_import_warnings() {
   const auto& warnings = session_.import_warnings();
+  warnings_->show(warnings);
+  tabs_->SetPageText(2, wxString::Format("Warnings (%zu)", warnings.size()));
   if (warnings.empty()) return;
+  tabs_->SetSelection(2);  // APP-42: shown, not only counted
   // Warnings are about the data, not failures: the status bar says how many, stderr lists them.
   for (const auto& w : warnings) std::fprintf(stderr, "scenemark-app: warning: %s\n", w.c_str());
   status("Imported " + session_.path().filename().string() + " with " + std::to_string(warnings.size()) +

@@ -19,6 +19,7 @@
 #include "app/search_panel.hpp"
 #include "app/segment_task.hpp"
 #include "app/view_bar.hpp"
+#include "app/warnings_panel.hpp"
 #include "ops/command_requests.hpp"
 
 namespace sm::app {
@@ -60,6 +61,7 @@ class MainFrame : public wxFrame {
   SearchPanel& search() { return *search_; }
   HistoryPanel& history() { return *history_; }
   ViewBar& view_bar() { return *bar_; }
+  WarningsPanel& warnings() { return *warnings_; }
   void status(const std::string& text);
   // Unattended runs (self-test, bench) also print the status line to stderr, for their logs.
   void echo_status(bool on) { echo_status_ = on; }
@@ -87,6 +89,7 @@ class MainFrame : public wxFrame {
   DocumentSession session_;
   SceneView* view_ = nullptr;
   ViewBar* bar_ = nullptr;
+  WarningsPanel* warnings_ = nullptr;
   LabelPanel* labels_ = nullptr;
   HistoryPanel* history_ = nullptr;
   FramePanel* frames_ = nullptr;

@@ -344,6 +344,11 @@ SelfTest::Step SelfTest::run(const std::string& line) {
     if (seconds_since(enter_sent_) > 3) phase_ = 1;  // the key went astray: press it again
     return waiting(false, "the error dialog to close");
   }
+  if (command == "expect-warnings") {  // the Warnings tab lists N lines
+    const unsigned n = static_cast<unsigned>(std::atol(arg.c_str()));
+    const unsigned have = frame_.warnings().GetCount();
+    return waiting(have == n, std::to_string(n) + " lines in the Warnings tab (have " + std::to_string(have) + ")");
+  }
   if (command == "expect-dialog") return waiting(error_dialog_open(), "an error dialog");
   if (command == "expect-no-dialog") return waiting(!error_dialog_open(), "the error dialog to close");
   if (command == "color-by") {

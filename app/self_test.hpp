@@ -36,6 +36,7 @@
 //   expect-undo TEXT             the Edit menu's undo item reads "Undo TEXT…"
 //   expect-error TEXT            wait for an error dialog containing TEXT, press Enter on it once it
 //                                has the keyboard, and wait until it has closed
+//   expect-warnings N            the Warnings tab lists N import warnings
 //   expect-dialog                wait until an error dialog is open (and leave it open)
 //   expect-no-dialog             wait until no error dialog is open
 //   color-by rgb|supervertex|region|label

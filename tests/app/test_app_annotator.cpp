@@ -224,3 +224,33 @@ TEST_CASE("APP-41: a self-test step that fails while an error dialog waits ends 
   CHECK(outcome.err.find("FAILED") != std::string::npos);
   CHECK(outcome.err.find("invalid pointer") == std::string::npos);
 }
+
+TEST_CASE("APP-42: a scan's import warnings are listed in the Warnings tab") {
+  testing::TempDir dir;
+  auto g = testing::run_command(SM_CLI_PATH, {"--quiet", "generate", "--seed", "3", "--vertices", "20000", "--frames", "0",
+                                              "-o", (dir.path() / "gen").string()});
+  REQUIRE_MESSAGE(g.exit_code == 0, g.err);
+  const auto scan = dir.path() / "scan";
+  auto e = testing::run_command(SM_CLI_PATH, {"--quiet", "export", "scannet", (dir.path() / "gen" / "ground_truth.smk").string(),
+                                              "-o", scan.string()});
+  REQUIRE_MESSAGE(e.exit_code == 0, e.err);
+  // Every segGroup's objectId written as a string of digits: one warning each (FMT: read as an integer).
+  std::filesystem::path aggregation;
+  for (const auto& f : std::filesystem::directory_iterator(scan))
+    if (f.path().string().ends_with(".aggregation.json")) aggregation = f.path();
+  REQUIRE_FALSE(aggregation.empty());
+  const std::string text = read_text(aggregation);
+  const std::regex object_id(R"("objectId"\s*:\s*(\d+))");
+  const auto count = static_cast<std::size_t>(std::distance(std::sregex_iterator(text.begin(), text.end(), object_id), std::sregex_iterator()));
+  REQUIRE(count > 0);
+  std::ofstream(aggregation) << std::regex_replace(text, object_id, R"("objectId": "$1")");
+  const auto script = dir.path() / "script.txt";
+  std::ofstream(script) << "expect-changes 1\nexpect-warnings " << count << "\nquit\n";
+  testing::VirtualDisplay display;
+  testing::Child app(SM_APP_PATH, {scan.string(), "--self-test", script.string()}, testing::gui_environment(display),
+                     dir.path() / "app.log");
+  const auto outcome = app.wait(kAppDeadline);
+  INFO(outcome.err);
+  CHECK(outcome.finished);
+  CHECK(outcome.exit_code == 0);
+}
