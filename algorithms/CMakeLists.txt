@@ -27,6 +27,7 @@ add_library(sm_algorithms STATIC
   mrf_grouping.cpp
   nearest_vertex.cpp
   oce.cpp
+  fleiss_kappa.cpp
   segmentation_quality.cpp
   # -- object search --
   linear_assignment.cpp

@@ -16,6 +16,8 @@ add_executable(scenemark
   verb_import.cpp
   verb_info.cpp
   verb_labels.cpp
+  verb_merge.cpp
+  verb_vote.cpp
   verb_reconstruct.cpp
   verb_refine.cpp
   verb_render.cpp

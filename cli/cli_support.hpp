@@ -110,8 +110,5 @@ Verb add_labels(CLI::App& app, const GlobalOptions& options);
 Verb add_diff(CLI::App& app, const GlobalOptions& options);
 Verb add_blame(CLI::App& app, const GlobalOptions& options);
 Verb add_dataset(CLI::App& app, const GlobalOptions& options);  // cli/verb_dataset.cpp
-// merge OURS THEIRS -o OUT | merge BASE OURS THEIRS -o OUT (the region merge's verb, with -o).
-VerbResult merge_documents(const std::vector<std::string>& documents, const std::string& output, const std::string& prefer,
-                           bool force, bool json, const GlobalOptions& options);
 
 }  // namespace sm::cli

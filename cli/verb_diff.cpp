@@ -1,5 +1,5 @@
-// scenemark diff | blame, and merge of whole documents (merge … -o): two annotators' work side by
-// side and combined (spec/merge.md, spec/cli.md CLI-50 … CLI-53).
+// scenemark diff | blame: two annotators' work side by side and attributed (spec/merge.md,
+// spec/cli.md CLI-50 … CLI-53); merging whole documents is cli/verb_merge.cpp.
 #include <cstdio>
 #include <ctime>
 
@@ -10,7 +10,6 @@
 #include "format/report_json.hpp"
 #include "ops/blame.hpp"
 #include "ops/diff.hpp"
-#include "ops/merge_history.hpp"
 
 namespace sm::cli {
 
@@ -106,50 +105,6 @@ Verb add_blame(CLI::App& app, const GlobalOptions&) {
                           terminal_text(l.author).c_str(), terminal_text(l.title).c_str(), l.via_merge ? "  (via merge)" : "");
             return ok;
           }};
-}
-
-VerbResult merge_documents(const std::vector<std::string>& documents, const std::string& output, const std::string& prefer,
-                           bool force, bool json, const GlobalOptions& options) {
-  if (documents.size() != 2 && documents.size() != 3)
-    return report(Error(ErrorCode::invalid_argument, "merge -o takes OURS THEIRS or BASE OURS THEIRS"));
-  std::vector<format::DocumentStore> stores;
-  for (const auto& path : documents) {
-    auto s = open_document(path, format::OpenMode::read);
-    if (!s) return report(s.error());
-    stores.push_back(std::move(*s));
-  }
-  const bool with_base = documents.size() == 3;
-  const auto& ours = stores[with_base ? 1 : 0].history();
-  const auto& theirs = stores[with_base ? 2 : 1].history();
-  ops::MergeOptions merge_options;
-  if (prefer == "ours") merge_options.prefer = ops::Side::ours;
-  if (prefer == "theirs") merge_options.prefer = ops::Side::theirs;
-  const std::string theirs_name = documents.back();
-  auto merged = ops::merge_histories(ours, theirs, with_base ? &stores[0].history() : nullptr, merge_options,
-                                     change_meta(options, "Merge " + theirs_name));
-  if (!merged) return report(merged.error());
-  const auto& m = merged->merge;
-  if (m.merged) {
-    auto written = format::DocumentStore::create(output, std::move(*merged->history), force);
-    if (!written) return report(written.error());
-  }
-  if (json) {
-    std::printf("%s\n", format::to_json(*merged, output).c_str());
-  } else {
-    for (const auto& c : m.conflicts) {
-      std::printf("CONFLICT (%s) %s: base %s, ours %s, theirs %s\n", c.kind.c_str(), c.entity.c_str(), c.base.c_str(),
-                  c.ours.c_str(), c.theirs.c_str());
-    }
-    if (m.merged)
-      std::printf("%s: %zu changes from ours, %zu from theirs; %zu entities from ours, %zu from theirs%s -> %s\n",
-                  merged->up_to_date ? "up to date" : "merged", merged->ours_changes, merged->theirs_changes, m.from_ours,
-                  m.from_theirs, m.resolved ? (", " + std::to_string(m.conflicts.size()) + " conflicts resolved for " + prefer).c_str() : "",
-                  output.c_str());
-    else
-      std::printf("%zu conflicts: nothing written (resolve with --prefer ours|theirs)\n", m.conflicts.size());
-  }
-  if (!m.merged) std::fprintf(stderr, "scenemark: error: %zu conflicts; %s not written\n", m.conflicts.size(), output.c_str());
-  return m.merged ? ok : conflict;
 }
 
 }  // namespace sm::cli

@@ -71,6 +71,11 @@ Verb add_log(CLI::App& app, const GlobalOptions&) {
                           terminal_text(c.author).c_str(), terminal_text(c.title).c_str(),
                           c.gesture.empty() ? "" : (" [" + terminal_text(c.gesture) + "]").c_str(), ops,
                           ops == 1 ? "" : "s");
+              // HIST-40: who chose what for each conflict the merge resolved.
+              for (const auto& r : changes[c.index].resolutions)
+                std::printf("         resolved %.8s (%s) %s: %s%s, %s %s\n", r.conflict.c_str(), terminal_text(r.kind).c_str(),
+                            terminal_text(r.entity).c_str(), terminal_text(r.choice).c_str(), r.by_prefer ? " (--prefer)" : "",
+                            terminal_text(r.author).c_str(), format_time(r.time_ms).c_str());
             }
             return ok;
           }};

@@ -3,6 +3,7 @@
 #include <cstdio>
 
 #include "cli/cli_support.hpp"
+#include "cli/merge_verbs.hpp"
 #include "cli/stroke_options.hpp"
 #include "format/document_store.hpp"
 #include "format/report_json.hpp"
@@ -22,6 +23,7 @@ struct RefineArgs {
   std::string label, note, output, prefer;
   bool force = false;
   bool has_note = false, clear = false, json = false, members = false, ids = false;
+  DocumentMergeArgs merging;  // merge with -o, --continue or --abort: whole documents
 };
 
 // What merge and label act on: listed ids (unique prefixes, resolved against the document by the
@@ -93,17 +95,13 @@ Verb add_merge(CLI::App& app, const GlobalOptions& options) {
       "merge", "Merge the regions under a stroke (or listed) into one; with -o, merge documents: [BASE] OURS THEIRS -o OUT");
   cmd->add_option("document", args->document, "Document (.smk)")->required();
   cmd->add_option("regions", args->regions, "Region ids (instead of a stroke); with -o, the other documents");
-  cmd->add_option("-o,--output", args->output, "Merge documents into this file (spec/merge.md)");
-  cmd->add_option("--prefer", args->prefer, "With -o: resolve conflicts towards ours or theirs")
-      ->check(CLI::IsMember({"ours", "theirs"}));
-  cmd->add_flag("--force", args->force, "With -o: replace OUT if it exists");
-  cmd->add_flag("--json", args->json, "With -o: print the outcome and the conflicts as JSON");
+  args->merging.add_to(*cmd);
   args->stroke.add_to(*cmd);
   return {cmd, [args, &options]() -> VerbResult {
-            if (!args->output.empty()) {
+            if (args->merging.wanted()) {
               std::vector<std::string> documents{args->document};
               documents.insert(documents.end(), args->regions.begin(), args->regions.end());
-              return merge_documents(documents, args->output, args->prefer, args->force, args->json, options);
+              return merge_documents(documents, args->merging, options);
             }
             auto choice = region_choice(*args);
             if (!choice) return report(choice.error());

@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "cli/cli_support.hpp"
+#include "cli/merge_verbs.hpp"
 #include "cli/search_verbs.hpp"
 #include "cli/frames2d_verbs.hpp"
 #include "format/command_run.hpp"
@@ -140,8 +141,10 @@ Verb add_eval(CLI::App& app, const GlobalOptions& options) {
   CLI::App* search = add_eval_search(*cmd, options, *run_search);
   const Verb oce2d = add_eval_oce2d(*cmd, options);
   const Verb align = add_eval_align(*cmd, options);
-  return {cmd, [args, effort, effort_args, search, run_search, oce2d, align]() -> VerbResult {
+  const Verb agreement = add_eval_agreement(*cmd, options);
+  return {cmd, [args, effort, effort_args, search, run_search, oce2d, align, agreement]() -> VerbResult {
             if (align.command->parsed()) return align.run();
+            if (agreement.command->parsed()) return agreement.run();
             if (effort->parsed()) return run_effort(*effort_args);
             if (search->parsed()) return (*run_search)();
             if (oce2d.command->parsed()) return oce2d.run();

@@ -20,6 +20,9 @@ add_library(sm_format STATIC
   dataset_files.cpp
   image_io.cpp
   journal.cpp
+  merge_progress.cpp
+  merge_resolutions.cpp
+  vote_json.cpp
   report_json.cpp
   scene_folder.cpp
   trajectory.cpp

@@ -516,6 +516,20 @@ void encode_change(schema::Change::Builder out, const ops::Change& c, Segmentati
     auto merged = out.initMerged(static_cast<unsigned>(c.merged.size()));
     for (std::size_t i = 0; i < c.merged.size(); ++i) encode_change(merged[static_cast<unsigned>(i)], c.merged[i], table);
   }
+  if (!c.resolutions.empty()) {  // HIST-40
+    auto list = out.initResolutions(static_cast<unsigned>(c.resolutions.size()));
+    for (std::size_t i = 0; i < c.resolutions.size(); ++i) {
+      const ops::Resolution& r = c.resolutions[i];
+      auto w = list[static_cast<unsigned>(i)];
+      w.setConflict(text(r.conflict));
+      w.setKind(text(r.kind));
+      w.setEntity(text(r.entity));
+      w.setChoice(text(r.choice));
+      w.setByPrefer(r.by_prefer);
+      w.setAuthor(text(r.author));
+      w.setTimeMs(r.time_ms);
+    }
+  }
 }
 
 Result<ops::Change> decode_change(schema::Change::Reader in, const Segmentations& segmentations, DecodeBudget& budget) {
@@ -543,6 +557,10 @@ Result<ops::Change> decode_change(schema::Change::Reader in, const Segmentations
     c.merged.push_back(std::move(*decoded));
     ++k;
   }
+  SM_TRY(budget.take(in.getResolutions().size(), "resolutions of a change"));
+  for (auto r : in.getResolutions())
+    c.resolutions.push_back({str(r.getConflict()), str(r.getKind()), str(r.getEntity()), str(r.getChoice()), r.getByPrefer(),
+                             str(r.getAuthor()), r.getTimeMs()});
   return c;
 }
 

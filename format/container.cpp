@@ -32,6 +32,11 @@ const char* section_name(std::uint32_t kind) {
     case SectionKind::segmentations: return "segmentations";
     case SectionKind::current: return "current";
     case SectionKind::history: return "history";
+    case SectionKind::merge_record: return "merge record";
+    case SectionKind::merge_ours: return "merge ours";
+    case SectionKind::merge_theirs: return "merge theirs";
+    case SectionKind::merge_base: return "merge base";
+    case SectionKind::merge_state: return "merge state";
   }
   return "unknown";
 }

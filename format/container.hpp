@@ -17,7 +17,18 @@ namespace sm::format {
 
 inline constexpr std::uint32_t kFormatVersion = 1;
 
-enum class SectionKind : std::uint32_t { mesh = 1, segmentations = 2, current = 3, history = 4 };
+enum class SectionKind : std::uint32_t {
+  mesh = 1,
+  segmentations = 2,
+  current = 3,
+  history = 4,
+  // A merge-in-progress document (FMT-100): its record, the three documents whole, the state so far.
+  merge_record = 16,
+  merge_ours = 17,
+  merge_theirs = 18,
+  merge_base = 19,
+  merge_state = 20,
+};
 const char* section_name(std::uint32_t kind);
 
 struct SectionInput {

@@ -83,6 +83,10 @@ Result<std::vector<std::byte>> encode_document(const ops::History& history, cons
 Result<ops::History> decode_document(std::span<const std::byte> file) {
   auto table = read_section_table(file);
   if (!table) return table.error();
+  if (table->find(SectionKind::merge_record))  // FMT-101
+    return Error(ErrorCode::invalid_argument,
+                 "this is a merge in progress, not a document: finish it with `scenemark merge --continue FILE` or drop it "
+                 "with `scenemark merge --abort FILE`");
   for (auto kind : {SectionKind::mesh, SectionKind::segmentations, SectionKind::current, SectionKind::history})
     if (!table->find(kind))
       return Error(ErrorCode::corrupt_data, std::string("the ") + section_name(std::uint32_t(kind)) + " section is missing",

@@ -676,7 +676,7 @@ class Reader {
 
  public:
   ops::Change change(const json& j) {
-    object(j, {"id", "parent", "author", "time_ms", "title", "gesture", "undoes", "ops", "merge_parent", "merged"});
+    object(j, {"id", "parent", "author", "time_ms", "title", "gesture", "undoes", "ops", "merge_parent", "merged", "resolutions"});
     ops::Change c;
     c.id = field(j, "id", [&](const json& v) { return uuid(v); });
     c.parent = field(j, "parent", [&](const json& v) { return uuid(v); });
@@ -693,7 +693,28 @@ class Reader {
     if (j.contains("merge_parent")) c.merge_parent = field(j, "merge_parent", [&](const json& v) { return uuid(v); });
     if (j.contains("merged"))
       c.merged = field(j, "merged", [&](const json& v) { return list(v, [&](const json& e) { return change(e); }); });
+    if (j.contains("resolutions"))  // HIST-40
+      c.resolutions = field(j, "resolutions", [&](const json& v) { return list(v, [&](const json& e) { return resolution(e); }); });
     return c;
+  }
+
+  ops::Resolution resolution(const json& j) {
+    object(j, {"conflict", "kind", "entity", "choice", "by_prefer", "author", "time_ms"});
+    ops::Resolution r;
+    r.conflict = field(j, "conflict", [&](const json& v) { return str(v); });
+    r.kind = field(j, "kind", [&](const json& v) { return str(v); });
+    r.entity = field(j, "entity", [&](const json& v) { return str(v); });
+    r.choice = field(j, "choice", [&](const json& v) { return str(v); });
+    r.by_prefer = field(j, "by_prefer", [&](const json& v) {
+      if (!v.is_boolean()) fail("expected true or false, got " + describe(v));
+      return v.get<bool>();
+    });
+    r.author = field(j, "author", [&](const json& v) { return str(v); });
+    r.time_ms = field(j, "time_ms", [&](const json& v) {
+      return sint(v, std::numeric_limits<std::int64_t>::min(), std::numeric_limits<std::int64_t>::max(),
+                  "a 64-bit integer");
+    });
+    return r;
   }
 
 
@@ -737,6 +758,13 @@ ordered_json change_object(const ops::Change& c) {
     ordered_json merged = ordered_json::array();
     for (const auto& m : c.merged) merged.push_back(change_object(m));
     o["merged"] = std::move(merged);
+  }
+  if (!c.resolutions.empty()) {
+    ordered_json list = ordered_json::array();
+    for (const auto& r : c.resolutions)
+      list.push_back(ordered_json{{"conflict", r.conflict}, {"kind", r.kind}, {"entity", r.entity}, {"choice", r.choice},
+                                  {"by_prefer", r.by_prefer}, {"author", r.author}, {"time_ms", r.time_ms}});
+    o["resolutions"] = std::move(list);
   }
   return o;
 }

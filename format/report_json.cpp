@@ -131,7 +131,9 @@ std::string to_json(const ops::DocumentDiff& d, bool verbose) {
 std::string to_json(const ops::HistoryMerge& m, const std::string& output) {
   json conflicts = json::array();
   for (const auto& c : m.merge.conflicts) {
-    json row{{"kind", c.kind}, {"entity", c.entity}, {"base", c.base}, {"ours", c.ours}, {"theirs", c.theirs}};
+    json row{{"id", c.id},         {"kind", c.kind},     {"entity", c.entity},
+             {"base", c.base},     {"ours", c.ours},     {"theirs", c.theirs},
+             {"choice", c.choice ? json(ops::choice_name(*c.choice)) : json(nullptr)}};
     if (!c.elements.empty()) row["supervertices"] = c.elements;
     conflicts.push_back(std::move(row));
   }
@@ -139,6 +141,7 @@ std::string to_json(const ops::HistoryMerge& m, const std::string& output) {
               {"output", m.merge.merged ? json(output) : json(nullptr)},
               {"up_to_date", m.up_to_date},
               {"resolved", m.merge.resolved},
+              {"unresolved", m.merge.unresolved},
               {"conflicts", conflicts},
               {"from_ours", m.merge.from_ours},
               {"from_theirs", m.merge.from_theirs},

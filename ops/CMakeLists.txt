@@ -16,6 +16,9 @@ add_library(sm_ops STATIC
   label_set.cpp
   merge.cpp
   merge_history.cpp
+  merge_review.cpp
+  vote.cpp
+  agreement.cpp
   object_search.cpp
   search_evaluation.cpp
   inverse.cpp

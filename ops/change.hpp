@@ -22,6 +22,19 @@ struct ChangeMeta {
   std::string gesture;       // non-empty: consecutive changes with the same key undo as one step
 };
 
+// How one conflict of a merge was resolved, kept in the merge change (spec/history.md HIST-40):
+// who chose what, and when.
+struct Resolution {
+  std::string conflict;  // the conflict's id (spec/merge.md MRG-50)
+  std::string kind, entity;
+  std::string choice;    // "ours", "theirs" or "base"
+  bool by_prefer = false;  // chosen for all at once (--prefer), not for this conflict
+  std::string author;
+  std::int64_t time_ms = 0;
+
+  bool operator==(const Resolution&) const = default;
+};
+
 struct Change {
   Uuid id;
   Uuid parent;               // id of the change this one follows; nil for the first
@@ -36,6 +49,7 @@ struct Change {
   // state to the merged one; the merged changes are history, never re-applied.
   Uuid merge_parent;
   std::vector<Change> merged;
+  std::vector<Resolution> resolutions;  // a merge change: every conflict it resolved (HIST-40)
 
   bool operator==(const Change&) const = default;
 };
@@ -48,6 +62,8 @@ Status apply_change(model::Document& doc, const Change& change);
 // values in its ops) is stored whole, so none may hold a NUL byte: such text is refused with an
 // error naming the field and the byte, never cut. `field` names it in the error.
 Status check_text(std::string_view text, std::string_view field);
+// HIST-41: every resolution of a merge change names ours, theirs or base, its text as CHG-5.
+Status check_resolutions(const Change& change);
 // CHG-5 for a change's own fields (author, title, gesture); its ops are checked by validate().
 Status check_change_text(std::string_view author, std::string_view title, std::string_view gesture);
 

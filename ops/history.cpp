@@ -30,6 +30,7 @@ Result<History> History::restored(model::Document base, std::vector<Change> chan
     if (c.parent != history.head())
       return Error(ErrorCode::corrupt_data, "change " + c.id.to_string() + " does not follow the change before it",
                    "change " + std::to_string(i));
+    if (Status ok = check_resolutions(c); !ok) return Error(ErrorCode::corrupt_data, ok.error().message, "change " + std::to_string(i));
     history.index_of_.emplace(c.id, i);
     history.changes_.push_back(std::move(changes[i]));
     history.track_undo_state(i);

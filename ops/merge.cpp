@@ -23,7 +23,8 @@ using model::SupervertexIndex;
 std::string hex(std::uint64_t id) { return model::id_to_hex(id); }
 std::string region_text(RegionId id) { return id == RegionId::none ? "none" : "region " + hex(raw(id)); }
 
-// One entity's three values and the merge's pick (MRG-10).
+// One entity's three values and the merge's pick (MRG-10); a conflict leaves the value to the
+// caller's choice (Merger::settle).
 template <typename T>
 struct Pick {
   std::optional<T> value;
@@ -32,16 +33,23 @@ struct Pick {
 };
 
 template <typename T, typename Eq>
-Pick<T> three_way(const std::optional<T>& b, const std::optional<T>& o, const std::optional<T>& t, Eq eq,
-                  const MergeOptions& options) {
+Pick<T> three_way(const std::optional<T>& b, const std::optional<T>& o, const std::optional<T>& t, Eq eq) {
   auto same = [&](const std::optional<T>& x, const std::optional<T>& y) {
     return x.has_value() == y.has_value() && (!x || eq(*x, *y));
   };
   if (same(o, t)) return {o, false, same(o, b) ? std::nullopt : std::optional(Side::ours)};
   if (same(o, b)) return {t, false, Side::theirs};
   if (same(t, b)) return {o, false, Side::ours};
-  return {options.prefer == Side::theirs ? t : o, true, options.prefer};
+  return {std::nullopt, true, std::nullopt};
 }
+
+template <typename T>
+const std::optional<T>& chosen(std::optional<Choice> c, const std::optional<T>& b, const std::optional<T>& o,
+                               const std::optional<T>& t) {
+  return c == Choice::base ? b : c == Choice::theirs ? t : o;  // unresolved: ours, provisionally
+}
+
+std::string conflict_id(const Conflict& c) { return conflict_id_of({c.kind, c.entity, c.base, c.ours, c.theirs}); }
 
 template <typename T>
 std::optional<T> find_in(const std::map<std::uint64_t, T>& m, std::uint64_t id) {
@@ -52,7 +60,9 @@ std::optional<T> find_in(const std::map<std::uint64_t, T>& m, std::uint64_t id) 
 class Merger {
  public:
   Merger(const Document& b, const Document& o, const Document& t, const MergeOptions& options)
-      : b_(b), o_(o), t_(t), options_(options) {}
+      : b_(b), o_(o), t_(t), options_(options) {
+    for (const auto& [name, c] : options.choices) matches_[name] = 0;
+  }
 
   Result<MergeResult> run() {
     DocumentParts parts;
@@ -63,7 +73,14 @@ class Merger {
     merge_masks(parts);
     merge_metadata(parts);
     resolve_dangling(parts);
-    if (!result_.conflicts.empty() && !options_.prefer) return std::move(result_);
+    if (error_) return *error_;
+    for (const auto& [name, n] : matches_) {
+      if (n > 1)
+        return Error(ErrorCode::invalid_argument, "the conflict id " + name + " names " + std::to_string(n) +
+                                                      " conflicts: give more of its digits");
+      if (n == 0) result_.unmatched_choices.push_back(name);
+    }
+    if (result_.unresolved > 0) return std::move(result_);
     result_.resolved = !result_.conflicts.empty();
     auto doc = Document::assemble(std::move(parts));
     if (!doc) return doc.error().within("internal: the merged document breaks an invariant");
@@ -79,10 +96,40 @@ class Merger {
     if (side == Side::ours) ++result_.from_ours;
     if (side == Side::theirs) ++result_.from_theirs;
   }
-  void conflict(std::string kind, std::string entity, std::string b, std::string o, std::string t) {
-    result_.conflicts.push_back({std::move(kind), std::move(entity), std::move(b), std::move(o), std::move(t), {}});
+
+  // Records a conflict and answers how it is resolved (MRG-51): its own choice (by id or a
+  // unique prefix of it), else `prefer`, else none (unresolved; ours stands in provisionally).
+  std::optional<Choice> decide(Conflict c) {
+    c.id = conflict_id(c);
+    for (std::size_t n = 4; n <= c.id.size(); ++n) {
+      const auto it = options_.choices.find(c.id.substr(0, n));
+      if (it == options_.choices.end()) continue;
+      ++matches_[it->first];
+      if (!c.choice) {
+        c.choice = it->second;
+        c.chosen_as = it->first;
+      }
+    }
+    if (!c.choice && options_.prefer) {
+      c.choice = choice_of(*options_.prefer);
+      c.by_prefer = true;
+    }
+    if (c.choice == Choice::base && !c.base_choosable && !error_)
+      error_ = Error(ErrorCode::invalid_argument,
+                     "conflict " + c.id.substr(0, 8) + " (" + c.kind + ", " + c.entity +
+                         "): base is not a choice here, the base holds no value for it; choose ours or theirs");
+    if (!c.choice) ++result_.unresolved;
+    const auto choice = c.choice;
+    result_.conflicts.push_back(std::move(c));
+    return choice;
+  }
+  std::optional<Choice> conflict(std::string kind, std::string entity, std::string b, std::string o, std::string t,
+                                 bool base_choosable = true) {
+    Conflict c{{}, std::move(kind), std::move(entity), std::move(b), std::move(o), std::move(t), {}, {}, false, {}, base_choosable};
+    return decide(std::move(c));
   }
   static std::uint64_t segmentation_hash(const Document& d) { return d.is_segmented() ? d.segmentation()->content_hash() : 0; }
+  const Document& doc_of(Choice c) const { return c == Choice::base ? b_ : c == Choice::theirs ? t_ : o_; }
 
   // MRG-11 … MRG-13: segmentation, supervertex assignments, region annotations.
   void merge_hierarchy(DocumentParts& parts) {
@@ -100,8 +147,9 @@ class Merger {
         wholesale = &o_;
         count(Side::ours);
       } else {
-        conflict("segmentation", "segmentation", hb ? hex(hb) : "none", ho ? hex(ho) : "none", ht ? hex(ht) : "none");
-        wholesale = options_.prefer == Side::theirs ? &t_ : &o_;
+        const auto c = conflict("segmentation", "segmentation", hb ? hex(hb) : "none", ho ? hex(ho) : "none",
+                                ht ? hex(ht) : "none");
+        wholesale = &doc_of(c.value_or(Choice::ours));
       }
     }
     if (wholesale) {
@@ -120,11 +168,13 @@ class Merger {
     for (const auto* m : {&rb, &ro, &rt})
       for (const auto& [id, a] : *m) ids.insert(id);
     for (const std::uint64_t id : ids) {
-      const auto p = three_way(find_in(rb, id), find_in(ro, id), find_in(rt, id), std::equal_to<>{}, options_);
+      const auto b = find_in(rb, id), o = find_in(ro, id), t = find_in(rt, id);
+      auto p = three_way(b, o, t, std::equal_to<>{});
       count(p.changed);
       if (p.conflict)
-        conflict("region", region_text(RegionId{id}), annotation_text(find_in(rb, id), b_),
-                 annotation_text(find_in(ro, id), o_), annotation_text(find_in(rt, id), t_));
+        p.value = chosen(conflict("region", region_text(RegionId{id}), annotation_text(b, b_), annotation_text(o, o_),
+                                  annotation_text(t, t_)),
+                         b, o, t);
       if (p.value) parts.regions.push_back({RegionId{id}, *p.value});
     }
   }
@@ -156,15 +206,16 @@ class Merger {
         ++result_.from_ours;
       } else {
         conflicts[{b, o, t}].push_back(static_cast<std::uint32_t>(s));
-        pick = options_.prefer == Side::theirs ? t : o;
       }
       parts.region_of_supervertex[s] = pick;
     }
     for (auto& [key, svs] : conflicts) {
       const auto& [b, o, t] = key;
-      Conflict c{"supervertex", std::to_string(svs.size()) + " supervertices", base_known ? region_text(b) : "unknown",
-                 region_text(o), region_text(t), std::move(svs)};
-      result_.conflicts.push_back(std::move(c));
+      Conflict c{{},   "supervertex",   std::to_string(svs.size()) + " supervertices", base_known ? region_text(b) : "unknown",
+                 region_text(o), region_text(t), svs, {}, false, {}, base_known};
+      const auto choice = decide(std::move(c)).value_or(Choice::ours);
+      const RegionId pick = choice == Choice::base ? b : choice == Choice::theirs ? t : o;
+      for (const std::uint32_t s : svs) parts.region_of_supervertex[s] = pick;
     }
   }
 
@@ -184,10 +235,10 @@ class Merger {
         Label merged = *o;
         auto field = [&](const char* kind, auto get, auto text) {
           using V = std::decay_t<decltype(get(*b))>;
-          const auto p = three_way(std::optional<V>(get(*b)), std::optional<V>(get(*o)), std::optional<V>(get(*t)),
-                                   std::equal_to<>{}, options_);
+          const std::optional<V> vb(get(*b)), vo(get(*o)), vt(get(*t));
+          auto p = three_way(vb, vo, vt, std::equal_to<>{});
           count(p.changed);
-          if (p.conflict) conflict(kind, id_text + b->name, text(get(*b)), text(get(*o)), text(get(*t)));
+          if (p.conflict) p.value = chosen(conflict(kind, id_text + b->name, text(*vb), text(*vo), text(*vt)), vb, vo, vt);
           return *p.value;
         };
         merged.name = field("label name", [](const Label& l) { return l.name; }, [](const std::string& s) { return s; });
@@ -206,17 +257,19 @@ class Merger {
         parts.labels.push_back(merged);
         continue;
       }
-      const auto p = three_way(b, o, t, std::equal_to<>{}, options_);
+      auto p = three_way(b, o, t, std::equal_to<>{});
       count(p.changed);
       auto text = [](const std::optional<Label>& l) { return l ? "\"" + l->name + "\"" : std::string("absent"); };
-      if (p.conflict) conflict("label", id_text + (o ? o->name : t ? t->name : b->name), text(b), text(o), text(t));
+      if (p.conflict)
+        p.value = chosen(conflict("label", id_text + (o ? o->name : t ? t->name : b->name), text(b), text(o), text(t)), b, o, t);
       if (p.value) parts.labels.push_back(*p.value);
     }
     unify_label_names(parts);
   }
 
-  // MRG-15: two labels of one name. Created on both sides alike: one label (ours' id), the
-  // other's regions repointed. Otherwise a conflict; resolved, the other side's label is renamed.
+  // MRG-15: two labels of one name. Created on both sides alike: one label (the primary side's
+  // id), the other's regions repointed. Otherwise a conflict; resolved, the label of the side not
+  // chosen is renamed (MRG-52: the base holds neither, so base is no choice).
   void unify_label_names(DocumentParts& parts) {
     std::map<std::string, std::vector<std::size_t>> by_name;
     for (std::size_t i = 0; i < parts.labels.size(); ++i) by_name[parts.labels[i].name].push_back(i);
@@ -227,10 +280,13 @@ class Merger {
     for (const auto& [name, idx] : by_name) {
       if (idx.size() < 2) continue;
       for (std::size_t k = 1; k < idx.size(); ++k) {
-        // Of the pair, `keep` is the primary side's (ids sort arbitrarily between sides).
-        const Document& primary_doc = primary() == Side::ours ? o_ : t_;
-        const bool first_is_ours = primary_doc.label(parts.labels[idx[0]].id) != nullptr;
-        const std::size_t keep = first_is_ours ? idx[0] : idx[k], lose = first_is_ours ? idx[k] : idx[0];
+        // Of the pair, `keep` is the given side's (ids sort arbitrarily between sides).
+        auto keep_lose = [&](Side side) {
+          const Document& doc = side == Side::ours ? o_ : t_;
+          const bool first = doc.label(parts.labels[idx[0]].id) != nullptr;
+          return first ? std::pair(idx[0], idx[k]) : std::pair(idx[k], idx[0]);
+        };
+        auto [keep, lose] = keep_lose(primary());
         const Label &a = parts.labels[keep], &b = parts.labels[lose];
         const bool both_new = !b_.label(a.id) && !b_.label(b.id);
         const bool alike = a.color == b.color && a.nyu40_id == b.nyu40_id && a.scannet_id == b.scannet_id;
@@ -239,8 +295,12 @@ class Merger {
           drop.insert(lose);
           continue;
         }
-        conflict("label name", "label name \"" + name + "\"", "-", "label " + hex(raw(a.id)), "label " + hex(raw(b.id)));
-        // Resolved, the label of the side not preferred takes a new name.
+        const auto [o_label, t_label] = primary() == Side::ours ? std::pair(&a, &b) : std::pair(&b, &a);
+        const auto c = conflict("label name", "label name \"" + name + "\"", "-", "label " + hex(raw(o_label->id)),
+                                "label " + hex(raw(t_label->id)), /*base_choosable=*/false);
+        if (c == Choice::theirs) std::tie(keep, lose) = keep_lose(Side::theirs);
+        if (c == Choice::ours) std::tie(keep, lose) = keep_lose(Side::ours);
+        // Resolved, the label of the side not chosen takes a new name.
         Label& renamed = parts.labels[lose];
         std::string candidate = name + " (2)";
         for (int n = 3; names.contains(candidate); ++n) candidate = name + " (" + std::to_string(n) + ")";
@@ -268,10 +328,11 @@ class Merger {
       for (const auto& [id, f] : *m) ids.insert(id);
     std::map<std::uint64_t, Frame> merged;
     for (const std::uint64_t id : ids) {
-      const auto p = three_way(find_in(fb, id), find_in(fo, id), find_in(ft, id), std::equal_to<>{}, options_);
+      const auto b = find_in(fb, id), o = find_in(fo, id), t = find_in(ft, id);
+      auto p = three_way(b, o, t, std::equal_to<>{});
       count(p.changed);
       auto text = [](const std::optional<Frame>& f) { return f ? f->color_image.empty() ? "present" : f->color_image : "absent"; };
-      if (p.conflict) conflict("frame", "frame " + hex(id), text(find_in(fb, id)), text(find_in(fo, id)), text(find_in(ft, id)));
+      if (p.conflict) p.value = chosen(conflict("frame", "frame " + hex(id), text(b), text(o), text(t)), b, o, t);
       if (p.value) merged.emplace(id, *p.value);
     }
     auto order = [](const Document& d) {
@@ -288,7 +349,7 @@ class Merger {
     const bool ours_primary = primary() == Side::ours;
     std::vector<std::uint64_t> sequence = ob == oo ? ot : ob == ot ? oo : ours_primary ? oo : ot;
     std::set<std::uint64_t> placed(sequence.begin(), sequence.end());
-    for (const auto& other : ours_primary ? std::vector{ot, oo} : std::vector{oo, ot})
+    for (const auto& other : ours_primary ? std::vector{ot, oo, ob} : std::vector{oo, ot, ob})
       for (const std::uint64_t id : other)
         if (placed.insert(id).second) sequence.push_back(id);
     for (const std::uint64_t id : sequence) parts.frames.push_back(merged.at(id));
@@ -310,21 +371,24 @@ class Merger {
       if (tiled) {
         std::vector<Mask::TilePtr> tiles(o->tiles());
         for (std::size_t k = 0; k < tiles.size(); ++k) {
-          const auto hb = b->tile(k)->content_hash(), ho = o->tile(k)->content_hash(), ht = t->tile(k)->content_hash();
-          const auto p = three_way(std::optional(hb), std::optional(ho), std::optional(ht), std::equal_to<>{}, options_);
+          const std::optional hb = b->tile(k)->content_hash(), ho = o->tile(k)->content_hash(), ht = t->tile(k)->content_hash();
+          auto p = three_way(hb, ho, ht, std::equal_to<>{});
           count(p.changed);
-          if (p.conflict)
-            conflict("mask tile", "frame " + hex(id) + " tile " + std::to_string(k), hex(hb), hex(ho), hex(ht));
-          tiles[k] = *p.value == ho ? o->tile(k) : t->tile(k);
+          if (p.conflict) {
+            const auto c = conflict("mask tile", "frame " + hex(id) + " tile " + std::to_string(k), hex(*hb), hex(*ho), hex(*ht));
+            tiles[k] = (c == Choice::base ? *b : c == Choice::theirs ? *t : *o).tile(k);
+          } else {
+            tiles[k] = *p.value == *ho ? o->tile(k) : t->tile(k);
+          }
         }
         auto mask = Mask::from_tiles(o->width(), o->height(), std::move(tiles));
         parts.masks.emplace_back(FrameId{id}, std::move(*mask));
         continue;
       }
-      const auto p = three_way(b, o, t, [](const Mask& x, const Mask& y) { return x == y; }, options_);
+      auto p = three_way(b, o, t, [](const Mask& x, const Mask& y) { return x == y; });
       count(p.changed);
       auto text = [](const std::optional<Mask>& m) { return m ? hex(m->content_hash()) : std::string("absent"); };
-      if (p.conflict) conflict("mask", "mask of frame " + hex(id), text(b), text(o), text(t));
+      if (p.conflict) p.value = chosen(conflict("mask", "mask of frame " + hex(id), text(b), text(o), text(t)), b, o, t);
       if (p.value) parts.masks.emplace_back(FrameId{id}, std::move(*p.value));
     }
   }
@@ -338,22 +402,25 @@ class Merger {
       return it == d.metadata().end() ? std::nullopt : std::optional(it->second);
     };
     for (const auto& k : keys) {
-      const auto p = three_way(value(b_, k), value(o_, k), value(t_, k), std::equal_to<>{}, options_);
+      const auto b = value(b_, k), o = value(o_, k), t = value(t_, k);
+      auto p = three_way(b, o, t, std::equal_to<>{});
       count(p.changed);
       auto text = [](const std::optional<std::string>& v) { return v ? "\"" + *v + "\"" : std::string("absent"); };
-      if (p.conflict) conflict("metadata", "key " + k, text(value(b_, k)), text(value(o_, k)), text(value(t_, k)));
+      if (p.conflict) p.value = chosen(conflict("metadata", "key " + k, text(b), text(o), text(t)), b, o, t);
       if (p.value) parts.metadata.emplace(k, *p.value);
     }
   }
 
   // MRG-18: a reference to an entity the merge dropped — a supervertex to a deleted region, a
   // region to a deleted label, a mask to a removed frame — is a conflict ("deleted on one side,
-  // used on the other"); resolved, the entity is kept (use beats delete: no work is lost).
+  // used on the other"); resolved, the entity is kept (use beats delete: no work is lost), with
+  // the record of the chosen side where it has one (MRG-54).
   void resolve_dangling(DocumentParts& parts) {
-    auto side_with = [&](auto has) -> const Document* {
-      const Document* first = options_.prefer == Side::theirs ? &t_ : &o_;
-      const Document* second = first == &o_ ? &t_ : &o_;
-      return has(*first) ? first : has(*second) ? second : nullptr;
+    auto side_with = [&](std::optional<Choice> c, auto has) -> const Document* {
+      const Document* first = &doc_of(c.value_or(Choice::ours));
+      for (const Document* d : {first, &o_, &t_, &b_})
+        if (has(*d)) return d;
+      return nullptr;
     };
     std::set<RegionId> regions;
     for (const auto& r : parts.regions) regions.insert(r.id);
@@ -361,10 +428,11 @@ class Merger {
     for (const RegionId r : parts.region_of_supervertex)
       if (!regions.contains(r)) missing.insert(r);
     for (const RegionId r : missing) {
-      const Document* from = side_with([&](const Document& d) { return d.has_region(r); });
-      conflict("region", region_text(r), b_.has_region(r) ? "present" : "absent", o_.has_region(r) ? "present" : "deleted",
-               t_.has_region(r) ? "present" : "deleted");
-      result_.conflicts.back().base += "; supervertices still assigned to it";
+      const auto c = conflict("region", region_text(r),
+                              std::string(b_.has_region(r) ? "present" : "absent") + "; supervertices still assigned to it",
+                              o_.has_region(r) ? "present" : "deleted", t_.has_region(r) ? "present" : "deleted",
+                              b_.has_region(r));
+      const Document* from = side_with(c, [&](const Document& d) { return d.has_region(r); });
       if (from) {
         RegionAnnotation a = from->region(r)->annotation;
         if (repoint_.contains(a.label)) a.label = repoint_.at(a.label);  // a label MRG-15 unified
@@ -377,10 +445,10 @@ class Merger {
     for (const auto& r : parts.regions)
       if (r.annotation.label != LabelId::none && !labels.contains(r.annotation.label)) missing_labels.insert(r.annotation.label);
     for (const LabelId l : missing_labels) {
-      const Document* from = side_with([&](const Document& d) { return d.label(l) != nullptr; });
-      conflict("label", "label " + hex(raw(l)), b_.label(l) ? "present" : "absent", o_.label(l) ? "present" : "deleted",
-               t_.label(l) ? "present" : "deleted");
-      result_.conflicts.back().base += "; a region still carries it";
+      const auto c = conflict("label", "label " + hex(raw(l)),
+                              std::string(b_.label(l) ? "present" : "absent") + "; a region still carries it",
+                              o_.label(l) ? "present" : "deleted", t_.label(l) ? "present" : "deleted", b_.label(l) != nullptr);
+      const Document* from = side_with(c, [&](const Document& d) { return d.label(l) != nullptr; });
       if (from) parts.labels.push_back(*from->label(l));
     }
     std::set<FrameId> frames;
@@ -388,10 +456,11 @@ class Merger {
     for (const auto& entry : parts.masks) {
       const FrameId id = entry.first;  // named: a structured binding cannot be captured (clang)
       if (frames.contains(id)) continue;
-      const Document* from = side_with([&](const Document& d) { return d.frame(id) != nullptr; });
-      conflict("frame", "frame " + hex(raw(id)), b_.frame(id) ? "present" : "absent", o_.frame(id) ? "present" : "removed",
-               t_.frame(id) ? "present" : "removed");
-      result_.conflicts.back().base += "; its mask was edited";
+      const auto c = conflict("frame", "frame " + hex(raw(id)),
+                              std::string(b_.frame(id) ? "present" : "absent") + "; its mask was edited",
+                              o_.frame(id) ? "present" : "removed", t_.frame(id) ? "present" : "removed",
+                              b_.frame(id) != nullptr);
+      const Document* from = side_with(c, [&](const Document& d) { return d.frame(id) != nullptr; });
       if (from) parts.frames.push_back(*from->frame(id));
       frames.insert(id);
     }
@@ -401,6 +470,8 @@ class Merger {
   const MergeOptions& options_;
   MergeResult result_;
   std::map<LabelId, LabelId> repoint_;  // labels unified by name (MRG-15): dropped → kept
+  std::map<std::string, std::size_t> matches_;  // per choice name: how many conflicts it named
+  std::optional<Error> error_;
 };
 
 }  // namespace
@@ -410,6 +481,42 @@ Result<MergeResult> merge3(const model::Document& base, const model::Document& o
   if (base.mesh().content_hash() != ours.mesh().content_hash() || base.mesh().content_hash() != theirs.mesh().content_hash())
     return Error(ErrorCode::invalid_argument, "the documents are not over the same mesh: they cannot be merged");
   return Merger(base, ours, theirs, options).run();
+}
+
+// MRG-50: FNV-1a over what the conflict is about — stable across runs on the same inputs, and
+// independent of the order conflicts are found in.
+std::string conflict_id_of(std::initializer_list<std::string_view> parts) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (const std::string_view part : parts) {
+    for (const char ch : part) h = (h ^ static_cast<unsigned char>(ch)) * 1099511628211ull;
+    h = (h ^ 0x1fu) * 1099511628211ull;  // a separator no text holds
+  }
+  return model::id_to_hex(h);
+}
+
+const char* choice_name(Choice choice) {
+  switch (choice) {
+    case Choice::ours: return "ours";
+    case Choice::theirs: return "theirs";
+    case Choice::base: return "base";
+  }
+  return "?";
+}
+
+std::optional<Choice> parse_choice(std::string_view text) {
+  for (const Choice c : {Choice::ours, Choice::theirs, Choice::base})
+    if (text == choice_name(c)) return c;
+  return std::nullopt;
+}
+
+std::string short_conflict_id(const std::vector<Conflict>& conflicts, const std::string& id) {
+  for (std::size_t n = std::min<std::size_t>(8, id.size()); n < id.size(); ++n) {
+    const std::string prefix = id.substr(0, n);
+    const bool unique = std::none_of(conflicts.begin(), conflicts.end(),
+                                     [&](const Conflict& c) { return c.id != id && c.id.starts_with(prefix); });
+    if (unique) return prefix;
+  }
+  return id;
 }
 
 }  // namespace sm::ops

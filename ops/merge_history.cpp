@@ -38,8 +38,22 @@ std::size_t held_prefix(const History& ours, const History& theirs) {
 
 }  // namespace
 
+std::vector<Resolution> resolutions_of(const MergeResult& merge, const ChangeMeta& meta, const ChoiceAuthors& authors) {
+  std::vector<Resolution> out;
+  for (const Conflict& c : merge.conflicts) {
+    if (!c.choice) continue;
+    Resolution r{c.id, c.kind, c.entity, choice_name(*c.choice), c.by_prefer, meta.author, meta.time_ms};
+    if (const auto it = authors.find(c.chosen_as); !c.chosen_as.empty() && it != authors.end()) {
+      r.author = it->second.author;
+      r.time_ms = it->second.time_ms;
+    }
+    out.push_back(std::move(r));
+  }
+  return out;
+}
+
 Result<HistoryMerge> merge_histories(const History& ours, const History& theirs, const History* base,
-                                     const MergeOptions& options, const ChangeMeta& meta) {
+                                     const MergeOptions& options, const ChangeMeta& meta, const ChoiceAuthors& authors) {
   HistoryMerge out;
   std::optional<model::Document> base_state;
   std::size_t theirs_from = 0;  // theirs' changes from here on are what the merge brings in
@@ -82,6 +96,7 @@ Result<HistoryMerge> merge_histories(const History& ours, const History& theirs,
   change.title = meta.title;
   change.merge_parent = theirs.head();
   change.merged.assign(theirs.changes().begin() + static_cast<std::ptrdiff_t>(theirs_from), theirs.changes().end());
+  change.resolutions = resolutions_of(out.merge, meta, authors);
   {
     model::Document scratch = history.current();
     ChangeBuilder b(scratch, change.id);

@@ -3,6 +3,7 @@
 // their documents three-way, and record the result as a merge change with two parents that keeps
 // the other side's changes — so undo, log and blame go on working.
 
+#include <map>
 #include <optional>
 
 #include "ops/history.hpp"
@@ -22,10 +23,22 @@ struct HistoryMerge {
   bool up_to_date = false;  // theirs has nothing ours lacks: no merge change recorded
 };
 
+// Who made a per-conflict choice and when (HIST-40), by the key of MergeOptions::choices; a
+// choice without one is the merge's own author's, at the merge's time.
+struct ChoiceAuthor {
+  std::string author;
+  std::int64_t time_ms = 0;
+};
+using ChoiceAuthors = std::map<std::string, ChoiceAuthor>;
+
+// The resolutions a merge change records (HIST-40): one per resolved conflict.
+std::vector<Resolution> resolutions_of(const MergeResult& merge, const ChangeMeta& meta, const ChoiceAuthors& authors);
+
 // Three-way merge of `ours` and `theirs`. The base is `base.current()` when given, else their
 // common ancestor (an error if they share no history). The merge change follows ours' head,
 // names theirs' head as its second parent, and carries theirs' changes past the base.
 Result<HistoryMerge> merge_histories(const History& ours, const History& theirs, const History* base,
-                                     const MergeOptions& options, const ChangeMeta& meta);
+                                     const MergeOptions& options, const ChangeMeta& meta,
+                                     const ChoiceAuthors& authors = {});
 
 }  // namespace sm::ops

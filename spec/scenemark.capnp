@@ -204,6 +204,18 @@ struct Change {
   # common ancestor. Nil / empty for every other change.
   mergeParent @8 :Uuid;
   merged @9 :List(Change);
+  # A merge change: how each of its conflicts was resolved (spec/history.md HIST-40).
+  resolutions @10 :List(Resolution);
+}
+
+struct Resolution {
+  conflict @0 :Text;   # the conflict's id (spec/merge.md MRG-50)
+  kind @1 :Text;
+  entity @2 :Text;
+  choice @3 :Text;     # ours, theirs or base
+  byPrefer @4 :Bool;
+  author @5 :Text;
+  timeMs @6 :Int64;
 }
 
 # The base state the history starts from, and every change since.
@@ -223,4 +235,35 @@ struct Current {
 struct JournalRecord {
   change @0 :Change;
   segmentations @1 :Segmentations;
+}
+
+# The record of a merge-in-progress document (spec/format.md FMT-100): what the finished merge
+# needs besides the three documents, which the file holds whole in sections of their own.
+struct MergeProgress {
+  output @0 :Text;       # where the finished merge is written
+  theirsName @1 :Text;   # the other document as the user named it (the merge change's title)
+  prefer @2 :Text;       # "", "ours" or "theirs"
+  startedBy @3 :Text;
+  startedMs @4 :Int64;
+  choices @5 :List(MergeChoice);
+  conflicts @6 :List(MergeConflict);  # as the last run found them
+  baseGiven @7 :Bool;    # the base was a document of its own (merge BASE OURS THEIRS)
+}
+
+struct MergeChoice {
+  conflict @0 :Text;     # a conflict id or a unique prefix of one
+  choice @1 :Text;       # ours, theirs or base
+  author @2 :Text;
+  timeMs @3 :Int64;
+}
+
+struct MergeConflict {
+  id @0 :Text;
+  kind @1 :Text;
+  entity @2 :Text;
+  base @3 :Text;
+  ours @4 :Text;
+  theirs @5 :Text;
+  supervertices @6 :List(UInt32);
+  choice @7 :Text;       # "" while unresolved
 }

@@ -34,6 +34,7 @@ sm_test_suite(sm_ops_tests
   ops/test_refine.cpp
   ops/test_void_evaluation.cpp
   ops/test_merge.cpp
+  ops/test_merge_resolve.cpp
   ops/test_region_lookup.cpp
 )
 
@@ -75,7 +76,8 @@ sm_test_suite(sm_search_tests
 )
 
 sm_test_suite(sm_cli_tests cli/test_cli.cpp cli/test_cli_interop.cpp cli/test_cli_reconstruct.cpp cli/test_cli_search.cpp
-  cli/test_cli_behaviour.cpp cli/test_cli_hostile.cpp support/crafted_documents.cpp cli/test_cli_hardening.cpp)
+  cli/test_cli_behaviour.cpp cli/test_cli_hostile.cpp support/crafted_documents.cpp cli/test_cli_hardening.cpp
+  cli/test_cli_merge.cpp)
 target_link_libraries(sm_cli_tests PRIVATE sm_format nlohmann_json::nlohmann_json PkgConfig::ZSTD PkgConfig::XXHASH)
 target_compile_definitions(sm_cli_tests PRIVATE SM_CLI_PATH="$<TARGET_FILE:scenemark>")
 add_dependencies(sm_cli_tests scenemark)

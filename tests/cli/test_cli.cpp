@@ -468,7 +468,7 @@ TEST_CASE("CLI-50: diff, merge -o and blame: two annotators' work side by side, 
   const std::string conflicted = (dir.path() / "conflicted.smk").string();
   auto c = scenemark({"merge", a, b, "-o", conflicted});
   CHECK(c.exit_code == 5);
-  CHECK(c.out.find("CONFLICT (region) region " + r0) != std::string::npos);
+  CHECK(c.out.find("(region) region " + r0) != std::string::npos);
   CHECK_FALSE(std::filesystem::exists(conflicted));
   auto resolved = scenemark({"merge", start, a, b, "-o", conflicted, "--prefer", "theirs", "--json"});
   REQUIRE_MESSAGE(resolved.exit_code == 0, resolved.err);
