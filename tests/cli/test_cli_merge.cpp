@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <fcntl.h>
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -213,7 +214,7 @@ TEST_CASE("CLI-104: a merge in progress keeps every choice; --continue after kil
     some_killed |= killed_after({"--author", "bob", "merge", "--continue", progress, "--resolve", c1 + "=theirs"},
                                 std::chrono::milliseconds(delay_ms));
     auto p = format::load_merge_progress(progress);
-    REQUIRE_MESSAGE(p, p ? "" : p.error().what());
+    REQUIRE_MESSAGE(p.has_value(), (p ? std::string() : p.error().what()));
     REQUIRE(p->choices.contains(c0));
     CHECK(p->choices.at(c0).author == "alice");
     if (p->choices.contains(c1)) CHECK(p->choices.at(c1).choice == ops::Choice::theirs);

@@ -11,6 +11,7 @@
 #include <set>
 #include <sstream>
 
+#include "format/document_file.hpp"
 #include "format/oplog.hpp"
 #include "tests/support/random_edits.hpp"
 #include "tests/support/scenes.hpp"
@@ -373,4 +374,33 @@ TEST_CASE("OPLOG-1: blank lines and # comments are skipped, and an empty log is 
   auto last = read(kSpecLine);  // no final newline
   REQUIRE(last.has_value());
   CHECK(last->size() == 1);
+}
+
+TEST_CASE("HIST-40: a merge change's resolutions round-trip through the op log and the file, and a bad choice is refused") {
+  ops::Change c;
+  c.id = ops::UuidGenerator(5).next();
+  c.author = "lead";
+  c.title = "Merge bob";
+  c.resolutions = {{"0123456789abcdef", "region", "region 00ff", "theirs", false, "alice", 17},
+                   {"fedcba9876543210", "supervertex", "3 supervertices", "annotator 2", true, "bob", 18}};
+  auto back = format::change_from_json(format::change_to_json(c));
+  REQUIRE(back);
+  CHECK(back->resolutions == c.resolutions);
+  auto line = format::change_to_json(c);
+  const auto at = line.find("\"theirs\"");
+  REQUIRE(at != std::string::npos);
+  line.replace(at, 8, "\"mine\"");
+  ops::History h(testing::segmented_grid(8, 8, 2, 2).current());
+  auto bad = format::change_from_json(line);
+  REQUIRE(bad);  // read as text; refused when it would enter a history (HIST-41)
+  bad->parent = h.head();
+  CHECK_FALSE(h.commit(*bad));
+  // The native file keeps them too (schema field Change.resolutions @10).
+  c.parent = h.head();
+  REQUIRE(h.commit(c));
+  auto image = format::encode_document(h);
+  REQUIRE(image);
+  auto loaded = format::decode_document(*image);
+  REQUIRE(loaded);
+  CHECK(loaded->changes().back().resolutions == c.resolutions);
 }
