@@ -47,10 +47,6 @@ std::int64_t now_ms() {
   return std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
 }
 
-bool is_conflict_name(const std::string& s) {
-  return s.size() >= 4 && s.size() <= 16 && s.find_first_not_of("0123456789abcdef") == std::string::npos;
-}
-
 // CLI-101, CLI-102: the choices given on the command line, signed by who runs it, now.
 Result<Choices> given_choices(const DocumentMergeArgs& args, const GlobalOptions& options) {
   const auto meta = change_meta(options, "");
@@ -68,7 +64,7 @@ Result<Choices> given_choices(const DocumentMergeArgs& args, const GlobalOptions
     const auto choice = ops::parse_choice(choice_text);
     if (eq == std::string::npos || !choice)
       return Error(ErrorCode::invalid_argument, "--resolve " + item + ": expected CONFLICT=ours|theirs|base");
-    if (!is_conflict_name(name))
+    if (!ops::is_conflict_name(name))
       return Error(ErrorCode::invalid_argument, "--resolve " + item + ": \"" + name +
                                                     "\" is not a conflict id (4 to 16 lower-case hex digits, as the "
                                                     "conflict list prints them)");

@@ -30,7 +30,7 @@ Result<std::pair<ops::VoteOptions, ops::ChoiceAuthors>> vote_choices(const Docum
   for (const auto& item : args.resolve) {
     const auto eq = item.find('=');
     const std::string name = item.substr(0, eq), value = eq == std::string::npos ? "" : item.substr(eq + 1);
-    if (name.size() < 4 || name.size() > 16 || name.find_first_not_of("0123456789abcdef") != std::string::npos)
+    if (!ops::is_conflict_name(name))
       return Error(ErrorCode::invalid_argument, "--resolve " + item + ": \"" + name + "\" is not a conflict id");
     ops::VoteChoice c;
     if (value == "base") {

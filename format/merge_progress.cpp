@@ -79,11 +79,6 @@ Result<ops::Choice> choice_named(const std::string& s, const std::string& where)
   return *c;
 }
 
-bool is_conflict_id(const std::string& s) {
-  return s.size() >= 4 && s.size() <= 16 &&
-         s.find_first_not_of("0123456789abcdef") == std::string::npos;
-}
-
 Status decode_record(schema::MergeProgress::Reader r, MergeProgress& p, DecodeBudget& budget) {
   p.output = str(r.getOutput());
   p.theirs_name = str(r.getTheirsName());
@@ -105,7 +100,7 @@ Status decode_record(schema::MergeProgress::Reader r, MergeProgress& p, DecodeBu
   for (auto c : r.getChoices()) {
     const std::string where = "choice " + std::to_string(i++);
     const std::string name = str(c.getConflict());
-    if (!is_conflict_id(name)) return damaged("\"" + name.substr(0, 40) + "\" is not a conflict id (4 to 16 hex digits)", where);
+    if (!ops::is_conflict_name(name)) return damaged("\"" + name.substr(0, 40) + "\" is not a conflict id (4 to 16 hex digits)", where);
     auto choice = choice_named(str(c.getChoice()), where);
     if (!choice) return choice.error();
     MergeChoice m{*choice, str(c.getAuthor()), c.getTimeMs()};
@@ -117,7 +112,7 @@ Status decode_record(schema::MergeProgress::Reader r, MergeProgress& p, DecodeBu
     const std::string where = "conflict " + std::to_string(i++);
     ops::Conflict k;
     k.id = str(c.getId());
-    if (!is_conflict_id(k.id) || k.id.size() != 16) return damaged("\"" + k.id.substr(0, 40) + "\" is not a conflict id", where);
+    if (!ops::is_conflict_name(k.id) || k.id.size() != 16) return damaged("\"" + k.id.substr(0, 40) + "\" is not a conflict id", where);
     k.kind = str(c.getKind());
     k.entity = str(c.getEntity());
     k.base = str(c.getBase());

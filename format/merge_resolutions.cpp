@@ -31,7 +31,7 @@ Result<std::map<std::string, ops::Choice>> read_merge_resolutions(const std::fil
     if (!choice) return fail(where + ".choice", "\"" + name.substr(0, 40) + "\" is none of ours, theirs, base");
     if (!c.contains("id") || !c["id"].is_string()) return fail(where + ".id", "a conflict with a choice needs its \"id\"");
     const std::string id = c["id"].get<std::string>();
-    if (id.size() < 4 || id.size() > 16 || id.find_first_not_of("0123456789abcdef") != std::string::npos)
+    if (!ops::is_conflict_name(id))
       return fail(where + ".id", "\"" + id.substr(0, 40) + "\" is not a conflict id (4 to 16 hex digits)");
     if (!out.emplace(id, *choice).second) return fail(where, "conflict " + id + " is given a choice twice");
   }

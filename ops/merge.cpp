@@ -509,6 +509,10 @@ std::optional<Choice> parse_choice(std::string_view text) {
   return std::nullopt;
 }
 
+bool is_conflict_name(std::string_view text) {
+  return text.size() >= 4 && text.size() <= 16 && text.find_first_not_of("0123456789abcdef") == std::string_view::npos;
+}
+
 std::string short_conflict_id(const std::vector<Conflict>& conflicts, const std::string& id) {
   for (std::size_t n = std::min<std::size_t>(8, id.size()); n < id.size(); ++n) {
     const std::string prefix = id.substr(0, n);

@@ -67,6 +67,9 @@ Result<MergeResult> merge3(const model::Document& base, const model::Document& o
 // A conflict's id from the texts that say what it is about (MRG-50): 16 hex digits.
 std::string conflict_id_of(std::initializer_list<std::string_view> parts);
 
+// What may name a conflict (MRG-50): 4 to 16 lower-case hex digits, a prefix of an id.
+bool is_conflict_name(std::string_view text);
+
 // The shortest prefix (at least 8 digits) that tells the conflict's id from every other's.
 std::string short_conflict_id(const std::vector<Conflict>& conflicts, const std::string& id);
 
