@@ -182,7 +182,7 @@ bool killed_after(const std::vector<std::string>& args, std::chrono::microsecond
 
 }  // namespace
 
-TEST_CASE("CLI-104: a merge in progress keeps every choice; --continue after kill -9 mid-resolution loses nothing") {
+TEST_CASE("CLI-104: a merge in progress keeps every choice, and --continue after kill -9 mid-resolution loses nothing") {
   Annotators a;
   const std::string progress = a.path("merging.smk"), out = a.path("merged.smk");
   auto start = scenemark({"--author", "lead", "merge", a.base, a.alice, a.bob, "-o", out, "--in-progress", progress, "--json"});
@@ -264,7 +264,7 @@ TEST_CASE("CLI-104: a merge in progress keeps every choice; --continue after kil
   CHECK_FALSE(damaged.err.empty());
 }
 
-TEST_CASE("CLI-107: merge --strategy vote takes what most annotators gave, ties resolved by annotator; eval agreement") {
+TEST_CASE("CLI-107: merge --strategy vote takes what most annotators gave, ties resolved by annotator, and eval agreement") {
   Annotators a;
   const std::string carol = a.path("carol.smk");
   std::filesystem::copy_file(a.base, carol);
