@@ -37,6 +37,7 @@ sm_test_suite(sm_ops_tests
   ops/test_region_palette.cpp
   ops/test_void_evaluation.cpp
   ops/test_merge.cpp
+  ops/test_merge_resolve.cpp
   ops/test_region_lookup.cpp
 )
 
@@ -81,7 +82,8 @@ sm_test_suite(sm_search_tests
 target_link_libraries(sm_search_tests PRIVATE sm_format)
 
 sm_test_suite(sm_cli_tests cli/test_cli.cpp cli/test_cli_interop.cpp cli/test_cli_reconstruct.cpp cli/test_cli_search.cpp
-  cli/test_cli_behaviour.cpp cli/test_cli_hostile.cpp support/crafted_documents.cpp cli/test_cli_hardening.cpp)
+  cli/test_cli_behaviour.cpp cli/test_cli_hostile.cpp support/crafted_documents.cpp cli/test_cli_hardening.cpp
+  cli/test_cli_merge.cpp)
 target_link_libraries(sm_cli_tests PRIVATE sm_format nlohmann_json::nlohmann_json PkgConfig::ZSTD PkgConfig::XXHASH)
 target_compile_definitions(sm_cli_tests PRIVATE SM_CLI_PATH="$<TARGET_FILE:scenemark>")
 add_dependencies(sm_cli_tests scenemark)
