@@ -134,6 +134,26 @@ TEST_CASE("FMT-43: a second writer is refused while the first holds the document
   CHECK(format::DocumentStore::open(j.doc, format::OpenMode::read).has_value());
 }
 
+TEST_CASE("FMT-48: an open that fails leaves no lock file it made; one that was there stays") {
+  testing::TempDir dir;
+  const auto missing = dir.path() / "missing.smk";
+  CHECK_FALSE(format::DocumentStore::open(missing, format::OpenMode::write));
+  CHECK_FALSE(std::filesystem::exists(missing.string() + ".lock"));
+  const auto damaged = dir.path() / "damaged.smk";
+  std::ofstream(damaged, std::ios::binary) << "not a scenemark document";
+  CHECK_FALSE(format::DocumentStore::open(damaged, format::OpenMode::write));
+  CHECK_FALSE(std::filesystem::exists(damaged.string() + ".lock"));
+  std::ofstream(damaged.string() + ".lock") << "";
+  CHECK_FALSE(format::DocumentStore::open(damaged, format::OpenMode::write));
+  CHECK(std::filesystem::exists(damaged.string() + ".lock"));
+  // A document that opens keeps its lock file while it is edited (FMT-43).
+  Journaled j(1);
+  std::filesystem::remove(j.doc + ".lock");
+  auto store = format::DocumentStore::open(j.doc, format::OpenMode::write);
+  REQUIRE(store);
+  CHECK(std::filesystem::exists(j.doc + ".lock"));
+}
+
 TEST_CASE("FMT-45: a journal with a damaged header still opens: its intact records are recovered and the damage reported") {
   Journaled j(4);
   std::string bytes = j.journal();
