@@ -48,6 +48,16 @@ Result<format::DocumentStore> open_document(const std::string& document, format:
   return store;
 }
 
+Result<std::vector<format::DocumentStore>> open_documents(const std::vector<std::string>& documents) {
+  std::vector<format::DocumentStore> stores;
+  for (const auto& path : documents) {
+    auto s = open_document(path, format::OpenMode::read);
+    if (!s) return s.error();
+    stores.push_back(std::move(*s));
+  }
+  return stores;
+}
+
 VerbResult finish_edit(format::DocumentStore& store, const std::optional<Error>& failure) {
   Status folded = format::finish_command(store);
   if (failure) {

@@ -61,6 +61,9 @@ class Progress {
 // `read`: kWithoutGeometry for a verb that uses no vertex or face (FMT-81).
 Result<format::DocumentStore> open_document(const std::string& document, format::OpenMode mode,
                                             const format::ReadOptions& read = {});
+// Opens each of `documents` to read (as open_document does), in order; the first that fails is
+// the error.
+Result<std::vector<format::DocumentStore>> open_documents(const std::vector<std::string>& documents);
 // What a verb opens with when it needs no geometry (labels, label by region, undo, redo, info,
 // log, save, frames, apply): the mesh section stays compressed unless something uses it after all.
 inline constexpr format::ReadOptions kWithoutGeometry{.defer_mesh = true};

@@ -190,12 +190,9 @@ VerbResult start_merge(const std::vector<std::string>& documents, const Document
     return report(Error(ErrorCode::invalid_argument, args.in_progress + " is not a merge in progress: not replaced"));
   auto choices = given_choices(args, options);
   if (!choices) return report(choices.error());
-  std::vector<format::DocumentStore> stores;
-  for (const auto& path : documents) {
-    auto s = open_document(path, format::OpenMode::read);
-    if (!s) return report(s.error());
-    stores.push_back(std::move(*s));
-  }
+  auto opened = open_documents(documents);
+  if (!opened) return report(opened.error());
+  std::vector<format::DocumentStore>& stores = *opened;
   const bool with_base = documents.size() == 3;
   const MergeInputs in{stores[with_base ? 1 : 0].history(), stores[with_base ? 2 : 1].history(),
                        with_base ? &stores[0].history() : nullptr, documents.back(), side_named(args.prefer)};

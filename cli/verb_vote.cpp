@@ -63,12 +63,9 @@ VerbResult vote_documents(const std::vector<std::string>& documents, const Docum
     return report(Error(ErrorCode::invalid_argument, "merge --strategy vote takes BASE and two or more annotators: BASE A B …"));
   auto choices = vote_choices(args, documents.size() - 1, options);
   if (!choices) return report(choices.error());
-  std::vector<format::DocumentStore> stores;
-  for (const auto& path : documents) {
-    auto s = open_document(path, format::OpenMode::read);
-    if (!s) return report(s.error());
-    stores.push_back(std::move(*s));
-  }
+  auto opened = open_documents(documents);
+  if (!opened) return report(opened.error());
+  std::vector<format::DocumentStore>& stores = *opened;
   std::vector<const ops::History*> annotators;
   for (std::size_t k = 1; k < stores.size(); ++k) annotators.push_back(&stores[k].history());
   auto voted = ops::vote_histories(stores[0].history(), annotators, choices->first,
@@ -118,14 +115,10 @@ Verb add_eval_agreement(CLI::App& eval, const GlobalOptions&) {
       ->expected(2, 1 << 20);
   cmd->add_flag("--json", *json, "Print one JSON object");
   return {cmd, [documents, json]() -> VerbResult {
-            std::vector<format::DocumentStore> stores;
-            for (const auto& path : *documents) {
-              auto s = open_document(path, format::OpenMode::read);
-              if (!s) return report(s.error());
-              stores.push_back(std::move(*s));
-            }
+            auto stores = open_documents(*documents);
+            if (!stores) return report(stores.error());
             std::vector<const model::Document*> docs;
-            for (const auto& s : stores) docs.push_back(&s.history().current());
+            for (const auto& s : *stores) docs.push_back(&s.history().current());
             auto r = ops::agreement(docs);
             if (!r) return report(r.error());
             if (*json) {

@@ -97,18 +97,8 @@ Result<HistoryMerge> merge_histories(const History& ours, const History& theirs,
   change.merge_parent = theirs.head();
   change.merged.assign(theirs.changes().begin() + static_cast<std::ptrdiff_t>(theirs_from), theirs.changes().end());
   change.resolutions = resolutions_of(out.merge, meta, authors);
-  {
-    model::Document scratch = history.current();
-    ChangeBuilder b(scratch, change.id);
-    Status reached = add_transition(b, *out.merge.merged);
-    if (!reached) {
-      b.rollback();
-      return reached.error();
-    }
-    change.ops = b.finish();
-  }
-  auto committed = history.commit(std::move(change));
-  if (!committed) return committed.error().within("recording the merge change");
+  if (Status recorded = commit_transition(history, std::move(change), *out.merge.merged, "recording the merge change"); !recorded)
+    return recorded.error();
   out.history = std::move(history);
   return out;
 }

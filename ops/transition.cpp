@@ -149,4 +149,20 @@ Status add_transition(ChangeBuilder& b, const model::Document& target) {
   return {};
 }
 
+Status commit_transition(History& history, Change change, const model::Document& target, const std::string& what) {
+  {
+    model::Document scratch = history.current();
+    ChangeBuilder b(scratch, change.id);
+    Status reached = add_transition(b, target);
+    if (!reached) {
+      b.rollback();
+      return reached.error();
+    }
+    change.ops = b.finish();
+  }
+  auto committed = history.commit(std::move(change));
+  if (!committed) return committed.error().within(what);
+  return {};
+}
+
 }  // namespace sm::ops

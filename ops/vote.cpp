@@ -324,18 +324,8 @@ Result<HistoryVote> vote_histories(const History& base, std::span<const History*
     }
     change.resolutions.push_back(std::move(r));
   }
-  {
-    model::Document scratch = history.current();
-    ChangeBuilder b(scratch, change.id);
-    Status reached = add_transition(b, *out.vote.merged);
-    if (!reached) {
-      b.rollback();
-      return reached.error();
-    }
-    change.ops = b.finish();
-  }
-  auto committed = history.commit(std::move(change));
-  if (!committed) return committed.error().within("recording the vote");
+  if (Status recorded = commit_transition(history, std::move(change), *out.vote.merged, "recording the vote"); !recorded)
+    return recorded.error();
   out.history = std::move(history);
   return out;
 }
