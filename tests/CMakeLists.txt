@@ -139,6 +139,9 @@ target_link_libraries(sm_reconstruction_tests PRIVATE sm_format)
 # Architecture: each folder includes only what DESIGN.md's dependency graph allows.
 add_test(NAME architecture.folders_include_only_what_the_dependency_graph_allows
          COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_includes.cmake)
+# Every test name is one ctest test: no ';' in a TEST_CASE name (check_test_names.cmake says why).
+add_test(NAME tests.no_test_name_holds_a_semicolon
+         COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_test_names.cmake)
 
 if(SM_BUILD_BENCH)
   add_subdirectory(bench)

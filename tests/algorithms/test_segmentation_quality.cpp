@@ -87,7 +87,7 @@ std::size_t welded_chairs(const SceneResult& room) {
 
 }  // namespace
 
-TEST_CASE("GEO-3b: with pushed_together, chairs pushed in at the table are welded to it; without, the scene is unchanged") {
+TEST_CASE("GEO-3b: with pushed_together, chairs pushed in at the table are welded to it, without, the scene is unchanged") {
   SceneOptions o;
   o.seed = 2;
   o.target_vertices = 60'000;

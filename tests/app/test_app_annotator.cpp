@@ -111,7 +111,7 @@ TEST_CASE("APP-31 APP-30: a label created in the panel is a key at once, keys st
   CHECK(log[changes + 3].title == "Label zebra");
 }
 
-TEST_CASE("APP-35 REF-51: a stroke's preview while dragging is exactly what its change touches; Esc cancels a stroke; "
+TEST_CASE("APP-35 REF-51: a stroke's preview while dragging is exactly what its change touches, Esc cancels a stroke, "
           "M / E / S choose the tool") {
   Scene scene;
   const auto before = scene.open();

@@ -52,7 +52,7 @@ TEST_CASE("APP-31: loading a large label table leaves the keys where they were")
   CHECK_FALSE(keys.label(h.current(), 3));
 }
 
-TEST_CASE("APP-31: a label has one key: pinning it elsewhere moves it; the pins round-trip as lines") {
+TEST_CASE("APP-31: a label has one key: pinning it elsewhere moves it, the pins round-trip as lines") {
   app::LabelKeys keys;
   keys.pin(3, "wall");
   keys.pin(7, "wall");
@@ -77,7 +77,7 @@ TEST_CASE("APP-32: the label search ranks exact, then prefix, then word prefix, 
   CHECK(app::ranked_labels(h.current(), "").size() == h.current().labels().size());
 }
 
-TEST_CASE("APP-31: a document of at most nine labels fills the free keys alphabetically; a larger one fills none") {
+TEST_CASE("APP-31: a document of at most nine labels fills the free keys alphabetically, a larger one fills none") {
   auto small = with_labels({"wall", "chair", "table"});
   app::LabelKeys keys;
   keys.pin(2, "sofa");

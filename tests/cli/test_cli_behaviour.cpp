@@ -117,7 +117,7 @@ TEST_CASE("SEG-40: segment carries the labels onto the new regions by vertex maj
   CHECK(json::parse(info.out)["hierarchy"]["labelled_regions"] == 0);
 }
 
-TEST_CASE("SEG-40, DS-5: the dataset segment stage keeps the imported labels; import takes a tsv") {
+TEST_CASE("SEG-40, DS-5: the dataset segment stage keeps the imported labels, import takes a tsv") {
   Room room;
   const fs::path data = room.dir.path() / "scans", work = room.dir.path() / "work";
   auto e = scenemark({"--quiet", "export", "scannet", room.truth.string(), "--scene", "scene0001_00", "-o",
@@ -166,7 +166,7 @@ TEST_CASE("REF-5: a --points point farther than the tolerance from the mesh is r
   CHECK_MESSAGE(near.exit_code == 0, near.err);
 }
 
-TEST_CASE("SRC-26, SRC-27: a lower shape threshold only removes proposals above it; proposals come sorted by score (SRC-46)") {
+TEST_CASE("SRC-26, SRC-27: a lower shape threshold only removes proposals above it, proposals come sorted by score (SRC-46)") {
   // The walk-through's room and template: a chair of the round table (docs/walkthrough.md §11).
   testing::TempDir dir;
   const fs::path folder = dir.path() / "room", scene = folder / "scene.smk";
@@ -255,7 +255,7 @@ TEST_CASE("CLI-14: export makes the output's missing parent folders, and leaves 
   CHECK_FALSE(fs::exists(room.dir.path() / "new"));
 }
 
-TEST_CASE("CLI-44: a unique id prefix names its region; a prefix is never padded into another id") {
+TEST_CASE("CLI-44: a unique id prefix names its region, a prefix is never padded into another id") {
   Room room;
   auto listed = scenemark({"regions", room.truth.string(), "--ids"});
   REQUIRE(listed.exit_code == 0);

@@ -37,7 +37,7 @@ struct Generated {
 
 }  // namespace
 
-TEST_CASE("FR2D-40: project records one change of masks; export masks writes ScanNet's and SceneNN's images") {
+TEST_CASE("FR2D-40: project records one change of masks, export masks writes ScanNet's and SceneNN's images") {
   Generated g;
   auto r = scenemark({"project", g.truth, "--align", "--depth-test", "--frames", "0-2"});
   REQUIRE_MESSAGE(r.exit_code == 0, r.err);
@@ -102,7 +102,7 @@ TEST_CASE("FR2D-30: eval oce2d prints Table 3's rows, and the document's masks a
   CHECK(r.err.find("no ground-truth mask for frame 0") != std::string::npos);
 }
 
-TEST_CASE("FR2D-20: mask paint and erase are changes that undo and redo; overlay writes a PNG") {
+TEST_CASE("FR2D-20: mask paint and erase are changes that undo and redo, overlay writes a PNG") {
   Generated g;
   REQUIRE(scenemark({"--quiet", "project", g.truth, "--frames", "1"}).exit_code == 0);
   auto regions = scenemark({"regions", g.truth, "--json"});

@@ -134,7 +134,7 @@ TEST_CASE("FMT-43: a second writer is refused while the first holds the document
   CHECK(format::DocumentStore::open(j.doc, format::OpenMode::read).has_value());
 }
 
-TEST_CASE("FMT-48: an open that fails leaves no lock file it made; one that was there stays") {
+TEST_CASE("FMT-48: an open that fails leaves no lock file it made, one that was there stays") {
   testing::TempDir dir;
   const auto missing = dir.path() / "missing.smk";
   CHECK_FALSE(format::DocumentStore::open(missing, format::OpenMode::write));

@@ -186,7 +186,7 @@ TEST_CASE("IO-7: params may be strings or numbers, both import, are reported and
   }
 }
 
-TEST_CASE("IO-8 IO-22: export keeps each unchanged group's id and objectId (1-based ones too); new groups count on") {
+TEST_CASE("IO-8 IO-22: export keeps each unchanged group's id and objectId (1-based ones too), new groups count on") {
   // Rows of the grid: segments 0, 4, 8, 12. Numbers as a real file may have them: 1-based
   // objectIds, ids that differ from them.
   HandmadeScan scan(group_json(7, "chair", "[0]", 1) + "," + group_json(3, "table", "[4,8]", 2));

@@ -90,7 +90,7 @@ TEST_CASE("FR2D-61/62: an object swallowed and a wedge closed by a chord: one ob
   CHECK(std::lround(changed) == static_cast<long>(wedge_interior + 54 * 54));
 }
 
-TEST_CASE("FR2D-60: the photo's dark border is found, its rim's edge masked; a photo without one keeps every pixel") {
+TEST_CASE("FR2D-60: the photo's dark border is found, its rim's edge masked, a photo without one keeps every pixel") {
   algo::RgbImage img(200, 150, {160, 150, 140});
   for (int y = 0; y < 150; ++y)
     for (int x = 0; x < 200; ++x)

@@ -6,7 +6,7 @@
 using namespace sm;
 using ops::RegionId;
 
-TEST_CASE("CLI-44: a unique prefix finds its id; an ambiguous one lists the matches; none is zero-padded") {
+TEST_CASE("CLI-44: a unique prefix finds its id, an ambiguous one lists the matches, none is zero-padded") {
   const std::vector<RegionId> ids{RegionId{0x00000000b4a7f37aull}, RegionId{0x1f0c000000000001ull},
                                   RegionId{0xb4a7f37a00000001ull}, RegionId{0xb4a7f37a00000002ull},
                                   RegionId{0xc0ffee0000000000ull}};

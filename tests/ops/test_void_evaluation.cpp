@@ -68,7 +68,7 @@ TEST_CASE("SEG-35: truth_objects leaves unlabelled truth regions void, or counts
   CHECK(voided == 128);  // four unlabelled regions of two 16-vertex supervertices
 }
 
-TEST_CASE("SEG-35: OCE of a partition identical to the truth on its labelled part is 0; counted, it is not") {
+TEST_CASE("SEG-35: OCE of a partition identical to the truth on its labelled part is 0, counted, it is not") {
   const auto truth = truth_with_void();
   const auto doc = joined_into_void(truth.current());
   for (const auto level : {ops::Level::region, ops::Level::supervertex}) {
