@@ -277,7 +277,10 @@ class Merger {
     auto& repoint = repoint_;
     std::set<std::string> names;
     for (const auto& l : parts.labels) names.insert(l.name);
-    for (const auto& [name, idx] : by_name) {
+    for (const auto& entry : by_name) {
+      // Not a structured binding: Clang 14 (the fuzz build's) cannot capture one in a lambda.
+      const std::string& name = entry.first;
+      const auto& idx = entry.second;
       if (idx.size() < 2) continue;
       for (std::size_t k = 1; k < idx.size(); ++k) {
         // Of the pair, `keep` is the given side's (ids sort arbitrarily between sides).

@@ -171,7 +171,9 @@ Result<SearchEvaluation> evaluate_search(const model::Document& doc, const model
   std::vector<double> seconds(templates.size(), 0);
   std::atomic<std::size_t> done{0};
   tbb::parallel_for(std::size_t{0}, templates.size(), [&](std::size_t t) {
-    const auto& [name, instance] = templates[t];
+    // Named, not a structured binding: Clang 14 (the fuzz build's) cannot capture one in a lambda.
+    const std::string& name = templates[t].first;
+    const RegionId instance = templates[t].second;
     TemplateEvaluation& e = evaluations[t];
     e.instance = instance;
     e.name = name;
