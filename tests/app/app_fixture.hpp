@@ -61,4 +61,14 @@ struct AppRun {
   }
 };
 
+// Runs the app on `scene`'s document with a self-test script and requires that it finished
+// within kAppDeadline and exited 0 (every expect- line of the script held).
+inline void run_self_test(const Scene& scene, const std::filesystem::path& script) {
+  AppRun run({scene.doc.string(), "--self-test", script.string()}, scene.dir.path() / "app.log");
+  const auto outcome = run.app->wait(kAppDeadline);
+  INFO(outcome.err);
+  REQUIRE(outcome.finished);
+  REQUIRE(outcome.exit_code == 0);
+}
+
 }  // namespace sm::testing

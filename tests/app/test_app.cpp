@@ -238,13 +238,7 @@ TEST_CASE("APP-6: a double-click in the History panel goes back two changes and 
       "key ctrl+s\n"
       "expect-title-dirty no\n"
       "quit\n");
-  {
-    AppRun run({scene.doc.string(), "--self-test", script.string()}, scene.dir.path() / "app.log");
-    const auto outcome = run.app->wait(kAppDeadline);
-    INFO(outcome.err);
-    REQUIRE(outcome.finished);
-    REQUIRE(outcome.exit_code == 0);
-  }
+  testing::run_self_test(scene, script);
   const auto after = scene.open();
   const auto& log = after.history().changes();
   REQUIRE(log.size() == changes + 6);
@@ -280,13 +274,7 @@ TEST_CASE("APP-7: an Alt+drag extracts supervertices into a new region and a Ctr
       "key ctrl+s\n"
       "expect-title-dirty no\n"
       "quit\n");
-  {
-    AppRun run({scene.doc.string(), "--self-test", script.string()}, scene.dir.path() / "app.log");
-    const auto outcome = run.app->wait(kAppDeadline);
-    INFO(outcome.err);
-    REQUIRE(outcome.finished);
-    REQUIRE(outcome.exit_code == 0);
-  }
+  testing::run_self_test(scene, script);
   const auto after = scene.open();
   const auto& log = after.history().changes();
   REQUIRE(log.size() == changes + 2);

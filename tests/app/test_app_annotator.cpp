@@ -95,13 +95,7 @@ TEST_CASE("APP-31 APP-30: a label created in the panel is a key at once, keys st
       "key ctrl+s\n"
       "expect-title-dirty no\n"
       "quit\n");
-  {
-    AppRun run({scene.doc.string(), "--self-test", script.string()}, scene.dir.path() / "app.log");
-    const auto outcome = run.app->wait(kAppDeadline);
-    INFO(outcome.err);
-    REQUIRE(outcome.finished);
-    REQUIRE(outcome.exit_code == 0);
-  }
+  testing::run_self_test(scene, script);
   const auto after = scene.open();
   const auto& log = after.history().changes();
   REQUIRE(log.size() == changes + 4);
@@ -185,13 +179,7 @@ TEST_CASE("APP-40: the segmentation's parameters from the app give the change th
                                    std::to_string(changes + 1) + "\nkey ctrl+s\nexpect-title-dirty no\nquit\n");
   const auto cli_doc = scene.dir.path() / "cli.smk";
   std::filesystem::copy_file(scene.doc, cli_doc);
-  {
-    AppRun run({scene.doc.string(), "--self-test", script.string()}, scene.dir.path() / "app.log");
-    const auto outcome = run.app->wait(kAppDeadline);
-    INFO(outcome.err);
-    REQUIRE(outcome.finished);
-    REQUIRE(outcome.exit_code == 0);
-  }
+  testing::run_self_test(scene, script);
   auto cli = testing::run_command(SM_CLI_PATH, {"--quiet", "segment", cli_doc.string(), "--mode", "paper", "--min-size", "40",
                                                 "--gamma", "0.3"});
   REQUIRE_MESSAGE(cli.exit_code == 0, cli.err);

@@ -14,34 +14,19 @@
 #include "ops/segment.hpp"
 #include "ops/transition.hpp"
 #include "tests/support/random_annotator.hpp"
+#include "tests/support/annotator_histories.hpp"
 #include "tests/support/random_edits.hpp"
 #include "tests/support/result_text.hpp"
 #include "tests/support/scenes.hpp"
 
 using namespace sm;
 using namespace sm::ops;
+using testing::edited;
+using testing::loaded;
 using testing::meta;
 
 namespace {
 
-// The same history as another process would load it: its own change ids from here on.
-History loaded(const History& h, std::uint64_t seed) {
-  auto r = History::restored(h.base(), h.changes(), h.current(), UuidGenerator(seed));
-  REQUIRE(r);
-  return std::move(*r);
-}
-
-// `count` random changes past `base`.
-History edited(const History& base, std::uint64_t seed, int count) {
-  History h = loaded(base, seed);
-  testing::RandomEditor editor(seed, 16, 16);
-  for (int i = 0; i < count; ++i)
-    REQUIRE(h.edit(meta("random"), [&](ChangeBuilder& b) -> Status {
-      editor.edit(b);
-      return Status{};
-    }));
-  return h;
-}
 
 std::multiset<std::string> conflict_keys(const MergeResult& r, bool swap) {
   std::multiset<std::string> keys;

@@ -13,32 +13,19 @@
 #include "ops/refine.hpp"
 #include "ops/label_set.hpp"
 #include "ops/vote.hpp"
+#include "tests/support/annotator_histories.hpp"
 #include "tests/support/random_edits.hpp"
 #include "tests/support/result_text.hpp"
 #include "tests/support/scenes.hpp"
 
 using namespace sm;
 using namespace sm::ops;
+using testing::edited;
+using testing::loaded;
 using testing::meta;
 
 namespace {
 
-History loaded(const History& h, std::uint64_t seed) {
-  auto r = History::restored(h.base(), h.changes(), h.current(), UuidGenerator(seed));
-  REQUIRE(r);
-  return std::move(*r);
-}
-
-History edited(const History& base, std::uint64_t seed, int count) {
-  History h = loaded(base, seed);
-  testing::RandomEditor editor(seed, 16, 16);
-  for (int i = 0; i < count; ++i)
-    REQUIRE(h.edit(meta("random"), [&](ChangeBuilder& b) -> Status {
-      editor.edit(b);
-      return Status{};
-    }));
-  return h;
-}
 
 // A region's annotation by label id (a label's own name may be another conflict's choice).
 std::string annotation_id_of(const model::Document& d, RegionId r) {
