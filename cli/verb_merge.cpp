@@ -12,6 +12,7 @@
 #include "format/merge_progress.hpp"
 #include "format/merge_resolutions.hpp"
 #include "format/report_json.hpp"
+#include "format/writer_lock.hpp"
 
 namespace sm::cli {
 
@@ -221,8 +222,14 @@ VerbResult start_merge(const std::vector<std::string>& documents, const Document
 // merge is written and DOC removed; else DOC keeps every choice made (written atomically, so a
 // kill at any moment loses none that an earlier run recorded).
 VerbResult continue_merge(const std::string& path, const DocumentMergeArgs& args, const GlobalOptions& options) {
+  // FMT-105: one --continue or --abort at a time, so no run's choices replace another's.
+  auto lock = format::WriterLock::take(path);
+  if (!lock) return report(lock.error());
   auto progress = format::load_merge_progress(path);
-  if (!progress) return report(progress.error());
+  if (!progress) {
+    lock->abandon();
+    return report(progress.error());
+  }
   auto choices = given_choices(args, options);
   if (!choices) return report(choices.error());
   if (!args.prefer.empty()) progress->prefer = side_named(args.prefer);
@@ -240,6 +247,7 @@ VerbResult continue_merge(const std::string& path, const DocumentMergeArgs& args
     std::error_code ec;
     std::filesystem::remove(path, ec);
     if (ec) std::fprintf(stderr, "scenemark: warning: cannot remove %s: %s\n", path.c_str(), ec.message().c_str());
+    else lock->remove_with_file();
     return ok;
   }
   progress->conflicts = merged->merge.conflicts;
@@ -248,11 +256,16 @@ VerbResult continue_merge(const std::string& path, const DocumentMergeArgs& args
 }
 
 VerbResult abort_merge(const std::string& path) {
-  if (!format::is_merge_progress(path))
+  auto lock = format::WriterLock::take(path);  // FMT-105: not while a --continue runs
+  if (!lock) return report(lock.error());
+  if (!format::is_merge_progress(path)) {
+    lock->abandon();
     return report(Error(ErrorCode::invalid_argument, path + " is not a merge in progress: nothing dropped"));
+  }
   std::error_code ec;
   std::filesystem::remove(path, ec);
   if (ec) return report(Error(ErrorCode::io, "cannot remove " + path + ": " + ec.message()));
+  lock->remove_with_file();
   std::printf("merge in progress %s dropped\n", path.c_str());
   return ok;
 }

@@ -17,6 +17,7 @@ add_library(sm_format STATIC
   container.cpp
   document_file.cpp
   document_store.cpp
+  writer_lock.cpp
   dataset_files.cpp
   image_io.cpp
   journal.cpp

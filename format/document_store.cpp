@@ -1,5 +1,7 @@
 #include "format/document_store.hpp"
 
+#include "format/writer_lock.hpp"
+
 #include <fcntl.h>
 #include <sys/file.h>
 #include <unistd.h>
@@ -7,42 +9,12 @@
 #include <cerrno>
 #include <algorithm>
 #include <cstring>
+#include <optional>
 #include <unordered_set>
 
 namespace sm::format {
 
 namespace {
-
-std::filesystem::path lock_path(const std::filesystem::path& document) { return document.string() + ".lock"; }
-
-struct DocumentLock {
-  int fd = -1;
-  bool created = false;  // the lock file did not exist before: an open that fails removes it (FMT-48)
-};
-
-// Takes the writer's lock of `document` (FMT-43): flock on a file beside it, released by the
-// kernel when the process ends, so a crash never leaves a stale lock.
-Result<DocumentLock> lock_document(const std::filesystem::path& document) {
-  const auto path = lock_path(document);
-  DocumentLock lock;
-  lock.fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
-  lock.created = lock.fd >= 0;
-  if (lock.fd < 0 && errno == EEXIST) lock.fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-  if (lock.fd < 0) return Error(ErrorCode::io, "cannot open lock " + path.string() + ": " + std::strerror(errno));
-  if (::flock(lock.fd, LOCK_EX | LOCK_NB) != 0) {
-    ::close(lock.fd);
-    return Error(ErrorCode::conflict, document.string() + " is being edited by another process");
-  }
-  return lock;
-}
-
-// FMT-48: an open that fails leaves no lock file it made. Removed while still held, so a writer
-// that opened it in the meantime finds it locked and gives up as for any other writer.
-void release_failed_lock(const std::filesystem::path& document, const DocumentLock& lock) {
-  if (lock.fd < 0) return;
-  if (lock.created) ::unlink(lock_path(document).c_str());
-  ::close(lock.fd);
-}
 
 // `base`, else `base.1`, `base.2`, …: the first name not taken, so nothing set aside is
 // ever overwritten.
@@ -138,15 +110,14 @@ DocumentStore::~DocumentStore() {
 }
 
 Result<DocumentStore> DocumentStore::open(const std::filesystem::path& path, OpenMode mode, const ReadOptions& read) {
-  DocumentLock lock;
+  std::optional<WriterLock> lock;
   if (mode == OpenMode::write) {
-    auto taken = lock_document(path);
+    auto taken = WriterLock::take(path);
     if (!taken) return taken.error();
-    lock = *taken;
+    lock = std::move(*taken);
   }
-  const int lock_fd = lock.fd;
   auto fail = [&](Error e) {
-    release_failed_lock(path, lock);
+    if (lock) lock->abandon();
     return e;
   };
   auto document = read_document(path, read);
@@ -154,7 +125,7 @@ Result<DocumentStore> DocumentStore::open(const std::filesystem::path& path, Ope
   auto journal = read_journal(path);
   if (!journal) return fail(journal.error());
 
-  DocumentStore store(path, std::move(document->history), mode, lock_fd, std::move(document->stored));
+  DocumentStore store(path, std::move(document->history), mode, lock ? lock->release_fd() : -1, std::move(document->stored));
   std::unordered_set<model::Uuid> saved;
   for (const auto& c : store.history_.changes()) saved.insert(c.id);
   for (auto& change : journal->changes) {
@@ -204,12 +175,12 @@ Result<DocumentStore> DocumentStore::open(const std::filesystem::path& path, Ope
 }
 
 Result<DocumentStore> DocumentStore::create(const std::filesystem::path& path, ops::History history, bool overwrite) {
-  auto taken = lock_document(path);
+  auto taken = WriterLock::take(path);
   if (!taken) return taken.error();
-  const DocumentLock lock = *taken;
+  WriterLock& lock = *taken;
   std::error_code ec;
   if (!overwrite && std::filesystem::exists(path, ec)) {
-    release_failed_lock(path, lock);
+    lock.abandon();
     return Error(ErrorCode::already_exists, path.string() + " exists (pass --force to replace it)");
   }
   // FMT-46: a journal at the new name holds edits of an earlier document (one moved away
@@ -217,19 +188,19 @@ Result<DocumentStore> DocumentStore::create(const std::filesystem::path& path, o
   JournalReport report;
   if (std::filesystem::exists(journal_path(path), ec)) {
     if (!overwrite) {
-      release_failed_lock(path, lock);
+      lock.abandon();
       return Error(ErrorCode::already_exists, journal_path(path).string() +
                                                   " is left from an earlier document and holds edits no file has; move it away "
                                                   "(or pass --force to set it aside)");
     }
     auto aside = set_journal_aside(path, ".replaced");
     if (!aside) {
-      release_failed_lock(path, lock);
+      lock.abandon();
       return aside.error();
     }
     report.set_aside = *aside;
   }
-  DocumentStore store(path, std::move(history), OpenMode::write, lock.fd);
+  DocumentStore store(path, std::move(history), OpenMode::write, lock.release_fd());
   SM_TRY(store.save());
   store.report_ = std::move(report);
   return store;

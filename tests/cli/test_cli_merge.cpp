@@ -18,6 +18,7 @@
 
 #include "format/document_file.hpp"
 #include "format/merge_progress.hpp"
+#include "format/writer_lock.hpp"
 #include "tests/cli/grid_scene.hpp"
 #include "tests/support/run_command.hpp"
 #include "tests/support/temp_dir.hpp"
@@ -247,6 +248,25 @@ TEST_CASE("CLI-104: a merge in progress keeps every choice, and --continue after
   CHECK(abort.exit_code == 0);
   CHECK_FALSE(std::filesystem::exists(a.path("q.smk")));
   CHECK_FALSE(std::filesystem::exists(a.path("never.smk")));
+  // FMT-105: one --continue or --abort at a time; a finished or dropped one leaves no lock file.
+  CHECK_FALSE(std::filesystem::exists(a.path("q.smk.lock")));
+  REQUIRE(scenemark({"merge", a.alice, a.bob, "-o", a.path("never.smk"), "--in-progress", a.path("l.smk")}).exit_code == 5);
+  {
+    const std::string before = *format::read_file(a.path("l.smk"));
+    auto held = format::WriterLock::take(a.path("l.smk"));
+    REQUIRE(held);
+    auto busy = scenemark({"merge", "--continue", a.path("l.smk"), "--prefer", "ours"});
+    CHECK(busy.exit_code != 0);
+    CHECK(busy.err.find("being edited by another process") != std::string::npos);
+    CHECK(scenemark({"merge", "--abort", a.path("l.smk")}).exit_code != 0);
+    CHECK(*format::read_file(a.path("l.smk")) == before);
+    CHECK_FALSE(std::filesystem::exists(a.path("never.smk")));
+  }
+  CHECK(scenemark({"merge", "--continue", a.path("l.smk"), "--prefer", "ours"}).exit_code == 0);
+  CHECK(std::filesystem::exists(a.path("never.smk")));
+  CHECK_FALSE(std::filesystem::exists(a.path("l.smk")));
+  CHECK_FALSE(std::filesystem::exists(a.path("l.smk.lock")));
+  std::filesystem::remove(a.path("never.smk"));
   auto refused = scenemark({"merge", "--abort", a.alice});
   CHECK(refused.exit_code == 4);
   CHECK(std::filesystem::exists(a.alice));
